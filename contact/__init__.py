@@ -1,0 +1,8 @@
+"""Lubricated line contact: EHL, rheology, elasticity, asperities, friction, subsurface stress.
+
+Pure numerics (numpy/scipy); this package never imports Exudyn.
+"""
+
+from .errors import ContactSolverError, ParameterError, SimulationError, ValveTrainError
+
+__all__ = ["ContactSolverError", "ParameterError", "SimulationError", "ValveTrainError"]

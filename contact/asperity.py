@@ -1,0 +1,148 @@
+"""Greenwood-Tripp asperity contact of two rough surfaces (SPEC section 5).
+
+The statistical functions
+
+    F_n(lambda) = 1/sqrt(2 pi) * integral_lambda^inf (s - lambda)^n exp(-s^2/2) ds
+
+are evaluated in closed form: for any n > -1,
+
+    F_n(lambda) = Gamma(n + 1) / sqrt(2 pi) * exp(-lambda^2 / 4) * D_{-n-1}(lambda)
+
+with D the parabolic-cylinder function (substitute s = lambda + t in the integral
+and compare with the integral representation of D_{-nu}, Abramowitz & Stegun
+19.5.1 / DLMF 12.5.1).  For n = 0, 1, 2 the erfc forms are used instead.  The
+5th-degree polynomial fits that are common in the literature are not used: they
+lose accuracy above lambda ~ 2.
+
+Per unit nominal area (dA = B dx), with E' = 2/((1-nu1^2)/E1 + (1-nu2^2)/E2):
+
+    area fraction      A_a/A = pi^2 (zeta beta sigma)^2 F_2(lambda)
+    asperity pressure  p_a   = (8 sqrt(2)/15) pi (zeta beta sigma)^2 sqrt(sigma/beta) E' F_5/2(lambda)
+
+References
+----------
+Greenwood, J.A., Tripp, J.H. (1970) The contact of two nominally flat rough surfaces.
+    Proc. IMechE 185, 625-633.
+DLMF 12.5.1 (parabolic-cylinder functions, integral representation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import special
+
+from . import validation as check
+from .errors import ParameterError
+
+_SQRT_2PI = np.sqrt(2.0 * np.pi)
+
+
+@dataclass(frozen=True)
+class Surfaces:
+    """Roughness and boundary-friction properties of the two contacting surfaces.
+
+    Parameters
+    ----------
+    roughness : float
+        Composite rms roughness sigma = sqrt(sigma1^2 + sigma2^2) [m] (paper: 0.2 um).
+    asperity_density : float
+        Asperity peak density zeta [1/m^2].
+    asperity_radius : float
+        Asperity tip radius of curvature beta [m].
+    boundary_shear_strength : float
+        tau0, shear strength of the boundary film at zero pressure [Pa] (paper: ~2 MPa).
+    boundary_pressure_coefficient : float
+        m, pressure coefficient of boundary shear strength [-].
+    """
+
+    roughness: float = 0.2e-6
+    asperity_density: float = 1.0e9
+    asperity_radius: float = 2.0e-4
+    boundary_shear_strength: float = 2.0e6
+    boundary_pressure_coefficient: float = 0.17
+
+    def __post_init__(self):
+        check.in_range("Surfaces.roughness", self.roughness, "m", 0.0, 1e-4, low_inclusive=False)
+        check.positive("Surfaces.asperity_density", self.asperity_density, "1/m^2")
+        check.positive("Surfaces.asperity_radius", self.asperity_radius, "m")
+        check.non_negative("Surfaces.boundary_shear_strength", self.boundary_shear_strength, "Pa")
+        check.in_range("Surfaces.boundary_pressure_coefficient", self.boundary_pressure_coefficient,
+                       "-", 0.0, 1.0)
+        roughness_parameter = self.roughness_parameter
+        if not 1e-3 <= roughness_parameter <= 0.5:
+            raise ParameterError("Surfaces.asperity_density*asperity_radius*roughness",
+                                 roughness_parameter, "-", "[0.001, 0.5]",
+                                 "the roughness parameter zeta beta sigma of real surfaces is 0.03-0.07")
+
+    @property
+    def roughness_parameter(self) -> float:
+        """zeta beta sigma [-]."""
+        return self.asperity_density * self.asperity_radius * self.roughness
+
+    @property
+    def slope_parameter(self) -> float:
+        """sigma / beta [-]."""
+        return self.roughness / self.asperity_radius
+
+
+def gt_integral(n, lam):
+    """Greenwood-Tripp statistical function F_n(lambda), vectorised in ``lam``.
+
+    Parameters
+    ----------
+    n : float
+        Order, n > -1 (n = 2 and 5/2 are the ones used here).
+    lam : array_like
+        Film ratio lambda = h / sigma [-]; any real value.
+
+    Returns
+    -------
+    ndarray
+        F_n(lambda) [-], positive and decreasing in lambda.
+    """
+    n = float(n)
+    if not np.isfinite(n) or n <= -1.0:
+        raise ParameterError("n", n, "-", "> -1")
+    lam = np.asarray(lam, dtype=float)
+    if np.isnan(lam).any():
+        raise ParameterError("lam", "array containing NaN", "-", "finite film ratios")
+    tail = 0.5 * special.erfc(lam / np.sqrt(2.0))  # upper normal tail Q(lambda)
+    phi = np.exp(-0.5 * lam**2) / _SQRT_2PI  # normal density
+    if n == 0.0:
+        return tail
+    if n == 1.0:
+        return phi - lam * tail
+    if n == 2.0:
+        return (1.0 + lam**2) * tail - lam * phi
+    # Parabolic-cylinder form; scipy's pbdv takes scalars of the order.
+    d_value, _ = special.pbdv(-n - 1.0, lam)
+    return special.gamma(n + 1.0) / _SQRT_2PI * np.exp(-0.25 * lam**2) * d_value
+
+
+def _film_ratio(h, surfaces: Surfaces):
+    return np.asarray(h, dtype=float) / surfaces.roughness
+
+
+def asperity_area_fraction(h, surfaces: Surfaces):
+    """Real-contact-area fraction A_a/A = pi^2 (zeta beta sigma)^2 F_2(h/sigma) [-]."""
+    return np.pi**2 * surfaces.roughness_parameter**2 * gt_integral(2.0, _film_ratio(h, surfaces))
+
+
+def asperity_pressure_coefficient(surfaces: Surfaces, reduced_modulus: float) -> float:
+    """K in p_a = K F_5/2(lambda): (8 sqrt 2 / 15) pi (zeta beta sigma)^2 sqrt(sigma/beta) E' [Pa]."""
+    return (8.0 * np.sqrt(2.0) / 15.0 * np.pi * surfaces.roughness_parameter**2
+            * np.sqrt(surfaces.slope_parameter) * reduced_modulus)
+
+
+def asperity_pressure(h, surfaces: Surfaces, reduced_modulus: float):
+    """Asperity contact pressure p_a(h) [Pa] on the nominal area; E' = ``reduced_modulus`` [Pa]."""
+    coefficient = asperity_pressure_coefficient(surfaces, reduced_modulus)
+    return coefficient * gt_integral(2.5, _film_ratio(h, surfaces))
+
+
+def asperity_pressure_derivative(h, surfaces: Surfaces, reduced_modulus: float):
+    """d p_a / d h [Pa/m], using dF_n/dlambda = -n F_{n-1}."""
+    coefficient = asperity_pressure_coefficient(surfaces, reduced_modulus)
+    return -2.5 * coefficient * gt_integral(1.5, _film_ratio(h, surfaces)) / surfaces.roughness

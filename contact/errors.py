@@ -1,0 +1,49 @@
+"""Exception hierarchy shared by the whole project.
+
+``contact`` is the lowest layer (pure numerics), so the exceptions live here and
+``vtmodel`` re-exports them.
+"""
+
+from __future__ import annotations
+
+
+class ValveTrainError(Exception):
+    """Base class of every error raised on purpose by this project."""
+
+
+class ParameterError(ValveTrainError, ValueError):
+    """A parameter is outside its physical or numerical range.
+
+    The message always names the field, the offending value, its unit and the
+    allowed range, so that a user can correct the input without reading code.
+    """
+
+    def __init__(self, field: str, value, unit: str = "", allowed: str = "", detail: str = ""):
+        self.field = field
+        self.value = value
+        self.unit = unit
+        self.allowed = allowed
+        unit_text = f" [{unit}]" if unit else ""
+        message = f"{field} = {value!r}{unit_text} is invalid"
+        if allowed:
+            message += f"; allowed: {allowed}"
+        if detail:
+            message += f" ({detail})"
+        super().__init__(message)
+
+
+class ContactSolverError(ValveTrainError, RuntimeError):
+    """A contact solver failed to converge.
+
+    ``inputs`` holds the arguments of the failed call and ``state`` the last
+    iterate (arrays and scalars), so that the failure can be reproduced.
+    """
+
+    def __init__(self, message: str, *, inputs: dict | None = None, state: dict | None = None):
+        self.inputs = dict(inputs or {})
+        self.state = dict(state or {})
+        super().__init__(message)
+
+
+class SimulationError(ValveTrainError, RuntimeError):
+    """The multibody simulation failed (integrator abort, non-finite state, ...)."""
