@@ -1,0 +1,443 @@
+"""Cam lift laws and flat-faced follower kinematics (SPEC section 3).
+
+Angles are camshaft angles in rad measured from the cam nose (theta = 0 at peak
+lift for symmetric cams), increasing with time.  Every cam object is periodic in
+2 pi and has ``derivatives(theta) -> (s, ds, d2s)`` [m, m/rad, m/rad^2].
+
+Flat-faced follower (SPEC section 3), omega = camshaft speed:
+
+    e   = s'                          contact offset along the tappet face
+    Rc  = rb + s + s''                cam radius of curvature at the contact
+    u   = omega (rb + s + 2 s'') / 2  entrainment speed (signed)
+    us  = omega (rb + s)              sliding speed
+
+References
+----------
+Norton, R.L. (2009) Cam Design and Manufacturing Handbook, 2nd ed., Industrial Press,
+    ch. 3-4 (3-4-5 and 4-5-6-7 polynomials) and ch. 7 (flat-faced followers).
+Teodorescu, M. et al. (2007) Proc. IMechE K 221, eq. (10).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.polynomial import polynomial as npoly
+from scipy.interpolate import BPoly
+from scipy.optimize import brentq
+
+from contact import validation as check
+from contact.errors import ParameterError
+
+TWO_PI = 2.0 * math.pi
+
+
+def wrap_angle(theta):
+    """Map angles [rad] to [-pi, pi)."""
+    return (np.asarray(theta, dtype=float) + math.pi) % TWO_PI - math.pi
+
+
+class Cam:
+    """Base class: a periodic lift law with an event [theta_open, theta_close] around the nose."""
+
+    theta_open: float
+    theta_close: float
+
+    def derivatives(self, theta):
+        """Lift and its first two angle derivatives at ``theta`` [rad]: ``(s, ds, d2s)``."""
+        theta = wrap_angle(theta)
+        s = np.zeros_like(theta)
+        ds = np.zeros_like(theta)
+        d2s = np.zeros_like(theta)
+        inside = (theta >= self.theta_open) & (theta <= self.theta_close)
+        if np.any(inside):
+            s[inside], ds[inside], d2s[inside] = self._event(theta[inside])
+        return s, ds, d2s
+
+    def lift(self, theta):
+        """Lift s(theta) [m]."""
+        return self.derivatives(theta)[0]
+
+    def _event(self, theta):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    @property
+    def max_lift(self) -> float:
+        """Largest lift over the event [m] (sampled finely)."""
+        theta = np.linspace(self.theta_open, self.theta_close, 4001)
+        return float(self.derivatives(theta)[0].max())
+
+    def event_angles(self):
+        """(theta_open, theta_close) [rad]."""
+        return self.theta_open, self.theta_close
+
+
+def _check_event(theta_open, theta_close):
+    theta_open = check.in_range("theta_open", theta_open, "rad", -math.pi, 0.0,
+                                low_inclusive=False, high_inclusive=False)
+    theta_close = check.in_range("theta_close", theta_close, "rad", 0.0, math.pi,
+                                 low_inclusive=False, high_inclusive=False)
+    return theta_open, theta_close
+
+
+class PolynomialCam(Cam):
+    """Polynomial lift s(theta) = sum_k c_k theta^k on [theta_open, theta_close], zero outside.
+
+    Parameters
+    ----------
+    coefficients : sequence of float
+        c_0 ... c_n [m/rad^k].
+    theta_open, theta_close : float
+        Event ends [rad], theta_open < 0 < theta_close (angles from the nose).
+    allow_discontinuity : bool
+        If False (default), s, s' and s'' must vanish at both event ends to within
+        1e-9 m, 1e-7 m/rad and 1e-5 m/rad^2 (otherwise the follower sees an
+        infinite jerk or acceleration there), and ParameterError is raised.
+    """
+
+    def __init__(self, coefficients, theta_open, theta_close, *, allow_discontinuity=False):
+        self.coefficients = check.finite_array("coefficients", coefficients, "m/rad^k")
+        self.theta_open, self.theta_close = _check_event(theta_open, theta_close)
+        self._d1 = npoly.polyder(self.coefficients, 1)
+        self._d2 = npoly.polyder(self.coefficients, 2) if self.coefficients.size > 2 else np.zeros(1)
+        if not allow_discontinuity:
+            tolerances = (1e-9, 1e-7, 1e-5)
+            units = ("m", "m/rad", "m/rad^2")
+            for end_name, end in (("theta_open", self.theta_open), ("theta_close", self.theta_close)):
+                values = self._event(np.array([end]))
+                for order, (value, tol, unit) in enumerate(zip(values, tolerances, units, strict=True)):
+                    if abs(value[0]) > tol:
+                        raise ParameterError(
+                            f"PolynomialCam: d^{order}s/dtheta^{order} at {end_name}", float(value[0]), unit,
+                            f"|value| <= {tol:g}",
+                            "lift and its first two derivatives must vanish at the event ends; "
+                            "pass allow_discontinuity=True to accept it")
+        s = self._event(np.linspace(self.theta_open, self.theta_close, 2001))[0]
+        if s.min() < -1e-9:
+            raise ParameterError("PolynomialCam: lift", float(s.min()), "m", ">= 0 over the event")
+
+    def _event(self, theta):
+        return (npoly.polyval(theta, self.coefficients), npoly.polyval(theta, self._d1),
+                npoly.polyval(theta, self._d2))
+
+    def __repr__(self):
+        return (f"PolynomialCam(degree={self.coefficients.size - 1}, theta_open={self.theta_open:.4f}, "
+                f"theta_close={self.theta_close:.4f})")
+
+
+def symmetric_polynomial_cam(lift, half_event_angle, shape=(0.0, 0.0)):
+    """A symmetric polynomial cam s = L (1 - x^2)^3 (1 + a1 x^2 + a2 x^4 + ...), x = theta / beta.
+
+    The factor (1 - x^2)^3 makes s, s', s'' vanish at theta = +-beta; ``shape``
+    coefficients a1, a2, ... move acceleration between flank and nose.
+
+    Parameters
+    ----------
+    lift : float
+        Peak lift L [m] at the nose.
+    half_event_angle : float
+        beta [rad], the event is [-beta, beta].
+    shape : sequence of float
+        a1, a2, ... [-].
+    """
+    lift = check.positive("lift", lift, "m")
+    beta = check.in_range("half_event_angle", half_event_angle, "rad", 0.0, math.pi,
+                          low_inclusive=False, high_inclusive=False)
+    shape = check.finite_array("shape", shape, "-", min_size=0)
+    even = np.zeros(2 * shape.size + 1)
+    even[0] = 1.0
+    even[2::2] = shape
+    in_x = npoly.polymul(npoly.polypow([1.0, 0.0, -1.0], 3), even) * lift
+    coefficients = in_x / beta ** np.arange(in_x.size)
+    return PolynomialCam(coefficients, -beta, beta)
+
+
+# --- dwell-rise-return-dwell laws -------------------------------------------------
+
+_DRRD_LAWS = {"3-4-5": 2, "4-5-6-7": 3}  # number of matched derivatives beyond the first at each end
+
+
+class DwellRiseReturnCam(Cam):
+    """Dwell-rise-return-dwell cam with 3-4-5 or 4-5-6-7 polynomial rise and return.
+
+    The rise runs from ``theta_open`` to the nose (theta = 0), the return from the
+    nose to ``theta_close``.  Without ramps the rise is the classic law
+    s = L (10 z^3 - 15 z^4 + 6 z^5) (3-4-5) or L (35 z^4 - 84 z^5 + 70 z^6 - 20 z^7)
+    (4-5-6-7), z the normalised angle.  With constant-velocity ramps (height
+    ``ramp_height`` over ``ramp_length`` at each end, as used to take up the lash
+    gently), the main rise is the Hermite polynomial of the same degree that
+    starts at the ramp's end with the ramp's velocity and zero higher
+    derivatives, so the ramp joins the main event with continuous s, s', s''
+    (and s''' for 4-5-6-7).  At the ramp's start on the base circle the
+    velocity steps from 0 to the ramp velocity: that is what a constant-velocity
+    ramp is, and it happens inside the lash.
+
+    Parameters
+    ----------
+    lift : float
+        Peak lift [m].
+    theta_open, theta_close : float
+        Event ends [rad] from the nose (ramps included), theta_open < 0 < theta_close.
+    law : str
+        "3-4-5" or "4-5-6-7".
+    ramp_height : float
+        Constant-velocity ramp height [m] (0: no ramps).
+    ramp_length : float
+        Ramp angular length [rad].
+    """
+
+    def __init__(self, lift, theta_open, theta_close, law="3-4-5", *, ramp_height=0.0, ramp_length=0.0):
+        self.lift_max = check.positive("lift", lift, "m")
+        self.theta_open, self.theta_close = _check_event(theta_open, theta_close)
+        self.law = check.choice("law", law, tuple(_DRRD_LAWS))
+        self.ramp_height = check.non_negative("ramp_height", ramp_height, "m")
+        self.ramp_length = check.non_negative("ramp_length", ramp_length, "rad")
+        if (self.ramp_height > 0.0) != (self.ramp_length > 0.0):
+            raise ParameterError("ramp_height/ramp_length", (ramp_height, ramp_length), "m, rad",
+                                 "both zero or both > 0")
+        if self.ramp_height >= 0.5 * self.lift_max:
+            raise ParameterError("ramp_height", ramp_height, "m", f"< lift/2 = {self.lift_max / 2:g}")
+        shortest = min(-self.theta_open, self.theta_close)
+        if self.ramp_length >= 0.5 * shortest:
+            raise ParameterError("ramp_length", ramp_length, "rad", f"< half of the rise/return angle "
+                                 f"({0.5 * shortest:g})")
+        extra = _DRRD_LAWS[self.law]
+        ramp_speed = self.ramp_height / self.ramp_length if self.ramp_length > 0 else 0.0
+        start = [self.ramp_height, ramp_speed] + [0.0] * extra
+        top = [self.lift_max, 0.0] + [0.0] * extra
+        rise_start = self.theta_open + self.ramp_length
+        return_end = self.theta_close - self.ramp_length
+        self._rise = BPoly.from_derivatives([rise_start, 0.0], [start, top])
+        end = [self.ramp_height, -ramp_speed] + [0.0] * extra
+        self._return = BPoly.from_derivatives([0.0, return_end], [top, end])
+        self._ramp_speed = ramp_speed
+        self._rise_start = rise_start
+        self._return_end = return_end
+
+    def _event(self, theta):
+        s = np.empty_like(theta)
+        ds = np.empty_like(theta)
+        d2s = np.zeros_like(theta)
+        opening_ramp = theta < self._rise_start
+        closing_ramp = theta > self._return_end
+        rise = ~opening_ramp & (theta <= 0.0)
+        ret = ~closing_ramp & (theta > 0.0)
+        s[opening_ramp] = self._ramp_speed * (theta[opening_ramp] - self.theta_open)
+        ds[opening_ramp] = self._ramp_speed
+        s[closing_ramp] = self._ramp_speed * (self.theta_close - theta[closing_ramp])
+        ds[closing_ramp] = -self._ramp_speed
+        for mask, piece in ((rise, self._rise), (ret, self._return)):
+            if np.any(mask):
+                s[mask] = piece(theta[mask])
+                ds[mask] = piece(theta[mask], 1)
+                d2s[mask] = piece(theta[mask], 2)
+        return s, ds, d2s
+
+    def __repr__(self):
+        return (f"DwellRiseReturnCam(lift={self.lift_max:g}, law={self.law!r}, theta_open={self.theta_open:.4f}, "
+                f"theta_close={self.theta_close:.4f}, ramp_height={self.ramp_height:g})")
+
+
+# --- lift tables ------------------------------------------------------------------
+
+
+class LiftTableCam(Cam):
+    """A cam from a measured or tabulated lift, by a least-squares periodic Fourier fit.
+
+    s(theta) = a0 + sum_{k=1..K} a_k cos k theta + b_k sin k theta, fitted to the
+    table over the whole revolution (the table is completed with zero lift on the
+    base circle outside its angles).  s, s' and s'' come from the same series,
+    so they are consistent and periodic.
+
+    Noise: white noise of rms sigma_n in N table points leaves an rms error of
+    about sigma_n sqrt((2K+1)/N) in s, but each harmonic's error is multiplied
+    by k^2 in s'', so the error in s'' grows like sigma_n K^2.5 / sqrt(N)
+    (sum of k^4 over k <= K).  Choose K as low as the cam's shape allows:
+    ``noise_in_second_derivative`` estimates it.
+
+    Parameters
+    ----------
+    angle : array_like
+        Table angles [rad] from the nose, strictly increasing, within [-pi, pi).
+    lift : array_like
+        Lift [m] at those angles.
+    harmonics : int
+        K, the number of harmonics (default 60).  The fit converges fast for cams whose
+        s''' is continuous (4-5-6-7: 1e-3 relative error in s'' at K = 60 from 1440 points);
+        for cams that are only C2 at the event ends the error in s'' falls like 1/K.
+    """
+
+    def __init__(self, angle, lift, harmonics=60):
+        angle = check.finite_array("angle", angle, "rad", min_size=8)
+        lift = check.finite_array("lift", lift, "m", min_size=8)
+        if angle.shape != lift.shape:
+            raise ParameterError("lift", f"{lift.size} values", "m", f"{angle.size} values, one per angle")
+        if np.any(np.diff(angle) <= 0):
+            raise ParameterError("angle", "not strictly increasing", "rad", "strictly increasing angles")
+        if angle[0] < -math.pi or angle[-1] >= math.pi:
+            raise ParameterError("angle", (float(angle[0]), float(angle[-1])), "rad", "within [-pi, pi)")
+        harmonics = int(harmonics)
+        if harmonics < 1 or 2 * harmonics + 1 > angle.size + 32:
+            raise ParameterError("harmonics", harmonics, "-", f"1 .. {(angle.size + 31) // 2}")
+        self.harmonics = harmonics
+        # Zero lift on the base circle outside the table.
+        gap = TWO_PI - (angle[-1] - angle[0])
+        step = np.median(np.diff(angle))
+        n_fill = max(int(gap / step) - 1, 0)
+        fill = angle[-1] + step * np.arange(1, n_fill + 1)
+        fill = fill[fill < angle[0] + TWO_PI - 0.5 * step]
+        theta_all = np.concatenate([angle, fill])
+        lift_all = np.concatenate([lift, np.zeros(fill.size)])
+        k = np.arange(1, harmonics + 1)
+        design = np.hstack([np.ones((theta_all.size, 1)), np.cos(np.outer(theta_all, k)),
+                            np.sin(np.outer(theta_all, k))])
+        solution, *_ = np.linalg.lstsq(design, lift_all, rcond=None)
+        self._a0 = solution[0]
+        self._a = solution[1:harmonics + 1]
+        self._b = solution[harmonics + 1:]
+        self._k = k.astype(float)
+        self.fit_residual_rms = float(np.sqrt(np.mean((design @ solution - lift_all) ** 2)))
+        self.theta_open = float(angle[0])
+        self.theta_close = float(angle[-1])
+
+    def derivatives(self, theta):
+        theta = np.asarray(theta, dtype=float)
+        phase = np.multiply.outer(theta, self._k)
+        c, s_ = np.cos(phase), np.sin(phase)
+        s = self._a0 + c @ self._a + s_ @ self._b
+        ds = -s_ @ (self._k * self._a) + c @ (self._k * self._b)
+        d2s = -(c @ (self._k**2 * self._a) + s_ @ (self._k**2 * self._b))
+        return s, ds, d2s
+
+    def noise_in_second_derivative(self, noise_rms: float, table_points: int) -> float:
+        """Estimated rms error of s'' [m/rad^2] from white table noise ``noise_rms`` [m]."""
+        return float(noise_rms * np.sqrt(2.0 * np.sum(self._k**4) / table_points))
+
+
+def fit_polynomial_cam(angle, lift, degree, theta_open, theta_close):
+    """Least-squares polynomial cam through a lift table, like the paper's fitted cam.
+
+    The fit has the form s = (theta - theta_open)^3 (theta_close - theta)^3 Q(theta),
+    so s, s', s'' vanish exactly at the event ends; Q has degree ``degree - 6``.
+    Table points outside the event are ignored.
+
+    Returns
+    -------
+    PolynomialCam
+    """
+    angle = check.finite_array("angle", angle, "rad", min_size=4)
+    lift = check.finite_array("lift", lift, "m", min_size=4)
+    theta_open, theta_close = _check_event(theta_open, theta_close)
+    degree = int(degree)
+    if degree < 6 or degree > 30:
+        raise ParameterError("degree", degree, "-", "6 .. 30")
+    inside = (angle >= theta_open) & (angle <= theta_close)
+    half = 0.5 * (theta_close - theta_open)
+    mid = 0.5 * (theta_close + theta_open)
+    # Work in x = (theta - mid)/half for conditioning; the end factor is (1 - x^2)^3 half^6.
+    x = (angle[inside] - mid) / half
+    base = (1.0 - x**2) ** 3
+    n_q = degree - 6 + 1
+    vander = np.polynomial.legendre.legvander(x, n_q - 1) * base[:, None]
+    q, *_ = np.linalg.lstsq(vander, lift[inside], rcond=None)
+    q_power_x = np.polynomial.legendre.leg2poly(q)
+    in_x = npoly.polymul(npoly.polypow([1.0, 0.0, -1.0], 3), q_power_x)
+    # Substitute x = (theta - mid)/half to get coefficients in theta.
+    coefficients = np.zeros(1)
+    linear = np.array([-mid / half, 1.0 / half])
+    power = np.ones(1)
+    for c_j in in_x:
+        coefficients = npoly.polyadd(coefficients, c_j * power)
+        power = npoly.polymul(power, linear)
+    return PolynomialCam(coefficients, theta_open, theta_close, allow_discontinuity=True)
+
+
+# --- flat-faced follower --------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FlatFollowerKinematics:
+    """Flat-faced follower kinematics at a set of cam angles (SI arrays)."""
+
+    theta: np.ndarray
+    lift: np.ndarray  # [m]
+    lift_velocity: np.ndarray  # ds/dt [m/s]
+    lift_acceleration: np.ndarray  # d2s/dt2 [m/s^2]
+    eccentricity: np.ndarray  # contact offset e = s' [m]
+    radius_of_curvature: np.ndarray  # Rc [m]
+    entrainment_speed: np.ndarray  # u [m/s], signed
+    sliding_speed: np.ndarray  # us [m/s]
+    cam_surface_speed: np.ndarray  # uc [m/s]
+    follower_surface_speed: np.ndarray  # ut [m/s]
+
+
+def flat_follower_kinematics(cam: Cam, theta, base_radius, cam_speed, *, check_undercut=True):
+    """Kinematics of a flat-faced follower on ``cam`` (SPEC section 3).
+
+    Parameters
+    ----------
+    cam : Cam
+        The lift law.
+    theta : array_like
+        Cam angles [rad] from the nose.
+    base_radius : float
+        rb [m].
+    cam_speed : float
+        Camshaft angular speed omega [rad/s].
+    check_undercut : bool
+        Raise ParameterError naming the angle where Rc <= 0.
+
+    Returns
+    -------
+    FlatFollowerKinematics
+        ``lift, eccentricity, radius_of_curvature, entrainment_speed, sliding_speed``
+        [m, m, m, m/s, m/s] and more.
+    """
+    base_radius = check.positive("base_radius", base_radius, "m")
+    cam_speed = check.finite("cam_speed", cam_speed, "rad/s")
+    theta = np.asarray(theta, dtype=float)
+    s, ds, d2s = cam.derivatives(theta)
+    radius = base_radius + s + d2s
+    if check_undercut and np.any(radius <= 0.0):
+        index = int(np.flatnonzero(np.ravel(radius <= 0.0))[0])
+        bad_angle = float(np.ravel(theta)[index])
+        raise ParameterError("cam radius of curvature Rc", float(np.ravel(radius)[index]), "m", "> 0",
+                             f"undercut at cam angle {bad_angle:.5f} rad ({math.degrees(bad_angle):.2f} deg)")
+    uc = cam_speed * radius
+    ut = cam_speed * d2s
+    return FlatFollowerKinematics(
+        theta=theta, lift=s, lift_velocity=cam_speed * ds, lift_acceleration=cam_speed**2 * d2s,
+        eccentricity=ds, radius_of_curvature=radius,
+        entrainment_speed=0.5 * (uc + ut), sliding_speed=uc - ut,
+        cam_surface_speed=uc, follower_surface_speed=ut)
+
+
+def check_no_undercut(cam: Cam, base_radius, samples=4001):
+    """Raise ParameterError naming the first angle where Rc = rb + s + s'' <= 0."""
+    theta = np.linspace(cam.theta_open, cam.theta_close, samples)
+    flat_follower_kinematics(cam, theta, base_radius, 1.0, check_undercut=True)
+
+
+def reversal_angles(cam: Cam, base_radius, samples=8001):
+    """Cam angles [rad] where the entrainment speed changes sign: rb + s + 2 s'' = 0.
+
+    Sign changes are found on a fine grid over the event and each root is refined
+    with Brent's method.  Returns a sorted 1-D array (empty if u never reverses).
+    """
+    base_radius = check.positive("base_radius", base_radius, "m")
+
+    def indicator(t):
+        s, _, d2s = cam.derivatives(np.array([t]))
+        return float(base_radius + s[0] + 2.0 * d2s[0])
+
+    theta = np.linspace(cam.theta_open, cam.theta_close, samples)
+    s, _, d2s = cam.derivatives(theta)
+    value = base_radius + s + 2.0 * d2s
+    roots = []
+    for i in np.flatnonzero(np.sign(value[:-1]) * np.sign(value[1:]) < 0):
+        roots.append(brentq(indicator, theta[i], theta[i + 1], xtol=1e-13))
+    for i in np.flatnonzero(value == 0.0):
+        roots.append(float(theta[i]))
+    return np.array(sorted(set(roots)))

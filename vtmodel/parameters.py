@@ -1,0 +1,369 @@
+"""Parameter sets of a valve train, grouped by subsystem, validated on construction.
+
+Every dataclass is frozen; change a value with ``dataclasses.replace`` (which
+re-validates).  All values are SI: m, kg, s, N, Pa, rad.  Engine speed in rpm
+exists only at the edge, in :meth:`OperatingPoint.from_engine_rpm`.
+
+Layouts of the chain (SPEC section 2):
+
+``"pushrod"``
+    OHV: cam -> tappet -> pushrod -> rocker -> (lash) -> valve -> spring/seat.
+``"two_mass"``
+    The paper's lumped model: m1 (tappet + pushrod + rocker share, ``tappet.mass``)
+    and m2 (valve + spring/3 + rocker share, ``valve.mass``), joined through the
+    rocker ratio by the link ``rocker.stiffness`` (referred to the valve side).
+``"bucket"``
+    Direct-acting bucket tappet (OHC): cam -> (lash) -> bucket -> valve; no
+    pushrod, no rocker; the bucket-valve link is ``valve.stem_stiffness``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+
+from contact import validation as check
+from contact.asperity import Surfaces
+from contact.errors import ParameterError
+from contact.rheology import Lubricant
+
+from .cam import Cam, check_no_undercut
+
+LAYOUTS = ("pushrod", "two_mass", "bucket")
+LASH_LOCATIONS = ("valve_tip", "cam")
+
+
+@dataclass(frozen=True)
+class Material:
+    """Elastic solid.
+
+    Parameters
+    ----------
+    youngs_modulus : float  [Pa]
+    poisson_ratio : float  [-]
+    density : float  [kg/m^3]
+    name : str
+    """
+
+    youngs_modulus: float
+    poisson_ratio: float
+    density: float = 7850.0
+    name: str = ""
+
+    def __post_init__(self):
+        check.in_range("Material.youngs_modulus", self.youngs_modulus, "Pa", 1e8, 1.2e12)
+        check.in_range("Material.poisson_ratio", self.poisson_ratio, "-", 0.0, 0.5, high_inclusive=False)
+        check.in_range("Material.density", self.density, "kg/m^3", 100.0, 25000.0)
+
+
+def reduced_modulus(first: Material, second: Material) -> float:
+    """E' = 2 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2) [Pa] (SPEC section 4: E' = 2 E*)."""
+    return 2.0 / ((1.0 - first.poisson_ratio**2) / first.youngs_modulus
+                  + (1.0 - second.poisson_ratio**2) / second.youngs_modulus)
+
+
+@dataclass(frozen=True)
+class CamParameters:
+    """The cam lobe.
+
+    Parameters
+    ----------
+    law : Cam
+        Lift law (angles from the nose, rad).
+    base_radius : float
+        rb [m].
+    width : float
+        Lobe width B, the contact length of the line contact [m].
+    material : Material
+    """
+
+    law: Cam
+    base_radius: float
+    width: float
+    material: Material
+
+    def __post_init__(self):
+        if not isinstance(self.law, Cam):
+            raise ParameterError("CamParameters.law", self.law, "", "a vtmodel.cam.Cam instance")
+        check.in_range("CamParameters.base_radius", self.base_radius, "m", 1e-3, 0.2)
+        check.in_range("CamParameters.width", self.width, "m", 1e-3, 0.1)
+        if not isinstance(self.material, Material):
+            raise ParameterError("CamParameters.material", self.material, "", "a Material")
+        check_no_undercut(self.law, self.base_radius)
+
+
+@dataclass(frozen=True)
+class TappetParameters:
+    """Flat-faced tappet (or bucket).
+
+    Parameters
+    ----------
+    mass : float  [kg]
+    material : Material  (of the face)
+    bore_friction_coefficient : float
+        Coulomb coefficient of the tappet in its bore, acting on the side load that
+        the cam friction force produces [-] (0 = frictionless bore).
+    bore_length : float
+        Guided length of the tappet in its bore [m] (for reports).
+    """
+
+    mass: float
+    material: Material
+    bore_friction_coefficient: float = 0.0
+    bore_length: float = 0.02
+
+    def __post_init__(self):
+        check.in_range("TappetParameters.mass", self.mass, "kg", 1e-4, 2.0)
+        check.in_range("TappetParameters.bore_friction_coefficient", self.bore_friction_coefficient,
+                       "-", 0.0, 1.0)
+        check.positive("TappetParameters.bore_length", self.bore_length, "m")
+
+
+@dataclass(frozen=True)
+class PushrodParameters:
+    """Pushrod: mass and axial stiffness/damping (end contacts included)."""
+
+    mass: float
+    stiffness: float
+    damping: float
+
+    def __post_init__(self):
+        check.in_range("PushrodParameters.mass", self.mass, "kg", 1e-4, 2.0)
+        check.in_range("PushrodParameters.stiffness", self.stiffness, "N/m", 1e4, 1e11)
+        check.in_range("PushrodParameters.damping", self.damping, "N s/m", 0.0, 1e5)
+
+
+@dataclass(frozen=True)
+class RockerParameters:
+    """Rocker arm.
+
+    Parameters
+    ----------
+    inertia : float
+        Moment of inertia about the pivot [kg m^2] (0 allowed for the lumped chain).
+    pushrod_arm : float
+        Pivot-to-pushrod-cup distance a [m].
+    valve_arm : float
+        Pivot-to-valve-tip distance b [m]; the rocker ratio is r = b / a.
+    stiffness : float
+        Bending stiffness of the rocker with the tip contact, referred to the valve side [N/m].
+    damping : float
+        Damping of that link, referred to the valve side [N s/m].
+    """
+
+    inertia: float
+    pushrod_arm: float
+    valve_arm: float
+    stiffness: float
+    damping: float
+
+    def __post_init__(self):
+        check.in_range("RockerParameters.inertia", self.inertia, "kg m^2", 0.0, 1e-2)
+        check.in_range("RockerParameters.pushrod_arm", self.pushrod_arm, "m", 1e-3, 0.2)
+        check.in_range("RockerParameters.valve_arm", self.valve_arm, "m", 1e-3, 0.2)
+        check.in_range("RockerParameters.stiffness", self.stiffness, "N/m", 1e4, 1e11)
+        check.in_range("RockerParameters.damping", self.damping, "N s/m", 0.0, 1e5)
+        check.in_range("rocker ratio valve_arm/pushrod_arm", self.ratio, "-", 0.5, 3.0)
+
+    @property
+    def ratio(self) -> float:
+        """Rocker ratio r = valve_arm / pushrod_arm [-]."""
+        return self.valve_arm / self.pushrod_arm
+
+    @property
+    def equivalent_mass_pushrod_side(self) -> float:
+        """I / a^2 [kg]: the rocker as a mass point at the pushrod cup."""
+        return self.inertia / self.pushrod_arm**2
+
+
+@dataclass(frozen=True)
+class ValveParameters:
+    """Valve.
+
+    Parameters
+    ----------
+    mass : float  [kg] (without the spring share; the chain adds spring.mass/3)
+    lash : float  Valve clearance [m], at ``EngineParameters.lash_location``.
+    stem_stiffness : float  Axial stiffness of stem and tip contact [N/m].
+    stem_damping : float  [N s/m]
+    """
+
+    mass: float
+    lash: float
+    stem_stiffness: float = 1.0e8
+    stem_damping: float = 20.0
+
+    def __post_init__(self):
+        check.in_range("ValveParameters.mass", self.mass, "kg", 1e-4, 2.0)
+        check.in_range("ValveParameters.lash", self.lash, "m", 0.0, 2e-3)
+        check.in_range("ValveParameters.stem_stiffness", self.stem_stiffness, "N/m", 1e4, 1e11)
+        check.in_range("ValveParameters.stem_damping", self.stem_damping, "N s/m", 0.0, 1e5)
+
+
+@dataclass(frozen=True)
+class ValveSpringParameters:
+    """Valve spring (one third of its mass moves with the valve)."""
+
+    stiffness: float
+    preload: float
+    mass: float
+    damping: float = 2.0
+
+    def __post_init__(self):
+        check.in_range("ValveSpringParameters.stiffness", self.stiffness, "N/m", 100.0, 1e7)
+        check.in_range("ValveSpringParameters.preload", self.preload, "N", 0.0, 5000.0)
+        check.in_range("ValveSpringParameters.mass", self.mass, "kg", 0.0, 1.0)
+        check.in_range("ValveSpringParameters.damping", self.damping, "N s/m", 0.0, 1e4)
+
+
+@dataclass(frozen=True)
+class SeatParameters:
+    """Valve seat contact (penalty stiffness and damping, no tension)."""
+
+    stiffness: float
+    damping: float
+
+    def __post_init__(self):
+        check.in_range("SeatParameters.stiffness", self.stiffness, "N/m", 1e5, 1e11)
+        check.in_range("SeatParameters.damping", self.damping, "N s/m", 0.0, 1e5)
+
+
+@dataclass(frozen=True)
+class CamContactParameters:
+    """Cam-tappet contact, dry part: component compliance in series with Hertz, and damping.
+
+    Parameters
+    ----------
+    local_stiffness : float
+        Stiffness of the lobe/tappet bodies near the contact, in series with the
+        Hertzian line contact [N/m].
+    damping : float
+        Contact damping [N s/m] (acts only while in contact; no tension).
+    """
+
+    local_stiffness: float
+    damping: float
+
+    def __post_init__(self):
+        check.in_range("CamContactParameters.local_stiffness", self.local_stiffness, "N/m", 1e5, 1e11)
+        check.in_range("CamContactParameters.damping", self.damping, "N s/m", 0.0, 1e5)
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Where the engine runs.
+
+    Parameters
+    ----------
+    cam_speed : float
+        Camshaft angular speed [rad/s] (half the crankshaft speed).
+    oil_temperature : float
+        Oil temperature at the inlet [K] (reporting; the lubricant carries its viscosity).
+    """
+
+    cam_speed: float
+    oil_temperature: float = 363.15
+
+    def __post_init__(self):
+        check.in_range("OperatingPoint.cam_speed", self.cam_speed, "rad/s", 0.0, 2000.0,
+                       low_inclusive=False)
+        check.in_range("OperatingPoint.oil_temperature", self.oil_temperature, "K", 200.0, 500.0)
+
+    @classmethod
+    def from_engine_rpm(cls, engine_speed_rpm: float, **kwargs) -> OperatingPoint:
+        """Build from crankshaft speed [rpm]; the camshaft turns at half of it."""
+        rpm = check.in_range("engine_speed_rpm", engine_speed_rpm, "rpm", 0.0, 30000.0,
+                             low_inclusive=False)
+        return cls(cam_speed=rpm * math.pi / 60.0, **kwargs)
+
+    @property
+    def engine_speed_rpm(self) -> float:
+        """Crankshaft speed [rpm]."""
+        return self.cam_speed * 60.0 / math.pi
+
+
+@dataclass(frozen=True)
+class EngineParameters:
+    """A complete valve-train parameter set (one engine variant)."""
+
+    name: str
+    description: str
+    layout: str
+    cam: CamParameters
+    tappet: TappetParameters
+    valve: ValveParameters
+    spring: ValveSpringParameters
+    seat: SeatParameters
+    cam_contact: CamContactParameters
+    surfaces: Surfaces
+    lubricant: Lubricant
+    operating_point: OperatingPoint
+    pushrod: PushrodParameters | None = None
+    rocker: RockerParameters | None = None
+    lash_location: str = "valve_tip"
+    sources: tuple = field(default_factory=tuple)
+
+    def __post_init__(self):
+        check.choice("EngineParameters.layout", self.layout, LAYOUTS)
+        check.choice("EngineParameters.lash_location", self.lash_location, LASH_LOCATIONS)
+        if self.layout == "pushrod" and (self.pushrod is None or self.rocker is None):
+            raise ParameterError("EngineParameters.pushrod/rocker", None, "", "both given for layout 'pushrod'")
+        if self.layout == "two_mass" and (self.pushrod is not None or self.rocker is None):
+            raise ParameterError("EngineParameters.pushrod/rocker", (self.pushrod, self.rocker), "",
+                                 "no pushrod and a rocker (ratio and link) for layout 'two_mass'")
+        if self.layout == "bucket" and (self.pushrod is not None or self.rocker is not None):
+            raise ParameterError("EngineParameters.pushrod/rocker", (self.pushrod, self.rocker), "",
+                                 "none for layout 'bucket'")
+        expected = {
+            "cam": CamParameters, "tappet": TappetParameters, "valve": ValveParameters,
+            "spring": ValveSpringParameters, "seat": SeatParameters, "cam_contact": CamContactParameters,
+            "surfaces": Surfaces, "lubricant": Lubricant, "operating_point": OperatingPoint,
+        }
+        for name, kind in expected.items():
+            if not isinstance(getattr(self, name), kind):
+                raise ParameterError(f"EngineParameters.{name}", getattr(self, name), "", f"a {kind.__name__}")
+
+    @property
+    def rocker_ratio(self) -> float:
+        """Valve-side over pushrod-side motion (1 without a rocker) [-]."""
+        return self.rocker.ratio if self.rocker is not None else 1.0
+
+    @property
+    def reduced_modulus(self) -> float:
+        """E' of the cam-tappet pair [Pa]."""
+        return reduced_modulus(self.cam.material, self.tappet.material)
+
+    def with_engine_speed(self, engine_speed_rpm: float) -> EngineParameters:
+        """A copy running at ``engine_speed_rpm`` (crankshaft) [rpm]."""
+        from dataclasses import replace
+
+        point = replace(self.operating_point, cam_speed=OperatingPoint.from_engine_rpm(engine_speed_rpm).cam_speed)
+        return replace(self, operating_point=point)
+
+    def to_dict(self) -> dict:
+        """Nested plain-data description of every parameter (for provenance in results files)."""
+        return _to_plain(self)
+
+
+def _to_plain(value):
+    import numpy as np
+
+    if hasattr(value, "__dataclass_fields__"):
+        out = {"__type__": type(value).__name__}
+        for f in fields(value):
+            out[f.name] = _to_plain(getattr(value, f.name))
+        return out
+    if isinstance(value, Cam):
+        out = {"__type__": type(value).__name__, "repr": repr(value)}
+        for key, item in vars(value).items():
+            if key.startswith("_"):
+                continue
+            out[key] = _to_plain(item)
+        return out
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (tuple, list)):
+        return [_to_plain(v) for v in value]
+    if isinstance(value, (float, int, str, bool)) or value is None:
+        return value
+    return repr(value)
