@@ -1,0 +1,486 @@
+"""Subsurface stress in the tappet by harmonic decomposition of the surface loads (SPEC section 6).
+
+The tappet is an elastic half-plane in plane strain, x along the surface, y >= 0
+the depth into it.  The sampled pressure p(x) (pushing into the tappet) and
+shear traction tau(x) (acting on the tappet in +x) are taken as their
+piecewise-linear interpolants, zero outside ``[x[0], x[-1]]``, and expanded over
+an interval of length 2L centred on the samples into a mean plus cosine and
+sine harmonics with alpha_k = k pi / L.  The coefficients are the exact Fourier
+coefficients of the interpolant, obtained by one FFT of the slope jumps.
+
+Each harmonic has a closed-form half-plane solution that decays as
+exp(-alpha y) (Airy function phi = (A + B alpha y) exp(-alpha y) trig(alpha x)
+with sigma_y = -p, tau_xy = -tau on y = 0); with s = alpha y:
+
+    load                sigma_x                      sigma_y                  tau_xy
+    p = P cos(ax)      -P (1 - s) e^-s cos(ax)      -P (1 + s) e^-s cos(ax)  -P s e^-s sin(ax)
+    p = P sin(ax)      -P (1 - s) e^-s sin(ax)      -P (1 + s) e^-s sin(ax)  +P s e^-s cos(ax)
+    tau = Q cos(ax)    -Q (2 - s) e^-s sin(ax)      -Q s e^-s sin(ax)        -Q (1 - s) e^-s cos(ax)
+    tau = Q sin(ax)    +Q (2 - s) e^-s cos(ax)      +Q s e^-s cos(ax)        -Q (1 - s) e^-s sin(ax)
+
+(the paper's sech/tanh form is the same: (tanh u - 1)/sech u = -exp(-u)).  The
+mean of the expansion is applied as a uniform strip load of width 2L
+(:func:`contact.hertz_stress.uniform_strip_stress`).  Points on the surface
+(y = 0) are evaluated exactly for the interpolant: sigma_y = -p, tau_xy = -tau
+and sigma_x = -p plus the Hilbert transform of tau.
+
+Accuracy.  Two errors are controlled, each to half of ``tolerance * p_ref``
+(p_ref = max(|p|, |tau|)):
+
+* the periodic images: the expansion represents copies of the load every 2L,
+  and the strip stands in for the mean only on the central period.  The residual
+  is of second order, ~ 0.12 (W_p y + W_tau (|x - x_c| + y)) / L^2 with W the load
+  integrals [N/m] (a moment expansion of the image sum, checked numerically
+  in the tests); L is chosen from it.
+* truncation: each depth row gets the number of harmonics for which the bound
+  env_K (L / (pi y)) (2 + alpha_K y) exp(-alpha_K y) of the neglected terms
+  meets the budget (env_K the envelope of the coefficient magnitudes beyond K).
+  At most 4L/dx harmonics are used (four times the Nyquist number of the input
+  grid): within about dx/10 of the surface the accuracy is limited by the
+  resolution of the samples, not by the series.
+
+References
+----------
+Teodorescu, M. et al. (2007) Proc. IMechE K 221, eqs (18)-(20).
+Johnson, K.L. (1985) *Contact Mechanics*, sections 2.2-2.7 (half-plane, Flamant, strip loads).
+Timoshenko, S.P., Goodier, J.N. (1970) *Theory of Elasticity*, section 24 (Fourier-series loads).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.fft
+
+from .errors import ParameterError
+from .hertz_stress import _field_points, hertz_line_stress, uniform_strip_stress
+from .validation import finite_array, in_range, positive
+
+__all__ = [
+    "HarmonicPlan",
+    "harmonic_plan",
+    "hertz_line_stress",
+    "stress_field",
+]
+
+#: constant of the image-error model (moment expansion gives 0.113; margin included)
+_IMAGE_ERROR_CONSTANT = 0.15
+#: the period is at least this many times the extent of the samples and field points
+_PERIOD_EXTENT_FACTOR = 4.0
+#: harmonics are capped at this many per sample spacing of the period 2L
+_HARMONICS_PER_CELL = 2.0
+
+
+@dataclass(frozen=True)
+class HarmonicPlan:
+    """How a harmonic stress evaluation is set up, and its error estimate.
+
+    Attributes
+    ----------
+    centre : float
+        Centre x_c of the expansion interval [m].
+    half_period : float
+        L [m]; the interval is [x_c - L, x_c + L].
+    harmonics : int
+        Largest number of harmonics used at any depth [-].
+    uses_fft : bool
+        True when the samples are uniform and 2L is a whole number of spacings
+        (coefficients by one FFT); otherwise by direct summation.
+    reference_stress : float
+        p_ref = max(|p|, |tau|) [Pa].
+    image_error : float
+        Estimated error from the periodic images [Pa].
+    truncation_error : float
+        Bound on the neglected harmonics at the shallowest depth > 0 [Pa].
+    """
+
+    centre: float
+    half_period: float
+    harmonics: int
+    uses_fft: bool
+    reference_stress: float
+    image_error: float
+    truncation_error: float
+
+    @property
+    def error_estimate(self) -> float:
+        """Total estimated error [Pa]."""
+        return self.image_error + self.truncation_error
+
+
+# --------------------------------------------------------------------------- input
+
+
+def _loads(x, p, tau):
+    x = finite_array("x", x, "m", ndim=1, min_size=2)
+    p = finite_array("p", p, "Pa", ndim=1, min_size=2)
+    if p.shape != x.shape:
+        raise ParameterError("p", f"array of shape {p.shape}", "Pa", f"the shape of x, {x.shape}")
+    if tau is None:
+        tau = np.zeros_like(p)
+    else:
+        tau = finite_array("tau", tau, "Pa", ndim=1, min_size=2)
+        if tau.shape != x.shape:
+            raise ParameterError("tau", f"array of shape {tau.shape}", "Pa", f"the shape of x, {x.shape}")
+    dx = np.diff(x)
+    if not (dx > 0.0).all():
+        index = int(np.flatnonzero(dx <= 0.0)[0])
+        raise ParameterError(f"x[{index + 1}]", float(x[index + 1]), "m",
+                             f"strictly increasing (> x[{index}] = {x[index]:g})")
+    return x, p, tau
+
+
+def _slope_jumps(x, f):
+    """Jumps of f' at the nodes of the piecewise-linear interpolant (f'' = sum d_j delta_j)."""
+    slope = np.diff(f) / np.diff(x)
+    d = np.empty_like(f)
+    d[0] = slope[0]
+    d[1:-1] = np.diff(slope)
+    d[-1] = -slope[-1]
+    return d
+
+
+# --------------------------------------------------------------------------- plan
+
+
+@dataclass(frozen=True)
+class _Setup:
+    plan: HarmonicPlan
+    x: np.ndarray
+    p: np.ndarray
+    tau: np.ndarray
+    mean_p: float
+    mean_tau: float
+    coefficients: np.ndarray  # (4, K_cap): a_k, b_k (pressure), c_k, d_k (shear), k = 1..K_cap
+    envelope: np.ndarray      # (K_cap,): max over j >= k of |a|+|b|+2(|c|+|d|)
+
+
+def _fourier_coefficients(x, f_stack, centre, L, uses_fft, k_count):
+    """Exact cosine/sine coefficients (k = 1..k_count) of the piecewise-linear interpolants.
+
+    With xi = x - centre, F(alpha) = int f exp(-i alpha xi) dxi
+    = (f_0 e_0 - f_last e_last) / (i alpha) - (1/alpha^2) sum_j d_j e_j, e_j = exp(-i alpha xi_j);
+    a_k = Re F / L, b_k = -Im F / L.
+    """
+    xi = x - centre
+    k = np.arange(1, k_count + 1)
+    alpha = k * (np.pi / L)
+    jumps = np.stack([_slope_jumps(x, f) for f in f_stack])
+    if uses_fft:
+        M = int(round(2.0 * L / (xi[1] - xi[0])))
+        padded = np.zeros((len(f_stack), M))
+        padded[:, : xi.size] = jumps
+        spectrum = scipy.fft.fft(padded, axis=1)
+        shift = np.exp(-1j * alpha * xi[0])
+        sum_jumps = spectrum[:, k % M] * shift
+    else:
+        sum_jumps = np.empty((len(f_stack), k_count), dtype=complex)
+        chunk = max(1, 2 ** 20 // xi.size)
+        for start in range(0, k_count, chunk):
+            phase = np.exp(-1j * np.outer(alpha[start:start + chunk], xi))
+            sum_jumps[:, start:start + chunk] = jumps @ phase.T
+    e_first = np.exp(-1j * alpha * xi[0])
+    e_last = np.exp(-1j * alpha * xi[-1])
+    ends = np.stack([f[0] * e_first - f[-1] * e_last for f in f_stack])
+    F = ends / (1j * alpha) - sum_jumps / alpha ** 2
+    return F.real / L, -F.imag / L
+
+
+def _setup(x, p, tau, X, Y, half_period, harmonics, tolerance):
+    x, p, tau = _loads(x, p, tau)
+    tol = in_range("tolerance", tolerance, "-", 1e-12, 0.5, low_inclusive=True)
+    centre = 0.5 * (x[0] + x[-1])
+    span = 0.5 * (x[-1] - x[0])
+    reach_x = float(np.max(np.abs(X - centre))) if X.size else 0.0
+    depth_max = float(Y.max()) if Y.size else 0.0
+    p_ref = float(max(np.abs(p).max(), np.abs(tau).max()))
+    load_p = float(np.trapezoid(np.abs(p), x))
+    load_tau = float(np.trapezoid(np.abs(tau), x))
+    image_weight = _IMAGE_ERROR_CONSTANT * (load_p * depth_max + load_tau * (reach_x + depth_max))
+    budget = 0.5 * tol * p_ref
+
+    dx = np.diff(x)
+    spacing = float(dx.mean())
+    uniform = bool(np.all(np.abs(dx - spacing) <= 1e-9 * spacing))
+    if half_period is None:
+        L = _PERIOD_EXTENT_FACTOR * max(span, reach_x, depth_max)
+        if budget > 0.0:
+            L = max(L, np.sqrt(image_weight / budget))
+        uses_fft = uniform
+        if uniform:
+            cells = scipy.fft.next_fast_len(int(np.ceil(2.0 * L / spacing)), real=False)
+            L = 0.5 * cells * spacing
+    else:
+        L = positive("half_period", half_period, "m")
+        cells_exact = 2.0 * L / spacing
+        uses_fft = uniform and abs(cells_exact - round(cells_exact)) <= 1e-9 * cells_exact
+    if not L > span:
+        raise ParameterError("half_period", L, "m", f"> {span:g} (half the span of x)")
+    if not L > reach_x:
+        raise ParameterError("half_period", L, "m",
+                             f"> {reach_x:g} (largest |X - x_c| of the field points, x_c = {centre:g})")
+    image_error = image_weight / L ** 2
+
+    k_cap = int(np.ceil(_HARMONICS_PER_CELL * 2.0 * L / spacing))
+    if harmonics is not None:
+        if isinstance(harmonics, bool) or int(harmonics) != harmonics or harmonics < 1:
+            raise ParameterError("harmonics", harmonics, "-", "an integer >= 1")
+        k_cap = int(harmonics)
+    a_p, b_p = _fourier_coefficients(x, (p, tau), centre, L, uses_fft, k_cap)
+    coefficients = np.stack([a_p[0], b_p[0], a_p[1], b_p[1]])
+    magnitude = (np.abs(coefficients[0]) + np.abs(coefficients[1])
+                 + 2.0 * (np.abs(coefficients[2]) + np.abs(coefficients[3])))
+    envelope = np.maximum.accumulate(magnitude[::-1])[::-1]
+    # beyond k_cap: |F| <= J/alpha + S/alpha^2 per load (J end values, S total slope jumps)
+    alpha_cap = k_cap * np.pi / L
+    tail = 0.0
+    for weight, f in ((1.0, p), (2.0, tau)):
+        J = abs(f[0]) + abs(f[-1])
+        S = float(np.abs(_slope_jumps(x, f)).sum())
+        tail += weight * np.sqrt(2.0) * (J / alpha_cap + S / alpha_cap ** 2) / L
+    envelope = np.maximum(envelope, tail)
+    setup = _Setup(
+        plan=HarmonicPlan(centre=float(centre), half_period=float(L), harmonics=k_cap,
+                          uses_fft=uses_fft, reference_stress=p_ref, image_error=float(image_error),
+                          truncation_error=0.0),
+        x=x, p=p, tau=tau,
+        mean_p=float(np.trapezoid(p, x) / (2.0 * L)),
+        mean_tau=float(np.trapezoid(tau, x) / (2.0 * L)),
+        coefficients=coefficients, envelope=envelope)
+    return setup, budget, harmonics is not None
+
+
+def _truncation_bound(setup, K, depth):
+    """Bound [Pa] on the harmonics k > K at depth y > 0 (G(s) = (1+s) e^-s decreasing)."""
+    L = setup.plan.half_period
+    K = np.asarray(K)
+    env = np.where(K < setup.envelope.size, setup.envelope[np.minimum(K, setup.envelope.size - 1)],
+                   setup.envelope[-1])
+    s = K * np.pi / L * depth
+    return env * (L / (np.pi * depth) * (2.0 + s) * np.exp(-s) + (1.0 + s) * np.exp(-s))
+
+
+def _harmonics_for_depths(setup, depths, budget, fixed):
+    """Number of harmonics for each depth (> 0) and the worst remaining bound [Pa]."""
+    k_cap = setup.plan.harmonics
+    if fixed or depths.size == 0:
+        counts = np.full(depths.shape, k_cap, dtype=int)
+    else:
+        candidates = np.unique(np.geomspace(4, k_cap, 160).astype(int))
+        candidates = np.append(candidates[candidates < k_cap], k_cap)
+        bound = _truncation_bound(setup, candidates[None, :], depths[:, None])
+        ok = bound <= budget
+        first = np.where(ok.any(axis=1), ok.argmax(axis=1), candidates.size - 1)
+        counts = candidates[first]
+    worst = 0.0
+    if depths.size:
+        worst = float(np.max(_truncation_bound(setup, counts, depths))) if not fixed else float(
+            _truncation_bound(setup, np.array([k_cap]), np.array([depths.min()]))[0])
+    return counts, worst
+
+
+# --------------------------------------------------------------------------- evaluation
+
+
+def _cos_sin_table(xi, step, count):
+    """[cos(k step xi) | sin(k step xi)] for k = 1..count, shape (xi.size, 2 count).
+
+    exp(i (k0 + j) t) = exp(i k0 t) exp(i j t): two short exponential tables and
+    one broadcast product instead of 2 count xi.size trigonometric calls
+    (relative error ~1e-15 per product).
+    """
+    block = 64
+    n_blocks = -(-count // block)
+    theta = xi * step
+    inner = np.exp(1j * np.outer(theta, np.arange(1, block + 1)))       # k = 1..block
+    outer = np.exp(1j * np.outer(theta, np.arange(n_blocks) * block))   # k0 = 0, block, ...
+    phase = (outer[:, :, None] * inner[:, None, :]).reshape(xi.size, n_blocks * block)[:, :count]
+    table = np.empty((xi.size, 2 * count))
+    table[:, :count] = phase.real
+    table[:, count:] = phase.imag
+    return table
+
+
+def _series_on_grid(setup, xi, depths, counts):
+    """Harmonic sums on the tensor grid xi (Nx) x depths (Ny > 0): arrays (3, Nx, Ny)."""
+    L = setup.plan.half_period
+    out = np.zeros((3, xi.size, depths.size))
+    if depths.size == 0 or xi.size == 0:
+        return out
+    order = np.argsort(-counts, kind="stable")
+    k_max = int(counts.max())
+    alpha = np.arange(1, k_max + 1) * (np.pi / L)
+    trig = _cos_sin_table(xi, np.pi / L, k_max)  # (Nx, 2K): cos(alpha_k xi) | sin(alpha_k xi)
+    a, b, c, d = setup.coefficients[:, :k_max]
+    start = 0
+    while start < order.size:
+        K = int(counts[order[start]])
+        stop = start + 1
+        while stop < order.size and 2 * counts[order[stop]] > K:
+            stop += 1
+        rows = order[start:stop]
+        s = np.outer(alpha[:K], depths[rows])
+        e0 = np.exp(-s)
+        e1 = s * e0
+        aa, bb, cc, dd = (v[:K, None] for v in (a, b, c, d))
+        rhs_cos = np.concatenate([(2 * dd - aa) * e0 + (aa - dd) * e1,
+                                  -aa * e0 + (dd - aa) * e1,
+                                  -cc * e0 + (bb + cc) * e1], axis=1)
+        rhs_sin = np.concatenate([(-bb - 2 * cc) * e0 + (bb + cc) * e1,
+                                  -bb * e0 - (bb + cc) * e1,
+                                  -dd * e0 + (dd - aa) * e1], axis=1)
+        block = trig[:, :K] @ rhs_cos + trig[:, k_max:k_max + K] @ rhs_sin
+        n = rows.size
+        out[0][:, rows] = block[:, :n]
+        out[1][:, rows] = block[:, n:2 * n]
+        out[2][:, rows] = block[:, 2 * n:]
+        start = stop
+    return out
+
+
+def _series_scattered(setup, xi, depth, counts):
+    """Harmonic sums at scattered points (xi, depth > 0): array (3, N)."""
+    L = setup.plan.half_period
+    out = np.zeros((3, xi.size))
+    order = np.argsort(-counts, kind="stable")
+    a_all, b_all, c_all, d_all = setup.coefficients
+    chunk = 256
+    for start in range(0, order.size, chunk):
+        idx = order[start:start + chunk]
+        K = int(counts[idx].max())
+        alpha = np.arange(1, K + 1) * (np.pi / L)
+        theta = np.outer(xi[idx], alpha)
+        cos, sin = np.cos(theta), np.sin(theta)
+        s = np.outer(depth[idx], alpha)
+        e0 = np.exp(-s)
+        e1 = s * e0
+        a, b, c, d = a_all[:K], b_all[:K], c_all[:K], d_all[:K]
+        out[0, idx] = np.sum(cos * ((2 * d - a) * e0 + (a - d) * e1)
+                             + sin * ((-b - 2 * c) * e0 + (b + c) * e1), axis=1)
+        out[1, idx] = np.sum(cos * (-a * e0 + (d - a) * e1) + sin * (-b * e0 - (b + c) * e1), axis=1)
+        out[2, idx] = np.sum(cos * (-c * e0 + (b + c) * e1) + sin * (-d * e0 + (d - a) * e1), axis=1)
+    return out
+
+
+def _surface(setup, xs):
+    """Exact surface stresses of the piecewise-linear loads at y = 0: array (3, N)."""
+    x, p, tau = setup.x, setup.p, setup.tau
+    p_s = np.interp(xs, x, p, left=0.0, right=0.0)
+    tau_s = np.interp(xs, x, tau, left=0.0, right=0.0)
+    sigma_x = -p_s
+    if np.any(tau != 0.0):
+        for end, value in ((0, tau[0]), (-1, tau[-1])):
+            if value != 0.0 and np.any(xs == x[end]):
+                raise ParameterError("X", float(x[end]), "m",
+                                     "surface points off an end of the samples where tau jumps "
+                                     "(sigma_x is logarithmically singular there)")
+        jumps = _slope_jumps(x, tau)
+        u = xs[:, None] - x[None, :]
+        absu = np.abs(u)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ulog = np.where(absu > 0.0, u * np.log(np.where(absu > 0.0, absu, 1.0)), 0.0)
+            log_first = np.log(np.abs(xs - x[0])) if tau[0] != 0.0 else 0.0
+            log_last = np.log(np.abs(xs - x[-1])) if tau[-1] != 0.0 else 0.0
+        hilbert = ulog @ jumps + tau[0] * log_first - tau[-1] * log_last - (tau[-1] - tau[0])
+        sigma_x = sigma_x - (2.0 / np.pi) * hilbert
+    return np.stack([sigma_x, -p_s, -tau_s])
+
+
+def harmonic_plan(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance=1e-3):
+    """Interval, harmonic count and error estimate that :func:`stress_field` would use.
+
+    Parameters are those of :func:`stress_field`.
+
+    Returns
+    -------
+    HarmonicPlan
+    """
+    X, Y = _field_points(X, Y)
+    setup, budget, fixed = _setup(x, p, tau, X, Y, half_period, harmonics, tolerance)
+    depths = np.unique(Y[Y > 0.0])
+    counts, worst = _harmonics_for_depths(setup, depths, budget, fixed)
+    k_used = int(counts.max()) if counts.size else 0
+    plan = setup.plan
+    return HarmonicPlan(centre=plan.centre, half_period=plan.half_period, harmonics=k_used,
+                        uses_fft=plan.uses_fft, reference_stress=plan.reference_stress,
+                        image_error=plan.image_error, truncation_error=worst)
+
+
+def stress_field(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance=1e-3):
+    """Plane-strain stresses in the tappet from sampled surface pressure and shear.
+
+    Harmonic method of SPEC section 6 (Teodorescu et al. 2007 eqs 18-20): the
+    piecewise-linear interpolants of p and tau (zero outside ``[x[0], x[-1]]``)
+    are expanded over [x_c - L, x_c + L], x_c the middle of the samples; each
+    harmonic's exp(-alpha y) half-plane solution is summed and the mean is
+    added as a uniform strip load of width 2L.  See the module docstring for
+    the per-harmonic forms and the error control.
+
+    Parameters
+    ----------
+    x : array_like
+        Sample positions [m], 1-D, strictly increasing, at least 2.  Uniform
+        spacing lets the coefficients come from one FFT.
+    p : array_like
+        Pressure on the tappet [Pa] at x (positive pushes into it).
+    tau : array_like or None
+        Surface shear traction on the tappet [Pa] at x, positive in +x; None
+        for none.
+    X, Y : array_like
+        Field points [m], broadcast together; Y >= 0 is the depth.  Tensor grids
+        (e.g. from ``np.meshgrid``) are evaluated by matrix products.
+    half_period : float, optional
+        L [m]; default: chosen for ``tolerance`` (see module docstring), at
+        least 4 times the extent of samples and field points about x_c.  Must
+        exceed both half the sample span and max |X - x_c|.
+    harmonics : int, optional
+        Number of harmonics at every depth [-]; default: chosen per depth for
+        ``tolerance``.
+    tolerance : float, optional
+        Target absolute error as a fraction of max(|p|, |tau|) [-], default 1e-3.
+
+    Returns
+    -------
+    sigma_x, sigma_y, tau_xy : ndarray
+        Stresses [Pa], compressive negative, in the broadcast shape of X and Y.
+
+    Raises
+    ------
+    ParameterError
+        Non-finite or mis-shaped input, x not increasing, negative depth, an
+        explicit L too short, harmonics not a positive integer, or a surface
+        point at an end of the samples where tau jumps (singular there).
+
+    Notes
+    -----
+    Cost: about Nx (2K) 3Ny multiply-adds for a grid of Nx x Ny points, K the
+    harmonics of the shallowest row (deeper rows use fewer).  Use
+    :func:`harmonic_plan` to see L, K and the error estimate.
+    """
+    X, Y = _field_points(X, Y)
+    setup, budget, fixed = _setup(x, p, tau, X, Y, half_period, harmonics, tolerance)
+    shape = X.shape
+    Xf, Yf = X.ravel(), Y.ravel()
+    result = np.zeros((3, Xf.size))
+    if setup.plan.reference_stress == 0.0 or Xf.size == 0:
+        return result[0].reshape(shape), result[1].reshape(shape), result[2].reshape(shape)
+    L, centre = setup.plan.half_period, setup.plan.centre
+
+    on_surface = Yf == 0.0
+    if on_surface.any():
+        result[:, on_surface] = _surface(setup, Xf[on_surface])
+    inside = ~on_surface
+    if inside.any():
+        xs, ys = Xf[inside], Yf[inside]
+        ux, ix = np.unique(xs, return_inverse=True)
+        uy, iy = np.unique(ys, return_inverse=True)
+        counts, _ = _harmonics_for_depths(setup, uy, budget, fixed)
+        if ux.size * uy.size <= 4 * xs.size + 1024:
+            grid = _series_on_grid(setup, ux - centre, uy, counts)
+            series = grid[:, ix, iy]
+        else:
+            series = _series_scattered(setup, xs - centre, ys, counts[iy])
+        strip = uniform_strip_stress(xs, ys, centre - L, centre + L, setup.mean_p, setup.mean_tau)
+        result[:, inside] = series + np.stack(strip)
+    return result[0].reshape(shape), result[1].reshape(shape), result[2].reshape(shape)
