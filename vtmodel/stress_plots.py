@@ -1,0 +1,204 @@
+"""Figures of the subsurface stress in the tappet (the paper's Fig. 10) and its cycle summary.
+
+Everything here reads arrays (an EHL field, or a :class:`contact.subsurface_cycle.CycleStress`),
+never a live Exudyn system, and draws on a :class:`matplotlib.figure.Figure`
+with the Agg canvas, so it works headless and never touches pyplot state.
+
+* :func:`stress_map_figure` -- tau1 and tau_xy maps under one EHL field, pressure
+  only and pressure + shear side by side, with the surface loads above.
+* :func:`cycle_stress_figure` -- tau1 max and its depth against cam angle, and the
+  tau_xy range against depth.
+* :func:`write_stress_maps` -- PNG maps for chosen stored steps (post-processing).
+
+Lengths are shown in units of the Hertz-equivalent semi-width b and stresses
+in units of the peak pressure p_max unless told otherwise.
+
+References
+----------
+Teodorescu, M. et al. (2007) Proc. IMechE K 221, Fig. 10.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from contact.errors import ParameterError
+from contact.subsurface_cycle import CycleStress, default_map_region, stress_maps
+
+__all__ = ["cycle_stress_figure", "save_figure", "stress_map_figure", "write_stress_maps"]
+
+
+def _equivalent_half_width(x, p):
+    p = np.clip(np.asarray(p, dtype=float), 0.0, None)
+    p_max = float(p.max())
+    if not p_max > 0.0:
+        raise ParameterError("p", "no positive pressure", "Pa", "a loaded field (max p > 0)")
+    return 2.0 * float(np.trapezoid(p, np.asarray(x, dtype=float))) / (np.pi * p_max), p_max
+
+
+def stress_map_figure(x, p, tau, x_map=None, depths=None, *, half_width=None, poisson_ratio=0.3,
+                      title=None, tolerance=1e-3):
+    """tau1 and tau_xy maps under one EHL field, without and with the surface shear.
+
+    Parameters
+    ----------
+    x, p, tau : array_like
+        EHL field: positions [m], pressure [Pa], shear on the tappet [Pa] (+x);
+        tau may be None (then the right column repeats pressure only).
+    x_map, depths : array_like, optional
+        Map grid [m]; default :func:`contact.subsurface_cycle.default_map_region`.
+    half_width : float, optional
+        Length scale b [m] of the axes; default the Hertz-equivalent
+        2 W / (pi p_max).
+    poisson_ratio : float, optional
+        nu [-] (only for consistency with the summary; the maps show tau1, tau_xy).
+    title : str, optional
+        Figure title.
+    tolerance : float, optional
+        Accuracy of the harmonic method (fraction of p_max) [-].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    b_eq, p_max = _equivalent_half_width(x, p)
+    b = b_eq if half_width is None else float(half_width)
+    if x_map is None or depths is None:
+        default_x, default_depths = default_map_region([x], [p], (200, 100))
+        x_map = default_x if x_map is None else x_map
+        depths = default_depths if depths is None else depths
+    dry = stress_maps(x, p, None, x_map, depths, poisson_ratio=poisson_ratio, tolerance=tolerance)
+    wet = stress_maps(x, p, tau, x_map, depths, poisson_ratio=poisson_ratio, tolerance=tolerance)
+
+    fig = Figure(figsize=(10.0, 8.5), layout="constrained")
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(3, 2, height_ratios=[0.55, 1.0, 1.0])
+    xs = np.asarray(x, dtype=float) / b
+    for col, label in enumerate(("pressure only", "pressure + shear")):
+        ax = fig.add_subplot(grid[0, col])
+        ax.plot(xs, np.asarray(p) / p_max, color="k", label="p / p_max")
+        if col == 1 and tau is not None:
+            ax.plot(xs, np.asarray(tau) / p_max, color="tab:red", label="tau / p_max")
+        ax.set_xlim(x_map[0] / b, x_map[-1] / b)
+        ax.set_title(label)
+        ax.set_ylabel("surface load [-]")
+        ax.legend(loc="upper left", fontsize="small")
+    extent = (x_map[0] / b, x_map[-1] / b, depths[-1] / b, depths[0] / b)
+    rows = (("tau1", "tau1 / p_max", "viridis", False), ("tau_xy", "tau_xy / p_max", "RdBu_r", True))
+    for row, (name, label, cmap, symmetric) in enumerate(rows, start=1):
+        values = [getattr(m, name) / p_max for m in (dry, wet)]
+        vmax = max(float(np.abs(v).max()) for v in values)
+        vmin = -vmax if symmetric else 0.0
+        for col, (v, maps) in enumerate(zip(values, (dry, wet), strict=True)):
+            ax = fig.add_subplot(grid[row, col])
+            image = ax.imshow(v, extent=extent, aspect="auto", cmap=cmap, vmin=vmin, vmax=vmax,
+                              interpolation="bilinear")
+            ax.contour(maps.x / b, maps.depth / b, v, levels=8, colors="k", linewidths=0.4)
+            j, i = np.unravel_index(int(np.argmax(np.abs(v))), v.shape)
+            ax.plot(maps.x[i] / b, maps.depth[j] / b, marker="x", color="w", markersize=8)
+            ax.set_xlabel("x / b [-]")
+            ax.set_ylabel("depth y / b [-]")
+            ax.set_title(f"{label}: max |.| = {np.abs(v).max():.3f}", fontsize="small")
+            fig.colorbar(image, ax=ax, shrink=0.9)
+    fig.suptitle(title or f"Subsurface stress (b = {b * 1e6:.1f} um, p_max = {p_max / 1e6:.0f} MPa)")
+    return fig
+
+
+def cycle_stress_figure(cycle: CycleStress, *, title=None):
+    """tau1 max and its depth against cam angle, and the tau_xy range against depth.
+
+    Parameters
+    ----------
+    cycle : CycleStress
+        From :func:`contact.subsurface_cycle.cycle_stress`.
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = Figure(figsize=(11.0, 3.8), layout="constrained")
+    FigureCanvasAgg(fig)
+    angle = np.degrees(cycle.cam_angle)
+    ax = fig.add_subplot(1, 3, 1)
+    ax.plot(angle, cycle.tau1_max / 1e6, label="tau1 max")
+    ax.plot(angle, cycle.p_max / 1e6, "--", color="0.5", label="p max")
+    ax.set_xlabel("cam angle [deg]")
+    ax.set_ylabel("stress [MPa]")
+    ax.legend(fontsize="small")
+    ax = fig.add_subplot(1, 3, 2)
+    ax.plot(angle, cycle.tau1_depth * 1e6, label="tau1 max")
+    ax.plot(angle, cycle.tau_xy_min_depth * 1e6, ":", label="tau_xy min")
+    ax.set_xlabel("cam angle [deg]")
+    ax.set_ylabel("depth of the maximum [um]")
+    ax.invert_yaxis()
+    ax.legend(fontsize="small")
+    ax = fig.add_subplot(1, 3, 3)
+    ax.plot(cycle.tau_xy_range_at_depth / 1e6, cycle.depth * 1e6, label="tau_xy range")
+    ax.plot(cycle.tau1_max_at_depth / 1e6, cycle.depth * 1e6, "--", label="tau1 max")
+    ax.set_xlabel("stress over the cycle [MPa]")
+    ax.set_ylabel("depth [um]")
+    ax.invert_yaxis()
+    ax.legend(fontsize="small")
+    fig.suptitle(title or "Subsurface stress over the cam cycle")
+    return fig
+
+
+def save_figure(fig, path, dpi=150):
+    """Write ``fig`` as PNG (or any Agg format by suffix) and return the path.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : str or os.PathLike
+        Target file; its folder is created.
+    dpi : int, optional
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    path = Path(os.fspath(path))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi)
+    return path
+
+
+def write_stress_maps(x, p, tau, cam_angles, steps, out_dir, *, prefix="stress_map", tolerance=1e-3):
+    """PNG stress maps (:func:`stress_map_figure`) for chosen stored steps.
+
+    Parameters
+    ----------
+    x : array_like or sequence of array_like
+        Shared sample positions [m], or one array per step.
+    p, tau : sequence of array_like
+        Pressure and shear of every step [Pa]; tau may be None.
+    cam_angles : array_like
+        Cam angle of every step [rad].
+    steps : sequence of int
+        Indices of the steps to draw.
+    out_dir : str or os.PathLike
+        Folder for the PNG files, named ``{prefix}_{step:05d}.png``.
+    tolerance : float, optional
+        Accuracy of the harmonic method [-].
+
+    Returns
+    -------
+    list of pathlib.Path
+    """
+    angles = np.asarray(cam_angles, dtype=float)
+    shared = np.ndim(x) == 1 and np.ndim(np.asarray(x, dtype=object)[0]) == 0
+    written = []
+    for step in steps:
+        if not 0 <= int(step) < angles.size:
+            raise ParameterError("steps", step, "-", f"indices in [0, {angles.size - 1}]")
+        xs = x if shared else x[step]
+        fig = stress_map_figure(xs, p[step], None if tau is None else tau[step], tolerance=tolerance,
+                                title=f"cam angle {np.degrees(angles[step]):.1f} deg")
+        written.append(save_figure(fig, Path(out_dir) / f"{prefix}_{int(step):05d}.png"))
+    return written
