@@ -1,0 +1,703 @@
+"""Steady and transient elastohydrodynamic line contact of the cam-tappet pair (SPEC sections 4-5).
+
+Public entry points
+
+* :func:`solve_steady` -- steady fully flooded line contact for a load per unit
+  length (h0 found by load balance);
+* :class:`TransientLineContact` -- implicit time marching with the film
+  history, driven by the load per unit length or by the rigid separation h0;
+* :func:`moes_central_film` -- Moes' central film thickness formula, and
+  :func:`martin_load` / :func:`rigid_squeeze_load` (rigid isoviscous closed forms).
+
+Conventions: SI throughout; x is measured from the contact centre (the point
+of closest rigid approach) in the direction of positive entrainment speed u;
+the film is h(x) = h0 + x^2 / (2 R) + delta(x) with the deflection datum equal
+to the fixed length scale l of the problem (see :mod:`contact.elasticity`):
+h0 is therefore a rigid separation defined up to that datum, while h(x),
+p(x), the load and all derivatives of the load with respect to h0 are
+datum-independent.
+
+The discretisation and the Newton method are described in :mod:`contact.reynolds`.
+
+References
+----------
+Moes, H. (1992) Optimum similarity analysis with applications to elastohydrodynamic
+    lubrication. Wear 159, 57-66 (line-contact formula as quoted by Venner & Lubrecht 2000, ch. 8).
+Martin, H.M. (1916) Lubrication of gear teeth. Engineering 102, 119-121.
+Venner, C.H., Lubrecht, A.A. (2000) Multilevel Methods in Lubrication. Elsevier.
+Teodorescu, M. et al. (2007) Proc. IMechE K 221, 349-361, eqs (3)-(17).
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import validation as check
+from .asperity import Surfaces, asperity_area_fraction
+from .elasticity import hertz_half_width
+from .errors import ContactSolverError, ParameterError
+from .friction import shear_stresses
+from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, solve
+from .rheology import Lubricant
+
+#: Martin's rigid isoviscous load coefficient with the Reynolds outlet condition.
+MARTIN_COEFFICIENT = 4.8947
+#: Default inlet / outlet lengths of the automatic steady domain, in Hertz semi-widths.
+STEADY_INLET, STEADY_OUTLET = 4.5, 1.5
+#: Default half-length of the symmetric transient domain, in Hertz semi-widths.
+TRANSIENT_HALF_LENGTH = 4.5
+#: Inlet / outlet lengths in units of the rigid length sqrt(2 R h): for rigid
+#: solutions (the inlet pressure decays only as |x|^-3, so a 30-length inlet
+#: costs ~0.3 % of the load) and as minimum lengths for elastic ones.
+RIGID_INLET, RIGID_OUTLET = 30.0, 3.0
+ELASTIC_MIN_INLET, ELASTIC_MIN_OUTLET = 12.0, 3.0
+
+
+# ---------------------------------------------------------------------- closed forms
+def moes_central_film(load_per_length, radius, reduced_modulus, entrainment_speed, eta0, alpha) -> float:
+    """Central film thickness of a line contact by Moes' formula [m].
+
+    H_c = [(H_RI^(7/3) + H_EI^(7/3))^(3s/7) + (H_RP^(-7/2) + H_EP^(-7/2))^(-2s/7)]^(1/s),
+    H_RI = 3/M, H_EI = 2.621 M^(-1/5), H_RP = 1.287 L^(2/3), H_EP = 1.311 M^(-1/8) L^(3/4),
+    s = (7 + 8 exp(-2 H_EI / H_RI)) / 5,
+    M = W (2U)^(-1/2), L = G (2U)^(1/4), W = w/(E'R), U = eta0 u/(E'R), G = alpha E',
+    H = (h/R) (2U)^(-1/2); u is the mean entrainment speed.  For L = 0 the
+    piezoviscous term vanishes.
+
+    Parameters
+    ----------
+    load_per_length : float
+        w [N/m].
+    radius : float
+        R [m].
+    reduced_modulus : float
+        E' [Pa].
+    entrainment_speed : float
+        |u| [m/s] (the sign is irrelevant).
+    eta0 : float
+        [Pa s].
+    alpha : float
+        Barus pressure-viscosity coefficient [1/Pa].
+    """
+    M, L = moes_parameters(load_per_length, radius, reduced_modulus, entrainment_speed, eta0, alpha)
+    two_u = 2.0 * eta0 * abs(entrainment_speed) / (reduced_modulus * radius)
+    return moes_dimensionless_film(M, L) * radius * np.sqrt(two_u)
+
+
+def moes_parameters(load_per_length, radius, reduced_modulus, entrainment_speed, eta0, alpha):
+    """Moes' load and material parameters (M, L) [-]."""
+    two_u = 2.0 * eta0 * abs(entrainment_speed) / (reduced_modulus * radius)
+    W = load_per_length / (reduced_modulus * radius)
+    return W / np.sqrt(two_u), alpha * reduced_modulus * two_u**0.25
+
+
+def moes_dimensionless_film(M, L) -> float:
+    """Moes' H_c(M, L) [-] (see :func:`moes_central_film`)."""
+    h_ri = 3.0 / M
+    h_ei = 2.621 * M ** (-0.2)
+    s = (7.0 + 8.0 * np.exp(-2.0 * h_ei / h_ri)) / 5.0
+    isoviscous = (h_ri ** (7.0 / 3.0) + h_ei ** (7.0 / 3.0)) ** (3.0 * s / 7.0)
+    if L <= 0.0:
+        return float(isoviscous ** (1.0 / s))
+    h_rp = 1.287 * L ** (2.0 / 3.0)
+    h_ep = 1.311 * M ** (-0.125) * L**0.75
+    piezo = (h_rp ** (-3.5) + h_ep ** (-3.5)) ** (-2.0 * s / 7.0)
+    return float((isoviscous + piezo) ** (1.0 / s))
+
+
+def martin_load(h0, radius, entrainment_speed, eta0) -> float:
+    """Rigid isoviscous load per unit length w = 4.8947 eta0 u R / h0 [N/m] (Martin 1916, Reynolds outlet)."""
+    return MARTIN_COEFFICIENT * eta0 * abs(entrainment_speed) * radius / h0
+
+
+def rigid_squeeze_load(h0, approach_speed, radius, eta0) -> float:
+    """Rigid isoviscous squeeze load w = 3 sqrt(2) pi eta V R^1.5 h0^-1.5 [N/m], V = -dh0/dt."""
+    return 3.0 * np.sqrt(2.0) * np.pi * eta0 * approach_speed * radius**1.5 * h0**-1.5
+
+
+# ---------------------------------------------------------------------- solution
+@dataclass
+class LineContactSolution:
+    """Solution of the line contact at one instant (SI units).
+
+    Attributes
+    ----------
+    x : ndarray
+        Node positions from the contact centre [m].
+    p : ndarray
+        Film (hydrodynamic) pressure [Pa].
+    h : ndarray
+        Film thickness [m].
+    p_asperity : ndarray
+        Greenwood-Tripp asperity pressure on the nominal area [Pa].
+    tau_viscous, tau_boundary : ndarray
+        Viscous and boundary shear stress on the nominal area [Pa].
+    film_rate : ndarray
+        dh/dt at the nodes [m/s] (zeros for a steady solution).
+    h_central, h_min, h_min_position : float
+        Film at x = 0 [m], minimum film [m] and its position [m].
+    p_max : float
+        Maximum film pressure [Pa].
+    h0 : float
+        Rigid separation [m] (deflection datum: ``deflection_datum``).
+    load_per_length : float
+        Total load per unit length, film + asperities [N/m].
+    film_load_per_length, asperity_load_per_length : float
+        The two shares [N/m]; ``asperity_load_fraction`` = asperity / total [-].
+    friction_force, viscous_friction, boundary_friction : float
+        Friction force per unit length [N/m] (signed with the sliding speed).
+    friction_coefficient : float
+        friction_force / load_per_length [-] (0 when the load is 0).
+    load_stiffness : float
+        -dW/dh0 [N/m per m]; for a transient step the derivative of the implicit
+        step with the history fixed (it contains the squeeze term ~ 1/dt).
+    squeeze_velocity_central : float
+        dh/dt at x = 0 [m/s].
+    iterations : int
+        Newton iterations (summed over substeps).
+    residual : float
+        Final scaled residual (max |min(P, -c R)| / max P and load balance) [-].
+    substeps : int
+        Number of substeps the step needed (1 = none).
+    boundary_pressure_ratio : float
+        max(p at the second and last-but-one node) / p_max [-]: should be ~0;
+        a large value means the domain is too short.
+    nodes_per_half_width : float
+        Hertz semi-width of the current load over the node spacing [-].
+    """
+
+    x: np.ndarray
+    p: np.ndarray
+    h: np.ndarray
+    p_asperity: np.ndarray
+    tau_viscous: np.ndarray
+    tau_boundary: np.ndarray
+    film_rate: np.ndarray
+    h_central: float
+    h_min: float
+    h_min_position: float
+    p_max: float
+    h0: float
+    load_per_length: float
+    film_load_per_length: float
+    asperity_load_per_length: float
+    asperity_load_fraction: float
+    friction_force: float
+    viscous_friction: float
+    boundary_friction: float
+    friction_coefficient: float
+    load_stiffness: float
+    squeeze_velocity_central: float
+    iterations: int
+    residual: float
+    radius: float
+    entrainment_speed: float
+    sliding_speed: float
+    time: float = 0.0
+    substeps: int = 1
+    boundary_pressure_ratio: float = 0.0
+    nodes_per_half_width: float = float("inf")
+    deflection_datum: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+
+# ---------------------------------------------------------------------- input checks
+def _check_lubricant(lubricant):
+    if not isinstance(lubricant, Lubricant):
+        raise ParameterError("lubricant", type(lubricant).__name__, "", "a contact.rheology.Lubricant")
+    return lubricant
+
+
+def _check_surfaces(surfaces):
+    if surfaces is not None and not isinstance(surfaces, Surfaces):
+        raise ParameterError("surfaces", type(surfaces).__name__, "", "None or a contact.asperity.Surfaces")
+    return surfaces
+
+
+def _check_nodes(nodes, default):
+    if nodes is None:
+        return default
+    if isinstance(nodes, bool) or not isinstance(nodes, (int, np.integer)) or not 16 <= nodes <= 8192:
+        raise ParameterError("nodes", nodes, "-", "an integer in [16, 8192]")
+    return int(nodes)
+
+
+def _check_domain(domain):
+    if domain is None:
+        return None
+    try:
+        start, end = (check.finite("domain[0]", domain[0], "m"), check.finite("domain[1]", domain[1], "m"))
+    except (TypeError, IndexError):
+        raise ParameterError("domain", domain, "m", "a pair (x_start, x_end)") from None
+    if not (start < 0.0 < end):
+        raise ParameterError("domain", domain, "m", "x_start < 0 < x_end (the contact centre inside)")
+    return start, end
+
+
+def _grid(domain, nodes):
+    return np.linspace(domain[0], domain[1], nodes)
+
+
+def _film_estimate(load, radius, e_red, speed, lubricant, rigid):
+    """A cheap film estimate [m] for choosing the domain and the initial guess."""
+    if speed == 0.0:
+        return None
+    if rigid:
+        return martin_load(1.0, radius, speed, lubricant.eta0) / load
+    alpha = 0.0 if lubricant.viscosity == "isoviscous" else lubricant.alpha
+    return moes_central_film(load, radius, e_red, speed, lubricant.eta0, alpha)
+
+
+# ---------------------------------------------------------------------- results
+def _build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, speed, sliding, time=0.0,
+                    film_rate=None, substeps=1, iterations=None) -> LineContactSolution:
+    sc = system.scales
+    ev = result.evaluation
+    x = system.x
+    p = result.P * sc.pressure
+    h = ev.film * sc.film
+    pa = ev.asperity * sc.pressure
+    lub = system.lubricant
+    eta = lub.viscosity_at(np.minimum(result.P, system._pressure_cap) * sc.pressure)
+    surfaces = system.surfaces
+    if surfaces is None:
+        area = np.zeros_like(h)
+        tau0, mcoef = 0.0, 0.0
+    else:
+        area = asperity_area_fraction(np.maximum(h, 0.0), surfaces)
+        tau0, mcoef = surfaces.boundary_shear_strength, surfaces.boundary_pressure_coefficient
+    tau_v, tau_b = shear_stresses(p, h, eta, pa, area, sliding, lub, tau0, mcoef)
+    dx = x[1] - x[0]
+    w_film = float(p.sum() * dx)
+    w_asp = float(pa.sum() * dx)
+    w_total = w_film + w_asp
+    f_visc = float(tau_v.sum() * dx)
+    f_bound = float(tau_b.sum() * dx)
+    f_total = f_visc + f_bound
+    i_min = int(np.argmin(h))
+    rate = np.zeros_like(h) if film_rate is None else film_rate
+    p_max = float(p.max())
+    edge = max(p[1], p[-2]) / p_max if p_max > 0 else 0.0
+    b_now = hertz_half_width(max(w_total, 0.0), radius, sc.reduced_modulus)
+    return LineContactSolution(
+        x=x.copy(), p=p, h=h, p_asperity=pa, tau_viscous=tau_v, tau_boundary=tau_b, film_rate=rate,
+        h_central=float(np.interp(0.0, x, h)), h_min=float(h[i_min]), h_min_position=float(x[i_min]),
+        p_max=p_max, h0=float(result.H0 * sc.film), load_per_length=w_total, film_load_per_length=w_film,
+        asperity_load_per_length=w_asp, asperity_load_fraction=w_asp / w_total if w_total > 0 else 0.0,
+        friction_force=f_total, viscous_friction=f_visc, boundary_friction=f_bound,
+        friction_coefficient=f_total / w_total if w_total > 0 else 0.0,
+        load_stiffness=float(result.stiffness * sc.load / sc.film),
+        squeeze_velocity_central=float(np.interp(0.0, x, rate)),
+        iterations=int(result.iterations if iterations is None else iterations),
+        residual=float(result.residual), radius=float(radius), entrainment_speed=float(speed),
+        sliding_speed=float(sliding), time=float(time), substeps=int(substeps),
+        boundary_pressure_ratio=float(edge), nodes_per_half_width=float(b_now / dx),
+        deflection_datum=float(sc.length))
+
+
+# ---------------------------------------------------------------------- steady
+def _steady_domain(load, radius, e_red, speed, lubricant, rigid):
+    b = hertz_half_width(load, radius, e_red)
+    h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
+    a = np.sqrt(2.0 * radius * h_est)
+    if rigid:
+        inlet, outlet = RIGID_INLET * a, RIGID_OUTLET * a
+    else:
+        inlet = max(STEADY_INLET * b, ELASTIC_MIN_INLET * a)
+        outlet = max(STEADY_OUTLET * b, ELASTIC_MIN_OUTLET * a)
+    return (-inlet, outlet) if speed > 0 else (-outlet, inlet)
+
+
+def _initial_guess(system: ReynoldsSystem, load_scaled, h_est, curvature, b):
+    sc = system.scales
+    if system.rigid:
+        P = np.zeros(system.nodes)
+        return P, h_est / sc.film
+    ratio = system.x / b
+    P = np.sqrt(np.clip(1.0 - ratio**2, 0.0, None))
+    total = P.sum() * system.dX
+    P *= load_scaled / total if total > 0 else 0.0
+    centre = int(np.argmin(np.abs(system.x)))
+    H0 = h_est / sc.film - system.elastic(P)[centre]
+    return P, H0
+
+
+def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lubricant, *, rigid=False,
+                 nodes=None, domain=None, sliding_speed=0.0, surfaces=None, tolerance=1e-8,
+                 max_iterations=80) -> LineContactSolution:
+    """Steady fully flooded EHL (or rigid) line contact with a given load per unit length.
+
+    Parameters
+    ----------
+    load_per_length : float
+        Applied load per unit length w [N/m] (film + asperity), > 0.
+    radius : float
+        Reduced radius of curvature R [m], > 0.
+    reduced_modulus : float
+        E' = 2/((1-nu1^2)/E1 + (1-nu2^2)/E2) [Pa].
+    entrainment_speed : float
+        Mean entrainment speed u [m/s], nonzero (its sign sets the inlet side).
+    lubricant : Lubricant
+        Rheology (``viscosity="isoviscous"`` for the isoviscous option).
+    rigid : bool
+        Omit the elastic deflection.
+    nodes : int, optional
+        Number of uniform nodes (default 512).
+    domain : (float, float), optional
+        (x_start, x_end) [m] relative to the contact centre; default from the
+        Hertz semi-width b and the rigid length sqrt(2 R h_est):
+        inlet max(4.5 b, 12 a), outlet max(1.5 b, 3 a) with a = sqrt(2 R h_est)
+        (h_est from Moes' formula); rigid: inlet 30 a, outlet 3 a (h_est from Martin).
+    sliding_speed : float
+        u_s [m/s] for the friction (signed).
+    surfaces : Surfaces, optional
+        Greenwood-Tripp roughness (None = smooth).
+    tolerance : float
+        Newton tolerance on the scaled residual [-].
+    max_iterations : int
+        Newton iteration limit per continuation stage.
+
+    Returns
+    -------
+    LineContactSolution
+
+    Raises
+    ------
+    ParameterError
+        Bad input.
+    ContactSolverError
+        No convergence (also after load continuation).
+    """
+    load = check.positive("load_per_length", load_per_length, "N/m")
+    radius = check.positive("radius", radius, "m")
+    e_red = check.positive("reduced_modulus", reduced_modulus, "Pa")
+    speed = check.finite("entrainment_speed", entrainment_speed, "m/s")
+    if speed == 0.0:
+        raise ParameterError("entrainment_speed", speed, "m/s", "nonzero (no steady film at u = 0)")
+    sliding = check.finite("sliding_speed", sliding_speed, "m/s")
+    lubricant = _check_lubricant(lubricant)
+    surfaces = _check_surfaces(surfaces)
+    nodes = _check_nodes(nodes, 512)
+    domain = _check_domain(domain) or _steady_domain(load, radius, e_red, speed, lubricant, rigid)
+    b = hertz_half_width(load, radius, e_red)
+    scales = Scales(length=b, radius=radius, reduced_modulus=e_red)
+    system = ReynoldsSystem(_grid(domain, nodes), scales, lubricant, rigid=rigid, surfaces=surfaces)
+    curvature = 0.5
+    kappa_u = scales.kappa_u(lubricant.eta0, speed)
+    h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
+    inputs = dict(load_per_length=load, radius=radius, reduced_modulus=e_red, entrainment_speed=speed,
+                  lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces)
+    target = load / scales.load
+    P, H0 = _initial_guess(system, target, h_est, curvature, b)
+    try:
+        result = solve(system, P, H0, Operating(curvature, kappa_u, load=target), tolerance=tolerance,
+                       max_iterations=max_iterations)
+        iterations = result.iterations
+    except NewtonFailure as first:
+        # Load continuation from a light load, where the Newton iteration always converges.
+        iterations = first.state.get("iteration", 0)
+        result = None
+        fractions = (1.0 / 64, 1.0 / 16, 1.0 / 4, 0.5, 1.0)
+        for k, fraction in enumerate(fractions):
+            stage = target * fraction
+            if k == 0:
+                h_stage = _film_estimate(load * fraction, radius, e_red, speed, lubricant, rigid)
+                P, H0 = _initial_guess(system, stage, h_stage, curvature,
+                                       hertz_half_width(load * fraction, radius, e_red))
+            else:
+                P, H0 = result.P * (stage / (target * fractions[k - 1])), result.H0
+            try:
+                result = solve(system, P, H0, Operating(curvature, kappa_u, load=stage), tolerance=tolerance,
+                               max_iterations=max_iterations)
+            except NewtonFailure as err:
+                raise ContactSolverError(f"steady EHL solve failed at {fraction:g} of the load: {err}",
+                                         inputs=inputs, state=err.state) from None
+            iterations += result.iterations
+    return _build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)
+
+
+# ---------------------------------------------------------------------- transient
+_SCHEMES = ("bdf2", "euler")
+
+
+class TransientLineContact:
+    """Transient line contact marched in time with an implicit scheme.
+
+    The grid is fixed in physical size (metres) from :meth:`initialise` on;
+    the radius of curvature, the entrainment speed and the load (or h0) may
+    change at every step.  Choose ``domain`` to cover the widest contact of the
+    event on both sides (the inlet swaps ends when u changes sign) and
+    ``nodes`` to resolve the narrowest; :attr:`LineContactSolution.nodes_per_half_width`
+    and ``boundary_pressure_ratio`` report whether a given state is resolved.
+
+    Parameters
+    ----------
+    reduced_modulus : float
+        E' [Pa].
+    lubricant : Lubricant
+        Rheology.
+    rigid : bool
+        Omit the elastic deflection.
+    nodes : int, optional
+        Number of uniform nodes (default 256).
+    domain : (float, float), optional
+        (x_start, x_end) [m]; default symmetric +-max(4.5 b, 12 a), a = sqrt(2 R h_est),
+        for the state given to :meth:`initialise` (rigid: +-30 a; from h0: +-30 sqrt(2 R h0)).
+    surfaces : Surfaces, optional
+        Greenwood-Tripp roughness (None = smooth surfaces).
+    scheme : str
+        ``"bdf2"`` (variable-step BDF2, backward Euler for the first step and
+        after a step-size jump > 2) or ``"euler"``.
+    tolerance : float
+        Newton tolerance [-].
+    max_iterations : int
+        Newton iteration limit per (sub)step.
+    max_substep_levels : int
+        On failure the step is retried with 2, 4, ... 2^levels substeps.
+    """
+
+    def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
+                 scheme="bdf2", tolerance=1e-8, max_iterations=40, max_substep_levels=4):
+        self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
+        self.lubricant = _check_lubricant(lubricant)
+        self.rigid = bool(rigid)
+        self.nodes = _check_nodes(nodes, 256)
+        self._domain_override = _check_domain(domain)
+        self.surfaces = _check_surfaces(surfaces)
+        self.scheme = check.choice("scheme", scheme, _SCHEMES)
+        self.tolerance = check.in_range("tolerance", tolerance, "-", 1e-14, 1e-2)
+        self.max_iterations = int(max_iterations)
+        self.max_substep_levels = int(max_substep_levels)
+        self.system: ReynoldsSystem | None = None
+        self._state: dict | None = None
+
+    # ------------------------------------------------------------ properties
+    @property
+    def x(self) -> np.ndarray:
+        """Node positions [m]."""
+        self._require_initialised()
+        return self.system.x
+
+    @property
+    def time(self) -> float:
+        """Time of the committed state [s] (0 at :meth:`initialise`)."""
+        self._require_initialised()
+        return self._state["time"]
+
+    @property
+    def solution(self) -> LineContactSolution:
+        """The committed solution."""
+        self._require_initialised()
+        return self._state["solution"]
+
+    def _require_initialised(self):
+        if self._state is None:
+            raise ContactSolverError("TransientLineContact used before initialise()")
+
+    # ------------------------------------------------------------ set-up
+    def initialise(self, radius, entrainment_speed, *, load_per_length=None, h0=None,
+                   sliding_speed=0.0) -> LineContactSolution:
+        """Set the grid, the scales and the initial film.
+
+        Parameters
+        ----------
+        radius : float
+            R [m].
+        entrainment_speed : float
+            u [m/s].
+        load_per_length : float, optional
+            Start from the steady solution for this load [N/m] (u must be nonzero).
+        h0 : float, optional
+            Start from a rigid gap h0 [m] with no pressure and no deflection (for
+            example at u = 0, where no steady film exists).  Exactly one of
+            ``load_per_length`` and ``h0`` is given.
+        sliding_speed : float
+            u_s [m/s] for the reported friction.
+        """
+        radius = check.positive("radius", radius, "m")
+        speed = check.finite("entrainment_speed", entrainment_speed, "m/s")
+        sliding = check.finite("sliding_speed", sliding_speed, "m/s")
+        if (load_per_length is None) == (h0 is None):
+            raise ParameterError("load_per_length/h0", (load_per_length, h0), "N/m | m", "exactly one given")
+        e_red = self.reduced_modulus
+        lub = self.lubricant
+        if load_per_length is not None:
+            load = check.positive("load_per_length", load_per_length, "N/m")
+            if speed == 0.0:
+                raise ParameterError("entrainment_speed", speed, "m/s",
+                                     "nonzero when starting from a load (use h0= at u = 0)")
+            b = hertz_half_width(load, radius, e_red)
+            a = np.sqrt(2.0 * radius * _film_estimate(load, radius, e_red, speed, lub, self.rigid))
+            length = a if self.rigid else b
+            half = RIGID_INLET * a if self.rigid else max(TRANSIENT_HALF_LENGTH * b, ELASTIC_MIN_INLET * a)
+        else:
+            gap = check.positive("h0", h0, "m")
+            a = np.sqrt(2.0 * radius * gap)
+            length = a
+            half = RIGID_INLET * a
+        domain = self._domain_override or (-half, half)
+        scales = Scales(length=length, radius=radius, reduced_modulus=e_red)
+        self.system = ReynoldsSystem(_grid(domain, self.nodes), scales, lub, rigid=self.rigid,
+                                     surfaces=self.surfaces)
+        curvature = scales.radius / (2.0 * radius)
+        if load_per_length is not None:
+            target = load / scales.load
+            P, H0 = _initial_guess(self.system, target, _film_estimate(load, radius, e_red, speed, lub,
+                                                                       self.rigid), curvature, b)
+            result = self._solve_or_raise(P, H0, Operating(curvature, scales.kappa_u(lub.eta0, speed),
+                                                           load=target),
+                                          inputs=dict(stage="initialise", radius=radius,
+                                                      entrainment_speed=speed, load_per_length=load))
+            mode_value = ("load", load)
+        else:
+            P = np.zeros(self.nodes)
+            H0 = gap / scales.film
+            ev = self.system.evaluate(P, H0, Operating(curvature, 0.0), jacobian=False)
+            result = NewtonResult(P, H0, ev, 0, 0.0, active=np.ones(self.nodes, bool), stiffness=0.0)
+            mode_value = ("h0", gap)
+        q = self._mass(result)
+        solution = _build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding)
+        self._state = {"time": 0.0, "q": q, "q_old": None, "dt_old": None, "P": result.P.copy(),
+                       "H0": float(result.H0), "H": result.evaluation.film.copy(), "radius": radius,
+                       "speed": speed, "load": solution.load_per_length, "h0": solution.h0,
+                       "mode": mode_value, "solution": solution, "steps": 0}
+        return solution
+
+    def _mass(self, result: NewtonResult) -> np.ndarray:
+        rho, _, _, _ = self.system.properties(result.P)
+        return rho * result.evaluation.film
+
+    def _solve_or_raise(self, P, H0, op, *, inputs):
+        try:
+            return solve(self.system, P, H0, op, tolerance=self.tolerance, max_iterations=80)
+        except NewtonFailure as err:
+            raise ContactSolverError(f"transient initialisation failed: {err}", inputs=inputs,
+                                     state=err.state) from None
+
+    # ------------------------------------------------------------ history
+    def snapshot(self) -> dict:
+        """A deep copy of the full history state (restore with :meth:`restore`)."""
+        self._require_initialised()
+        return copy.deepcopy({"state": self._state, "system": self.system})
+
+    def restore(self, snapshot: dict) -> None:
+        """Return to a state saved by :meth:`snapshot` (the snapshot stays reusable)."""
+        if not isinstance(snapshot, dict) or "state" not in snapshot:
+            raise ParameterError("snapshot", type(snapshot).__name__, "", "a dict from snapshot()")
+        restored = copy.deepcopy(snapshot)
+        self._state = restored["state"]
+        self.system = restored["system"]
+
+    # ------------------------------------------------------------ stepping
+    def step(self, dt, *, radius, entrainment_speed, sliding_speed=0.0, load_per_length=None, h0=None,
+             commit=True) -> LineContactSolution:
+        """Advance by ``dt`` and return the solution at the new time.
+
+        Parameters
+        ----------
+        dt : float
+            Time step [s], > 0.
+        radius : float
+            R at the new time [m].
+        entrainment_speed : float
+            u at the new time [m/s] (any sign, zero allowed).
+        sliding_speed : float
+            u_s at the new time [m/s] (friction only).
+        load_per_length : float, optional
+            Load per unit length at the new time [N/m] (h0 is then solved for).
+        h0 : float, optional
+            Rigid separation at the new time [m] (the load is then an output).
+            Exactly one of ``load_per_length`` and ``h0`` is given.
+        commit : bool
+            If False, the history is left untouched (trial evaluation).
+
+        Raises
+        ------
+        ContactSolverError
+            No convergence even with 2^max_substep_levels substeps; carries the
+            inputs and the last iterate.  The stored history is unchanged.
+        """
+        self._require_initialised()
+        dt = check.positive("dt", dt, "s")
+        radius = check.positive("radius", radius, "m")
+        speed = check.finite("entrainment_speed", entrainment_speed, "m/s")
+        sliding = check.finite("sliding_speed", sliding_speed, "m/s")
+        if (load_per_length is None) == (h0 is None):
+            raise ParameterError("load_per_length/h0", (load_per_length, h0), "N/m | m", "exactly one given")
+        if load_per_length is not None:
+            mode = ("load", check.positive("load_per_length", load_per_length, "N/m"))
+        else:
+            mode = ("h0", check.finite("h0", h0, "m"))
+        state = self._state
+        last_error = None
+        total_iterations = 0
+        for level in range(self.max_substep_levels + 1):
+            count = 2**level
+            trial = dict(state)
+            try:
+                for k in range(1, count + 1):
+                    fraction = k / count
+                    sub_radius = state["radius"] + fraction * (radius - state["radius"])
+                    sub_speed = state["speed"] + fraction * (speed - state["speed"])
+                    start = state["load"] if mode[0] == "load" else state["h0"]
+                    sub_value = start + fraction * (mode[1] - start)
+                    trial, result = self._advance(trial, dt / count, sub_radius, sub_speed, (mode[0], sub_value),
+                                                  allow_bdf2=(count == 1))
+                    total_iterations += result.iterations
+                break
+            except NewtonFailure as err:
+                last_error = err
+                total_iterations += err.state.get("iteration", 0)
+        else:
+            raise ContactSolverError(
+                f"transient step failed with up to {2 ** self.max_substep_levels} substeps: {last_error}",
+                inputs=dict(dt=dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
+                            load_per_length=load_per_length, h0=h0, time=state["time"]),
+                state=last_error.state)
+        H_old = state["H"]
+        rate = (result.evaluation.film - H_old) * self.system.scales.film / dt
+        solution = _build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding,
+                                   time=state["time"] + dt, film_rate=rate, substeps=count,
+                                   iterations=total_iterations)
+        if commit:
+            trial["solution"] = solution
+            trial["mode"] = mode
+            self._state = trial
+        return solution
+
+    def _advance(self, state, dt, radius, speed, mode, *, allow_bdf2):
+        """One implicit (sub)step from ``state``; returns the new state dict and the Newton result."""
+        sc = self.system.scales
+        lub = self.lubricant
+        kappa_t = sc.kappa_t(lub.eta0)
+        use_bdf2 = (self.scheme == "bdf2" and allow_bdf2 and state["q_old"] is not None
+                    and dt / state["dt_old"] <= 2.0)
+        if use_bdf2:
+            omega = dt / state["dt_old"]
+            a0 = (1.0 + 2.0 * omega) / (1.0 + omega)
+            a1 = -(1.0 + omega)
+            a2 = omega**2 / (1.0 + omega)
+            history = kappa_t * (a1 * state["q"] + a2 * state["q_old"]) / dt
+        else:
+            a0 = 1.0
+            history = -kappa_t * state["q"] / dt
+        op = Operating(curvature=sc.radius / (2.0 * radius), kappa_u=sc.kappa_u(lub.eta0, speed),
+                       time_coefficient=kappa_t * a0 / dt, history=history)
+        if mode[0] == "load":
+            op.load = mode[1] / sc.load
+            H0 = state["H0"]
+        else:
+            H0 = mode[1] / sc.film
+        result = solve(self.system, state["P"], H0, op, tolerance=self.tolerance,
+                       max_iterations=self.max_iterations)
+        new = dict(state)
+        new.update(time=state["time"] + dt, q_old=state["q"], dt_old=dt, q=self._mass(result),
+                   P=result.P.copy(), H0=float(result.H0), H=result.evaluation.film.copy(), radius=radius,
+                   speed=speed, steps=state["steps"] + 1)
+        w_film, w_asp = self.system.load(result.P, result.evaluation.asperity)
+        new["load"] = (w_film + w_asp) * sc.load
+        new["h0"] = float(result.H0) * sc.film
+        return new, result

@@ -1,0 +1,193 @@
+"""Unit tests of contact.ehl and contact.reynolds: API contract, history handling, robustness."""
+
+import numpy as np
+import pytest
+
+from contact import ContactSolverError, ParameterError
+from contact.asperity import Surfaces
+from contact.ehl import LineContactSolution, TransientLineContact, solve_steady
+from contact.reynolds import Operating, ReynoldsSystem, Scales
+from contact.rheology import Lubricant
+
+E_RED = 2.3e11  # [Pa]
+RADIUS = 0.01  # [m]
+LOAD = 1.0e5  # [N/m]
+OIL = Lubricant(0.01, 1.5e-8)  # SAE 10W-30 near 90 C (issue 5 operating point)
+
+SOLUTION_ARRAYS = ("x", "p", "h", "p_asperity", "tau_viscous", "tau_boundary")
+SOLUTION_SCALARS = ("h_central", "h_min", "h_min_position", "p_max", "h0", "load_per_length",
+                    "asperity_load_fraction", "asperity_load_per_length", "friction_force",
+                    "viscous_friction", "boundary_friction", "friction_coefficient", "load_stiffness",
+                    "squeeze_velocity_central", "iterations", "residual")
+
+
+def _all_finite(solution: LineContactSolution) -> bool:
+    arrays = all(np.all(np.isfinite(getattr(solution, name))) for name in SOLUTION_ARRAYS)
+    scalars = all(np.isfinite(getattr(solution, name)) for name in SOLUTION_SCALARS)
+    return arrays and scalars
+
+
+@pytest.fixture(scope="module")
+def steady():
+    return solve_steady(LOAD, RADIUS, E_RED, 1.0, OIL, nodes=256, sliding_speed=0.5)
+
+
+def test_steady_solution_fields_and_load_balance(steady):
+    assert _all_finite(steady)
+    assert steady.load_per_length == pytest.approx(LOAD, rel=1e-7)
+    assert np.all(steady.p >= 0.0)
+    assert steady.h_min <= steady.h_central
+    assert steady.residual < 1e-7
+    assert steady.load_stiffness > 0.0
+    # smooth surfaces: no asperity load, no boundary friction
+    assert steady.asperity_load_per_length == 0.0 and steady.boundary_friction == 0.0
+    assert steady.friction_force == pytest.approx(steady.viscous_friction)
+    assert steady.friction_coefficient == pytest.approx(steady.friction_force / LOAD)
+    assert steady.viscous_friction > 0.0  # positive sliding speed
+
+
+def test_steady_mirror_symmetry_in_speed_sign(steady):
+    mirrored = solve_steady(LOAD, RADIUS, E_RED, -1.0, OIL, nodes=256, sliding_speed=0.5)
+    assert mirrored.h_central == pytest.approx(steady.h_central, rel=1e-8)
+    assert mirrored.h_min_position == pytest.approx(-steady.h_min_position, rel=1e-8)
+    np.testing.assert_allclose(mirrored.p[::-1], steady.p, atol=1e-8 * steady.p_max)
+
+
+def test_steady_load_stiffness_matches_finite_difference(steady):
+    """-dW/dh0 against a central difference of the rigid-approach-driven solution."""
+    contact = TransientLineContact(E_RED, OIL, nodes=256)
+    contact.initialise(RADIUS, 1.0, load_per_length=LOAD)
+    # A very long step makes the transient step the steady problem at fixed h0.
+    dh = 1e-3 * contact.solution.h_central
+    base = contact.solution.h0
+    up = contact.step(1e3, radius=RADIUS, entrainment_speed=1.0, h0=base + dh, commit=False)
+    down = contact.step(1e3, radius=RADIUS, entrainment_speed=1.0, h0=base - dh, commit=False)
+    centre = contact.step(1e3, radius=RADIUS, entrainment_speed=1.0, h0=base, commit=False)
+    fd = -(up.load_per_length - down.load_per_length) / (2 * dh)
+    assert centre.load_stiffness == pytest.approx(fd, rel=2e-2)
+
+
+@pytest.mark.parametrize("bad", [dict(load_per_length=-1.0), dict(radius=0.0), dict(entrainment_speed=0.0),
+                                 dict(entrainment_speed=float("nan")), dict(nodes=3), dict(domain=(1.0, 2.0))])
+def test_steady_rejects_bad_input(bad):
+    args = dict(load_per_length=LOAD, radius=RADIUS, reduced_modulus=E_RED, entrainment_speed=1.0,
+                lubricant=OIL)
+    keywords = {k: bad.pop(k) for k in list(bad) if k in ("nodes", "domain")}
+    args.update(bad)
+    with pytest.raises(ParameterError):
+        solve_steady(**args, **keywords)
+
+
+@pytest.fixture()
+def transient():
+    contact = TransientLineContact(E_RED, OIL, nodes=128)
+    contact.initialise(RADIUS, 1.0, load_per_length=LOAD)
+    return contact
+
+
+def test_step_with_load_and_with_h0(transient):
+    by_load = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.9, load_per_length=LOAD)
+    assert _all_finite(by_load)
+    assert by_load.load_per_length == pytest.approx(LOAD, rel=1e-7)
+    by_gap = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.9, h0=by_load.h0 - 1e-9)
+    assert _all_finite(by_gap)
+    assert by_gap.h0 == pytest.approx(by_load.h0 - 1e-9)
+    assert by_gap.load_per_length > LOAD  # closing the gap raises the load
+    assert by_gap.squeeze_velocity_central < 0.0
+    assert transient.time == pytest.approx(4e-5)
+
+
+def test_commit_false_leaves_history_untouched(transient):
+    reference = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.5, load_per_length=LOAD, commit=False)
+    for _ in range(3):  # trial evaluations with other inputs
+        transient.step(2e-5, radius=RADIUS, entrainment_speed=-0.5, load_per_length=2 * LOAD, commit=False)
+    assert transient.time == 0.0
+    again = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.5, load_per_length=LOAD)
+    np.testing.assert_allclose(again.h, reference.h, rtol=1e-7)
+    assert transient.time == pytest.approx(2e-5)
+
+
+def test_snapshot_restore_round_trip(transient):
+    saved = transient.snapshot()
+    first = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.2, load_per_length=LOAD)
+    transient.step(2e-5, radius=RADIUS, entrainment_speed=0.0, load_per_length=LOAD)
+    transient.restore(saved)
+    assert transient.time == 0.0
+    repeat = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.2, load_per_length=LOAD)
+    np.testing.assert_allclose(repeat.p, first.p, rtol=1e-7, atol=1e-7 * first.p_max)
+    transient.restore(saved)  # a snapshot can be restored twice
+    assert transient.time == 0.0
+
+
+def test_step_requires_exactly_one_driver(transient):
+    with pytest.raises(ParameterError):
+        transient.step(1e-5, radius=RADIUS, entrainment_speed=1.0)
+    with pytest.raises(ParameterError):
+        transient.step(1e-5, radius=RADIUS, entrainment_speed=1.0, load_per_length=LOAD, h0=1e-7)
+    with pytest.raises(ParameterError):
+        transient.step(-1e-5, radius=RADIUS, entrainment_speed=1.0, load_per_length=LOAD)
+
+
+def test_uninitialised_and_u_zero_initialisation():
+    contact = TransientLineContact(E_RED, OIL, nodes=64)
+    with pytest.raises(ContactSolverError):
+        contact.step(1e-5, radius=RADIUS, entrainment_speed=0.0, h0=1e-6)
+    with pytest.raises(ParameterError):
+        contact.initialise(RADIUS, 0.0, load_per_length=LOAD)
+    start = contact.initialise(RADIUS, 0.0, h0=1e-6)
+    assert start.load_per_length == 0.0 and start.p_max == 0.0
+    squeezed = contact.step(1e-5, radius=RADIUS, entrainment_speed=0.0, h0=0.99e-6)
+    assert squeezed.load_per_length > 0.0
+    # the elastic deflection grows with the squeeze pressure and slows the central approach
+    assert -1e-3 < squeezed.squeeze_velocity_central < 0.0
+    rigid = TransientLineContact(E_RED, OIL, nodes=64, rigid=True)
+    rigid.initialise(RADIUS, 0.0, h0=1e-6)
+    squeezed = rigid.step(1e-5, radius=RADIUS, entrainment_speed=0.0, h0=0.99e-6)
+    assert squeezed.squeeze_velocity_central == pytest.approx(-1e-3, rel=1e-9)
+
+
+def test_failure_raises_contact_solver_error_with_state(monkeypatch, transient):
+    """A Newton failure at every substep level ends in ContactSolverError carrying inputs and state."""
+    import contact.ehl as ehl_module
+    from contact.reynolds import NewtonFailure
+
+    def failing(*args, **kwargs):
+        raise NewtonFailure("forced", {"P": np.zeros(3), "iteration": 1})
+
+    monkeypatch.setattr(ehl_module, "solve", failing)
+    with pytest.raises(ContactSolverError) as info:
+        transient.step(1e-5, radius=RADIUS, entrainment_speed=1.0, load_per_length=LOAD)
+    assert info.value.inputs["dt"] == 1e-5
+    assert "P" in info.value.state
+    assert transient.time == 0.0
+
+
+def test_rough_surfaces_share_the_load():
+    surfaces = Surfaces(roughness=0.2e-6, asperity_density=1e10, asperity_radius=5e-6)
+    rough = solve_steady(LOAD, RADIUS, E_RED, 0.05, OIL, nodes=256, surfaces=surfaces, sliding_speed=0.1)
+    assert _all_finite(rough)
+    assert 0.0 < rough.asperity_load_fraction < 1.0
+    assert rough.film_load_per_length + rough.asperity_load_per_length == pytest.approx(LOAD, rel=1e-7)
+    assert rough.boundary_friction > 0.0
+
+
+def test_reynolds_jacobian_matches_finite_differences():
+    """The banded local Jacobians times the influence matrix reproduce dR/dP and dR/dH0."""
+    rng = np.random.default_rng(3)
+    scales = Scales(1e-4, RADIUS, E_RED)
+    x = np.linspace(-4e-4, 4e-4, 41)
+    for lubricant in (Lubricant(0.01, 2e-8, viscosity="barus"), OIL):
+        for kappa_u in (3.0, -3.0):
+            system = ReynoldsSystem(x, scales, lubricant)
+            P = 0.5 * np.sqrt(np.clip(1 - (x / 1e-4) ** 2, 0, None)) + 0.01 * rng.random(41)
+            P[0] = P[-1] = 0.0
+            op = Operating(0.5, kappa_u, time_coefficient=2.0, history=rng.random(41))
+            ev = system.evaluate(P, 0.3, op)
+            J = system.dense_jacobian(ev)
+            numeric = np.empty_like(J)
+            for j in range(41):
+                d = np.zeros(41)
+                d[j] = 1e-7
+                numeric[:, j] = (system.evaluate(P + d, 0.3, op, jacobian=False).residual
+                                 - system.evaluate(P - d, 0.3, op, jacobian=False).residual) / 2e-7
+            assert np.abs(J - numeric).max() < 1e-8 * np.abs(J).max()
