@@ -169,7 +169,8 @@ def save_figure(fig, path, dpi=150):
     return path
 
 
-def write_stress_maps(x, p, tau, cam_angles, steps, out_dir, *, prefix="stress_map", tolerance=1e-3):
+def write_stress_maps(x, p, tau, cam_angles, steps, out_dir, *, prefix="stress_map", tolerance=1e-3,
+                      dpi=150):
     """PNG stress maps (:func:`stress_map_figure`) for chosen stored steps.
 
     Parameters
@@ -186,6 +187,8 @@ def write_stress_maps(x, p, tau, cam_angles, steps, out_dir, *, prefix="stress_m
         Folder for the PNG files, named ``{prefix}_{step:05d}.png``.
     tolerance : float, optional
         Accuracy of the harmonic method [-].
+    dpi : int, optional
+        Resolution of the PNG files.
 
     Returns
     -------
@@ -200,5 +203,5 @@ def write_stress_maps(x, p, tau, cam_angles, steps, out_dir, *, prefix="stress_m
         xs = x if shared else x[step]
         fig = stress_map_figure(xs, p[step], None if tau is None else tau[step], tolerance=tolerance,
                                 title=f"cam angle {np.degrees(angles[step]):.1f} deg")
-        written.append(save_figure(fig, Path(out_dir) / f"{prefix}_{int(step):05d}.png"))
+        written.append(save_figure(fig, Path(out_dir) / f"{prefix}_{int(step):05d}.png", dpi=dpi))
     return written
