@@ -13,6 +13,17 @@ from . import engines
 from .kinematics_report import kinematics_summary, plot_kinematics
 
 
+def scenario_speeds(engine: str) -> tuple:
+    """The engine speeds [rpm] of the scenario script ``scenarios/<engine>.py``."""
+    import runpy
+
+    script = Path(__file__).resolve().parents[1] / "scenarios" / f"{engine}.py"
+    if script.exists():
+        return tuple(runpy.run_path(str(script))["SPEEDS_RPM"])
+    rpm = engines.get(engine).operating_point.engine_speed_rpm
+    return (rpm,)
+
+
 def build_parser(engine: str) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=f"scenarios/{engine}.py", description=f"Run the {engine} scenario.")
     parser.add_argument("--quick", action="store_true", help="short run (used by the tests)")
