@@ -1,0 +1,187 @@
+"""Figures of the paper (SPEC section 7) from results objects or files; never from a live Exudyn system.
+
+Every function takes :class:`vtmodel.results.Results` objects (or anything with
+the same attributes), writes one PNG and returns its path.  Angles are shown in
+degrees of camshaft from the nose; lengths in um or mm, pressures in GPa.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _deg_in_cycle(cam_angle):
+    """Cam angle wrapped to [-180, 180) deg around the nose."""
+    return (np.degrees(np.asarray(cam_angle)) + 180.0) % 360.0 - 180.0
+
+
+def _last_revolution(results):
+    """Index mask of the last full camshaft revolution (the first is a run-in)."""
+    angle = np.asarray(results.cam_angle)
+    end = angle[-1]
+    return angle >= end - 2.0 * math.pi + 1e-12
+
+
+def _save(fig, path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    _pyplot().close(fig)
+    return path
+
+
+def _engine_rpm(results) -> float:
+    meta = getattr(results, "metadata", {}) or {}
+    rpm = meta.get("engine_speed_rpm")
+    if rpm is None:
+        angle = np.asarray(results.cam_angle)
+        time = np.asarray(results.time)
+        rpm = (angle[-1] - angle[0]) / (time[-1] - time[0]) * 60.0 / math.pi
+    return float(rpm)
+
+
+def tappet_velocity_figure(results_list, path, window_deg=90.0) -> Path:
+    """Tappet velocity against cam angle at several engine speeds (paper Fig. 5)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    for results in results_list:
+        mask = _last_revolution(results)
+        deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
+        order = np.argsort(deg)
+        ax.plot(deg[order], np.asarray(results.tappet_velocity)[mask][order],
+                label=f"{_engine_rpm(results):.0f} rpm")
+    ax.set_xlim(-window_deg, window_deg)
+    ax.set(xlabel="cam angle from nose [deg]", ylabel="tappet velocity [m/s]", title="Tappet velocity")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return _save(fig, path)
+
+
+def friction_coefficient_figure(results, path, window_deg=75.0) -> Path:
+    """Coefficient of friction over the cam event (paper Fig. 9)."""
+    plt = _pyplot()
+    mask = _last_revolution(results)
+    deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
+    order = np.argsort(deg)
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    ax.plot(deg[order], np.asarray(results.friction_coefficient)[mask][order], label="total")
+    if hasattr(results, "boundary_friction") and hasattr(results, "viscous_friction"):
+        load = np.maximum(np.asarray(results.cam_contact_force)[mask][order], 1e-12)
+        ax.plot(deg[order], np.abs(np.asarray(results.boundary_friction)[mask][order]) / load, "--",
+                label="boundary part")
+        ax.plot(deg[order], np.abs(np.asarray(results.viscous_friction)[mask][order]) / load, ":",
+                label="viscous part")
+    ax.set_xlim(-window_deg, window_deg)
+    ax.set(xlabel="cam angle from nose [deg]", ylabel="coefficient of friction [-]",
+           title=f"Friction, {_engine_rpm(results):.0f} rpm")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return _save(fig, path)
+
+
+def film_over_cycle_figure(results, path, window_deg=75.0) -> Path:
+    """Minimum and central film thickness and peak pressure over the cam event."""
+    plt = _pyplot()
+    mask = _last_revolution(results)
+    deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
+    order = np.argsort(deg)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.2), sharex=True)
+    ax1.plot(deg[order], np.asarray(results.film_thickness_central)[mask][order] * 1e6, label="central")
+    ax1.plot(deg[order], np.asarray(results.film_thickness_min)[mask][order] * 1e6, label="minimum")
+    ax1.set(ylabel="film [um]", title=f"Film and pressure, {_engine_rpm(results):.0f} rpm")
+    ax1.legend()
+    ax1.grid(True, alpha=0.3)
+    ax2.plot(deg[order], np.asarray(results.pressure_max)[mask][order] / 1e9)
+    ax2.set(xlabel="cam angle from nose [deg]", ylabel="peak pressure [GPa]")
+    ax2.grid(True, alpha=0.3)
+    ax2.set_xlim(-window_deg, window_deg)
+    return _save(fig, path)
+
+
+def reversal_sequence_figure(results, path, reversal_angle, span_deg=6.0, count=6) -> Path:
+    """Pressure, film shape and shear through an inlet reversal as a sequence (paper Fig. 8).
+
+    Picks ``count`` stored fields whose cam angles lie within +-``span_deg`` of
+    ``reversal_angle`` [rad] in the last revolution.
+    """
+    plt = _pyplot()
+    fields = results.fields
+    angles = np.asarray(fields["cam_angle"])
+    last = angles >= np.asarray(results.cam_angle)[-1] - 2.0 * math.pi
+    rel = _deg_in_cycle(angles) - math.degrees(reversal_angle)
+    candidates = np.flatnonzero(last & (np.abs(rel) <= span_deg))
+    if candidates.size == 0:
+        candidates = np.argsort(np.abs(rel))[:count]
+    picks = candidates[np.linspace(0, candidates.size - 1, min(count, candidates.size)).astype(int)]
+    x = np.asarray(fields["x"]) * 1e3
+    fig, axes = plt.subplots(3, 1, figsize=(6.5, 7.5), sharex=True)
+    for i in picks:
+        label = f"{_deg_in_cycle(angles[i]):+.2f} deg"
+        axes[0].plot(x, np.asarray(fields["pressure"][i]) / 1e9, label=label)
+        axes[1].plot(x, np.asarray(fields["film"][i]) * 1e6, label=label)
+        axes[2].plot(x, (np.asarray(fields["tau_viscous"][i]) + np.asarray(fields["tau_boundary"][i])) / 1e6,
+                     label=label)
+    axes[0].set(ylabel="pressure [GPa]", title="Through the inlet reversal")
+    axes[1].set(ylabel="film [um]")
+    axes[2].set(ylabel="total shear [MPa]", xlabel="x [mm]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=2)
+    return _save(fig, path)
+
+
+def squeeze_cave_figure(results, path, reversal_angle, span_deg=10.0) -> Path:
+    """Squeeze-cave depth, squeeze velocity dh/dt and cave position through a reversal (paper Fig. 11)."""
+    plt = _pyplot()
+    mask = _last_revolution(results)
+    deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
+    near = np.abs(deg - math.degrees(reversal_angle)) <= span_deg
+    order = np.argsort(deg[near])
+    d = deg[near][order]
+    fig, axes = plt.subplots(3, 1, figsize=(6.5, 7.0), sharex=True)
+    axes[0].plot(d, np.asarray(results.cave_depth)[mask][near][order] * 1e9)
+    axes[0].set(ylabel="cave depth [nm]", title="Squeeze cave through the inlet reversal")
+    axes[1].plot(d, np.asarray(results.squeeze_velocity_central)[mask][near][order] * 1e3)
+    axes[1].axhline(0.0, color="k", lw=0.6)
+    axes[1].set(ylabel="dh/dt at centre [mm/s]")
+    axes[2].plot(d, np.asarray(results.cave_position)[mask][near][order] * 1e3)
+    axes[2].set(ylabel="cave position [mm]", xlabel="cam angle from nose [deg]")
+    for ax in axes:
+        ax.axvline(math.degrees(reversal_angle), color="k", lw=0.6, ls="--")
+        ax.grid(True, alpha=0.3)
+    return _save(fig, path)
+
+
+def valve_motion_figure(results, path) -> Path:
+    """Cam lift, tappet and valve lift and the contact forces over the last revolution."""
+    plt = _pyplot()
+    mask = _last_revolution(results)
+    deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
+    order = np.argsort(deg)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True)
+    ax1.plot(deg[order], np.asarray(results.cam_lift)[mask][order] * 1e3, label="cam lift")
+    ax1.plot(deg[order], np.asarray(results.tappet_lift)[mask][order] * 1e3, "--", label="tappet")
+    ax1.plot(deg[order], np.asarray(results.valve_lift)[mask][order] * 1e3, label="valve")
+    ax1.set(ylabel="lift [mm]", title=f"Valve train, {_engine_rpm(results):.0f} rpm")
+    ax1.legend()
+    ax1.grid(True, alpha=0.3)
+    ax2.plot(deg[order], np.asarray(results.cam_contact_force)[mask][order], label="cam-tappet")
+    ax2.plot(deg[order], np.asarray(results.seat_force)[mask][order], label="valve seat")
+    ax2.set(xlabel="cam angle from nose [deg]", ylabel="force [N]")
+    ax2.legend()
+    ax2.grid(True, alpha=0.3)
+    ax2.set_xlim(-100, 100)
+    return _save(fig, path)
