@@ -1,0 +1,68 @@
+"""Benchmark: a 200 x 100 subsurface stress map from a 512-node EHL field (target < 50 ms).
+
+Prints the measured times and the harmonic plan; never asserts a timing.
+
+    python benchmarks/stress.py [--repeat N] [--tolerance TOL] [--threads N]
+
+The field is EHL-like (Hertz dome, pressure spike near the outlet, surface shear
+with non-zero ends) on a uniform 512-node grid from -4 b to 1.5 b; the map spans
+|x| <= 2 b and 0 <= y <= 3 b (the surface row included).  BLAS threads default to
+one: the matrix products are small enough that thread start-up and contention on a
+busy machine cost more than they gain.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=20)
+    parser.add_argument("--tolerance", type=float, default=1e-3)
+    parser.add_argument("--threads", type=int, default=1, help="BLAS threads (set before numpy loads)")
+    args = parser.parse_args(argv)
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(name, str(args.threads))
+
+    import numpy as np
+
+    from contact.subsurface import harmonic_plan, stress_field
+    from contact.subsurface_cycle import stress_maps, summarize_maps
+
+    b, p_hertz = 30e-6, 0.8e9
+    x = np.linspace(-4 * b, 1.5 * b, 512)
+    p = p_hertz * (np.sqrt(np.clip(1 - (x / b) ** 2, 0, None))
+                   + 0.3 * np.exp(-((x - 0.85 * b) / (0.04 * b)) ** 2) * (np.abs(x) < b))
+    tau = 0.05 * p + 2e6
+    x_map = np.linspace(-2 * b, 2 * b, 200)
+    depths = np.linspace(0.0, 3 * b, 100)
+    X, Y = np.meshgrid(x_map, depths)
+
+    stress_field(x, p, tau, X, Y, tolerance=args.tolerance)  # warm-up
+    times = []
+    for _ in range(args.repeat):
+        start = time.perf_counter()
+        stress_field(x, p, tau, X, Y, tolerance=args.tolerance)
+        times.append(time.perf_counter() - start)
+    times = np.array(times) * 1e3
+    plan = harmonic_plan(x, p, tau, X, Y, tolerance=args.tolerance)
+    start = time.perf_counter()
+    summary = summarize_maps(stress_maps(x, p, tau, x_map, depths, tolerance=args.tolerance))
+    with_summary = (time.perf_counter() - start) * 1e3
+
+    print("subsurface stress map 200 x 100 from a 512-node field "
+          f"(BLAS threads {os.environ['OPENBLAS_NUM_THREADS']})")
+    print(f"  plan: L = {plan.half_period / b:.1f} b, up to {plan.harmonics} harmonics, "
+          f"FFT = {plan.uses_fft}, error estimate {plan.error_estimate / plan.reference_stress:.1e} p_ref")
+    print(f"  stress_field: median {np.median(times):.1f} ms, min {times.min():.1f} ms, "
+          f"max {times.max():.1f} ms over {args.repeat} runs (target < 50 ms)")
+    print(f"  stress_maps + summary (tau1, von Mises, tau_xy extrema): {with_summary:.1f} ms")
+    print(f"  tau1 max {summary.tau1_max / p_hertz:.3f} p_H at x = {summary.tau1_x / b:+.3f} b, "
+          f"y = {summary.tau1_depth / b:.3f} b")
+
+
+if __name__ == "__main__":
+    main()
