@@ -24,6 +24,10 @@ mean of the expansion is applied as a uniform strip load of width 2L
 (y = 0) are evaluated exactly for the interpolant: sigma_y = -p, tau_xy = -tau
 and sigma_x = -p plus the Hilbert transform of tau.
 
+Derived quantities (tau1, von Mises, tau_xy), their extrema per EHL step and the
+cycle quantities are in :mod:`contact.subsurface_cycle` (also importable from here:
+``cycle_stress``, ``stress_maps``, ``summarize_maps``, ...).
+
 Accuracy.  Two errors are controlled, each to half of ``tolerance * p_ref``
 (p_ref = max(|p|, |tau|)):
 
@@ -63,6 +67,19 @@ __all__ = [
     "hertz_line_stress",
     "stress_field",
 ]
+
+#: durability functions of :mod:`contact.subsurface_cycle`, also reachable from here
+_CYCLE_NAMES = ("CycleStress", "StressMaps", "StressSummary", "cycle_stress", "default_map_region",
+                "principal_shear", "stress_maps", "summarize_maps", "von_mises_plane_strain")
+
+
+def __getattr__(name):
+    # lazy: contact.subsurface_cycle imports stress_field from this module
+    if name in _CYCLE_NAMES:
+        from . import subsurface_cycle
+
+        return getattr(subsurface_cycle, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 #: constant of the image-error model (moment expansion gives 0.113; margin included)
 _IMAGE_ERROR_CONSTANT = 0.15

@@ -153,15 +153,17 @@ def stress_maps(x, p, tau, x_map, depths, *, poisson_ratio=0.3, half_period=None
 class StressSummary:
     """Extrema of one set of stress maps, refined by a parabola through the grid maximum.
 
-    Attributes (value [Pa], position x [m], depth [m])
+    Every extremum comes as value [Pa], position x [m] and depth [m].
+
+    Attributes
     ----------
-    tau1_max, tau1_x, tau1_depth
+    tau1_max, tau1_x, tau1_depth : float
         Largest principal shear and where it sits.
-    von_mises_max, von_mises_x, von_mises_depth
+    von_mises_max, von_mises_x, von_mises_depth : float
         Largest plane-strain von Mises stress.
-    tau_xy_max, tau_xy_max_x, tau_xy_max_depth
+    tau_xy_max, tau_xy_max_x, tau_xy_max_depth : float
         Largest (most positive) orthogonal shear.
-    tau_xy_min, tau_xy_min_x, tau_xy_min_depth
+    tau_xy_min, tau_xy_min_x, tau_xy_min_depth : float
         Smallest (most negative) orthogonal shear.
 
     Positions are NaN only for a field without any load, where every stress is 0.

@@ -270,6 +270,15 @@ def test_cycle_quantities_follow_the_steps():
     assert set(cycle.as_dict()) >= {"cam_angle", "tau1_max", "tau_xy_range_at_depth", "depth"}
 
 
+def test_durability_names_are_reachable_from_contact_subsurface():
+    import contact.subsurface as subsurface
+
+    assert subsurface.cycle_stress is cycle_stress
+    assert subsurface.summarize_maps is summarize_maps
+    with pytest.raises(AttributeError):
+        subsurface.no_such_name  # noqa: B018
+
+
 def test_cycle_accepts_per_step_grids_and_default_maps():
     x, p, tau = ehl_like_field(n=128)
     cycle = cycle_stress([x, x * 1.1], [p, p], None, [0.0, 0.1], map_size=(30, 20))
