@@ -1,0 +1,253 @@
+"""Unit tests of vtmodel.sweep and vtmodel.sweep_analysis without Dask (synchronous runner, synthetic results)."""
+
+import json
+import math
+import types
+
+import h5py
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from contact.errors import ParameterError, SimulationError
+from vtmodel import engines, sweep, sweep_analysis
+
+# --- a tiny synthetic simulate: deterministic, cheap, counts its calls through a log file ---------------------
+
+
+class TinyResults(types.SimpleNamespace):
+    def save(self, path):
+        with h5py.File(path, "w") as handle:
+            for name in sweep_analysis.REQUIRED_ARRAYS:
+                handle[name] = getattr(self, name)
+
+
+def tiny_simulate(params, *, engine_speed_rpm, contact="hertz", log=None, fail_at=(), interrupt_at=(), samples=721):
+    """Valve follows the lift law rigidly; seat closes when the lift returns to zero."""
+    if log is not None:
+        with open(log, "a") as handle:
+            handle.write(f"{engine_speed_rpm!r}\n")
+    if engine_speed_rpm in fail_at:
+        raise SimulationError(f"synthetic failure at {engine_speed_rpm} rpm")
+    if engine_speed_rpm in interrupt_at:
+        raise KeyboardInterrupt
+    omega = engine_speed_rpm * math.pi / 60.0
+    theta = np.linspace(-math.pi, math.pi, samples)
+    s, ds, _ = params.cam.law.derivatives(theta)
+    lifted = s > 0.0
+    return TinyResults(time=(theta - theta[0]) / omega, cam_angle=theta, valve_lift=s, valve_velocity=ds * omega,
+                       seat_force=np.where(lifted, 0.0, params.spring.preload),
+                       cam_contact_force=np.where(lifted, 100.0, 0.0), events=[])
+
+
+def read_log(path):
+    return [float(line) for line in path.read_text().split()] if path.exists() else []
+
+
+# --- cases and keys -------------------------------------------------------------------------------------------
+
+
+def test_case_key_is_stable_and_canonical():
+    a = sweep.Case("gx160_ohv", 3000, {"spring.preload": 60, "valve.mass": 0.025}, settings={"revolutions": 1})
+    b = sweep.Case("gx160_ohv", 3000.0, (("valve.mass", 0.025), ("spring.preload", 60.0)),
+                   settings={"revolutions": 1.0})
+    assert a.key == b.key
+    assert a.key != sweep.Case("gx160_ohv", 3000.5, {"spring.preload": 60}).key
+    assert a.key != sweep.Case("gx160_ohv", 3000, {"spring.preload": 60, "valve.mass": 0.025},
+                               contact="ehl", settings={"revolutions": 1}).key
+    assert a.design_key == sweep.Case("gx160_ohv", 5000, a.overrides, settings=a.settings).design_key
+    # Golden value: a change of the hashing scheme would orphan every existing results folder.
+    assert sweep.Case("gx160_ohv", 3000.0).key == sweep._stable_hash(
+        {"schema": 1, "scenario": "gx160_ohv", "engine_speed_rpm": 3000.0, "overrides": {}, "contact": "hertz",
+         "settings": {}})
+    assert sweep.Case("gx160_ohv", 3000.0).key == "b26dbd3b3db878e7"
+    assert sweep.Case.from_dict(json.loads(json.dumps(a.to_dict()))) == a
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    (dict(engine_speed_rpm=0.0), "Case.engine_speed_rpm"),
+    (dict(engine_speed_rpm=float("nan")), "Case.engine_speed_rpm"),
+    (dict(contact="ehll"), "Case.contact"),
+    (dict(overrides={"spring.preload": float("nan")}), "Case.overrides['spring.preload']"),
+    (dict(overrides={"operating_point.cam_speed": 10.0}), "Case.overrides['operating_point.cam_speed']"),
+    (dict(settings={"contact": "ehl"}), "Case.settings['contact']"),
+    (dict(settings={"table": object()}), "Case.settings['table']"),
+])
+def test_case_rejects_bad_input(kwargs, field):
+    values = dict(scenario="gx160_ohv", engine_speed_rpm=3000.0) | kwargs
+    with pytest.raises(ParameterError) as info:
+        sweep.Case(**values)
+    assert info.value.field == field
+
+
+def test_apply_overrides_nested_and_validated():
+    base = engines.get("gx160_ohv")
+    changed = sweep.apply_overrides(base, {"spring.preload": 70.0, "rocker.valve_arm": 0.022,
+                                           "cam_contact.damping": 10.0})
+    assert (changed.spring.preload, changed.rocker.valve_arm, changed.cam_contact.damping) == (70.0, 0.022, 10.0)
+    assert changed.spring.stiffness == base.spring.stiffness and base.spring.preload == 55.0
+    assert changed.rocker_ratio == pytest.approx(0.022 / 0.018)
+
+
+def test_apply_overrides_unknown_path_suggests_best_matches():
+    with pytest.raises(ParameterError, match="best matches: spring.preload") as info:
+        sweep.apply_overrides(engines.get(), {"spring.prelaod": 60.0})
+    assert info.value.value == "spring.prelaod"
+    with pytest.raises(ParameterError, match="best matches: spring.preload"):
+        sweep.apply_overrides(engines.get(), {"preload": 60.0})
+    with pytest.raises(ParameterError, match="group of parameters"):
+        sweep.apply_overrides(engines.get(), {"spring": 60.0})
+    with pytest.raises(ParameterError, match="pushrod is None"):
+        sweep.apply_overrides(engines.get("ohc_bucket"), {"pushrod.mass": 0.01})
+
+
+def test_apply_overrides_out_of_range_names_field_unit_range():
+    with pytest.raises(ParameterError) as info:
+        sweep.apply_overrides(engines.get(), {"spring.preload": -5.0})
+    assert (info.value.field, info.value.unit, info.value.allowed) == ("ValveSpringParameters.preload", "N",
+                                                                       "[0, 5000]")
+
+
+def test_make_cases_grid_parse_speeds():
+    designs = sweep.design_grid({"spring.preload": [50, 60], "valve.mass": [0.02, 0.03, 0.04]})
+    assert len(designs) == 6 and designs[1] == {"spring.preload": 50, "valve.mass": 0.03}
+    speeds = sweep.parse_speeds("1000:4000:250")
+    assert speeds[0] == 1000.0 and speeds[-1] == 4000.0 and len(speeds) == 13
+    assert sweep.parse_speeds("1000, 1500") == [1000.0, 1500.0]
+    cases = sweep.make_cases("gx160_ohv", speeds + [1000.0], designs)
+    assert len(cases) == 6 * 13 and len({c.key for c in cases}) == len(cases)
+    with pytest.raises(ParameterError, match="best matches: spring.preload"):
+        sweep.make_cases("gx160_ohv", [1000.0], [{"spring.prelod": 50}])
+    with pytest.raises(ParameterError, match="best matches: gx160_ohv"):
+        sweep.make_cases("gx160_oh", [1000.0])
+    for bad in ("1000:500:10", "1000:2000", "a:b:c", "1000:2000:0"):
+        with pytest.raises(ParameterError):
+            sweep.parse_speeds(bad)
+
+
+# --- summary metrics --------------------------------------------------------------------------------------------
+
+
+def test_seating_velocity_is_the_closing_speed_and_scales_with_speed():
+    params = engines.get()
+    slow = sweep_analysis.summarize_results(tiny_simulate(params, engine_speed_rpm=2000.0, samples=20001),
+                                            params=params, engine_speed_rpm=2000.0)
+    fast = sweep_analysis.summarize_results(tiny_simulate(params, engine_speed_rpm=4000.0, samples=20001),
+                                            params=params, engine_speed_rpm=4000.0)
+    assert slow["seat_impacts"] == 1
+    # Rigid follower: seating speed = omega |s'| at the closing point; s' -> 0 at a smooth cam's closing, so take
+    # the sample before contact and compare with the exact value there (the ratio is exactly 2 by linearity).
+    assert fast["seating_velocity"] / slow["seating_velocity"] == pytest.approx(2.0, rel=1e-12)
+    assert slow["valve_lift_max"] == pytest.approx(params.cam.law.max_lift, rel=1e-6)
+    assert {"friction_energy_per_revolution", "film_thickness_min"} <= set(slow["unavailable"])
+    assert "film_thickness_min" not in slow
+    json.dumps(slow, allow_nan=False)  # JSON-safe, no NaN
+
+
+def test_friction_energy_per_revolution_against_quadrature():
+    """Constant friction force F: E = F * integral of omega (rb + s) dt = F (2 pi rb + integral of s dtheta)."""
+    params = engines.get()
+    results = tiny_simulate(params, engine_speed_rpm=3000.0, samples=40001)
+    results.friction_force = np.full(results.time.size, 2.5)
+    summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
+    lift_integral = quad(lambda t: float(params.cam.law.lift(np.array([t]))[0]), params.cam.law.theta_open,
+                         params.cam.law.theta_close, limit=200)[0]
+    expected = 2.5 * (2.0 * math.pi * params.cam.base_radius + lift_integral)
+    assert summary["friction_energy_per_revolution"] == pytest.approx(expected, rel=1e-6)
+    assert summary["mean_friction_torque"] == pytest.approx(expected / (2.0 * math.pi), rel=1e-6)
+
+
+def test_summary_rejects_non_finite_and_counts_events():
+    params = engines.get()
+    results = tiny_simulate(params, engine_speed_rpm=3000.0)
+    results.events = [{"kind": "valve_float", "start_angle": 0.1, "end_angle": 0.3},
+                      types.SimpleNamespace(kind="valve_float", start_angle=0.5, end_angle=0.6)]
+    summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
+    assert summary["event_counts"] == {"valve_float": 2}
+    assert summary["separation_angle"]["valve_float"] == pytest.approx(0.3)
+    assert sweep_analysis.separates(summary) and not sweep_analysis.separates(summary, kinds=("cam_jump",))
+    results.valve_velocity = results.valve_velocity.copy()
+    results.valve_velocity[7] = np.nan
+    with pytest.raises(SimulationError, match="valve_velocity is not finite at sample 7"):
+        sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
+
+
+# --- synchronous runner: files, failure, resume -----------------------------------------------------------------
+
+
+def test_failed_case_is_recorded_and_the_sweep_goes_on(tmp_path):
+    cases = sweep.make_cases("gx160_ohv", [1000.0, 2000.0, 3000.0], settings={"fail_at": [2000.0]})
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert len(report.computed) == 3 and len(report.failed) == 1
+    failed = report.records[report.failed[0]]
+    assert failed["case"]["engine_speed_rpm"] == 2000.0
+    assert failed["error"]["type"] == "SimulationError" and "synthetic failure" in failed["error"]["message"]
+    assert "Traceback" in failed["error"]["traceback"]
+    index = sweep.read_index(tmp_path)
+    assert index["counts"] == {"ok": 2, "failed": 1, "pending": 0}
+    for record in report.ok_records():
+        with h5py.File(tmp_path / record["results_file"]) as handle:
+            assert handle["valve_lift"].shape == (721,)
+    assert not sweep.results_path(tmp_path, report.failed[0]).exists()
+    assert not list((tmp_path / "cases").glob(".*"))  # no temporary files left
+
+
+def test_interrupted_sweep_resumes_without_recomputing(tmp_path):
+    log = tmp_path / "calls.log"
+    speeds = [1000.0, 1500.0, 2000.0, 2500.0, 3000.0]
+    settings = {"log": str(log), "interrupt_at": [2000.0]}
+    cases = sweep.make_cases("gx160_ohv", speeds, settings=settings)
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert read_log(log) == [1000.0, 1500.0, 2000.0]
+    index = sweep.read_index(tmp_path)
+    assert index["counts"] == {"ok": 2, "failed": 0, "pending": 3}
+    stamps = {p.name: p.stat().st_mtime_ns for p in (tmp_path / "cases").iterdir()}
+
+    def resumed_simulate(params, *, interrupt_at, **kwargs):  # the interruption is gone on the second run
+        return tiny_simulate(params, interrupt_at=(), **kwargs)
+
+    report = sweep.run_sweep(cases, tmp_path, simulate=resumed_simulate, scheduler="synchronous", progress=False)
+    assert read_log(log) == [1000.0, 1500.0, 2000.0, 2000.0, 2500.0, 3000.0]
+    assert len(report.skipped) == 2 and len(report.computed) == 3 and not report.failed
+    assert all((tmp_path / "cases" / name).stat().st_mtime_ns == stamp for name, stamp in stamps.items())
+    assert sweep.read_index(tmp_path)["counts"] == {"ok": 5, "failed": 0, "pending": 0}
+    again = sweep.run_sweep(cases, tmp_path, simulate=resumed_simulate, scheduler="synchronous", progress=False)
+    assert len(again.skipped) == 5 and not again.computed and len(read_log(log)) == 6
+
+
+def test_retry_failed_runs_only_failed_cases(tmp_path):
+    log = tmp_path / "calls.log"
+    cases = sweep.make_cases("gx160_ohv", [1000.0, 2000.0], settings={"log": str(log), "fail_at": [2000.0]})
+    sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert not report.computed and len(report.failed) == 1
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False,
+                             retry_failed=True)
+    assert len(report.computed) == 1 and read_log(log) == [1000.0, 2000.0, 2000.0]
+
+
+def test_missing_results_file_is_recomputed(tmp_path):
+    cases = sweep.make_cases("gx160_ohv", [1000.0])
+    sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    sweep.results_path(tmp_path, cases[0].key).unlink()
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert report.computed == [cases[0].key]
+    assert sweep.results_path(tmp_path, cases[0].key).is_file()
+
+
+def test_curves_table_and_plots(tmp_path):
+    designs = sweep.design_grid({"spring.preload": [50.0, 60.0]})
+    cases = sweep.make_cases("gx160_ohv", [1000.0, 2000.0, 3000.0], designs)
+    sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    curves = sweep_analysis.speed_curves(tmp_path)
+    assert [c.label for c in curves] == ["gx160_ohv [hertz] spring.preload=50.0",
+                                         "gx160_ohv [hertz] spring.preload=60.0"]
+    speeds, velocity = curves[0].values("seating_velocity")
+    assert list(speeds) == [1000.0, 2000.0, 3000.0] and np.all(np.diff(velocity) > 0)
+    assert curves[0].values("film_thickness_min")[0].size == 0
+    table = sweep_analysis.summary_table(curves)
+    assert "v_seat[m/s]" in table and table.count("\n") == 2 * (1 + 1 + 3) - 1
+    files = sweep_analysis.plot_sweep(tmp_path, tmp_path / "plots")
+    assert sorted(p.name for p in files) == ["seating_velocity.png", "separation.png"]  # no friction, no film
+    assert all(p.stat().st_size > 1000 for p in files)

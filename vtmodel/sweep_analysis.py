@@ -1,0 +1,525 @@
+"""Analyses of speed sweeps: float onset, seating velocity, friction loss and minimum film vs engine speed.
+
+Each case of a sweep is reduced on its worker to a few scalar metrics by
+:func:`summarize_results` (stored in the case record and the sweep index);
+everything here reads those summaries, never a live simulation.
+
+* :func:`find_float_onset` -- the lowest engine speed at which the chain
+  separates (valve jump / float): a coarse bracketing scan, then parallel
+  k-section (with ``k`` workers a bracket shrinks by ``k + 1`` per round) until
+  the bracket is narrower than the tolerance.  It assumes that separation, once
+  it starts, persists at higher speeds; a no-separation window narrower than the
+  coarse scan step above the onset can go unseen.
+* :func:`speed_curves`, :func:`plot_sweep` -- seating velocity, friction energy
+  per revolution and mean friction torque, minimum film thickness and
+  separation angle against speed, one curve per design.
+
+Metrics that a contact model cannot give (the film of ``contact="hertz"``, the
+friction of a run without a friction force) are absent from the summary and
+listed with the reason under ``"unavailable"``; no NaN is ever stored.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from contact import validation as check
+from contact.errors import ParameterError, SimulationError
+
+TWO_PI = 2.0 * math.pi
+#: Event kinds that mean the valve train has lost control of the valve (jump / float).
+FLOAT_KINDS = ("cam_jump", "valve_float")
+REQUIRED_ARRAYS = ("time", "cam_angle", "valve_lift", "valve_velocity", "seat_force", "cam_contact_force")
+
+
+# --- one case -> scalar metrics ------------------------------------------------------------------------------
+
+
+def _array(results, name: str, required: bool):
+    value = getattr(results, name, None)
+    if value is None:
+        if required:
+            raise SimulationError(f"results have no array {name!r}; a sweep needs {', '.join(REQUIRED_ARRAYS)}")
+        return None
+    array = np.asarray(value, dtype=float)
+    if array.ndim != 1:
+        raise SimulationError(f"results.{name} has shape {array.shape}; expected a 1-D array")
+    bad = ~np.isfinite(array)
+    if bad.any():
+        index = int(np.flatnonzero(bad)[0])
+        raise SimulationError(f"results.{name} is not finite at sample {index} ({array[index]!r})")
+    return array
+
+
+def _event_dict(event) -> dict:
+    if isinstance(event, Mapping):
+        kind, start, end = event.get("kind"), event.get("start_angle"), event.get("end_angle")
+    else:
+        kind, start, end = getattr(event, "kind", None), getattr(event, "start_angle", None), \
+            getattr(event, "end_angle", None)
+    out = {"kind": str(kind)}
+    for name, value in (("start_angle", start), ("end_angle", end)):
+        out[name] = float(value) if value is not None and math.isfinite(float(value)) else None
+    return out
+
+
+def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
+    """Scalar metrics of one simulation (JSON-safe, SI units, no NaN).
+
+    Parameters
+    ----------
+    results : Results
+        Output of ``vtmodel.simulate``: 1-D arrays ``time`` [s], ``cam_angle`` [rad], ``valve_lift`` [m],
+        ``valve_velocity`` [m/s], ``seat_force`` [N], ``cam_contact_force`` [N], optionally ``tappet_lift`` [m],
+        ``friction_force`` [N], ``film_thickness_min``, ``film_thickness_central`` [m], ``pressure_max`` [Pa],
+        and the list ``events`` (``kind``, ``start_angle``, ``end_angle`` [rad]).
+    params : EngineParameters
+        The parameters of the run (cam law and base radius give the sliding speed).
+    engine_speed_rpm : float
+        Crankshaft speed [rpm].
+
+    Returns
+    -------
+    dict
+        ``engine_speed_rpm`` [rpm], ``cam_speed`` [rad/s], ``revolutions_analysed`` [-] (the last camshaft
+        revolution of the run, or the whole run if shorter), ``valve_lift_max``, ``tappet_lift_max`` [m],
+        ``cam_contact_force_max``, ``seat_force_max`` [N], ``seat_impacts`` [-], ``seating_velocity`` (closing
+        speed just before the first seat impact of the window) and ``seating_velocity_max`` [m/s], ``events``,
+        ``event_counts`` and ``separation_angle`` (total per kind [rad]); with a friction force
+        ``friction_energy_per_revolution`` [J] (integral of ``|F_f u_s|`` over time, u_s = omega (rb + s) the
+        sliding speed of a flat follower), ``mean_friction_torque`` [N m] (that energy over 2 pi) and
+        ``friction_force_max`` [N]; with EHL ``film_thickness_min`` [m] and its ``film_thickness_min_angle``
+        [rad], ``film_thickness_central_min`` [m] and ``pressure_max`` [Pa].  ``unavailable`` maps each missing
+        metric to the reason.
+
+    Raises
+    ------
+    SimulationError
+        A required array is missing or not finite.
+    """
+    from .cam import flat_follower_kinematics
+
+    speed = check.in_range("engine_speed_rpm", engine_speed_rpm, "rpm", 0.0, 30000.0, low_inclusive=False)
+    cam_speed = speed * math.pi / 60.0
+    arrays = {name: _array(results, name, True) for name in REQUIRED_ARRAYS}
+    for name in ("tappet_lift", "friction_force", "film_thickness_min", "film_thickness_central", "pressure_max"):
+        arrays[name] = _array(results, name, False)
+    time, angle = arrays["time"], arrays["cam_angle"]
+    if time.size < 3 or any(a is not None and a.size != time.size for a in arrays.values()):
+        raise SimulationError(f"results arrays must share one length >= 3 (time has {time.size})")
+    span = float(angle[-1] - angle[0])
+    if not span > 0.0:
+        raise SimulationError(f"results.cam_angle does not advance (span {span!r} rad)")
+    window = angle >= angle[-1] - TWO_PI if span >= TWO_PI else np.ones(angle.size, dtype=bool)
+    first = int(np.flatnonzero(window)[0])
+    window[max(first - 1, 0)] = True  # include the sample before the window so that transitions at its edge count
+    revolutions = min(span, TWO_PI) / TWO_PI
+    unavailable = {}
+    summary = {"engine_speed_rpm": speed, "cam_speed": cam_speed, "revolutions_analysed": revolutions,
+               "samples": int(time.size)}
+
+    summary["valve_lift_max"] = float(arrays["valve_lift"][window].max())
+    if arrays["tappet_lift"] is not None:
+        summary["tappet_lift_max"] = float(arrays["tappet_lift"][window].max())
+    summary["cam_contact_force_max"] = float(arrays["cam_contact_force"][window].max())
+
+    seat, velocity = arrays["seat_force"][window], arrays["valve_velocity"][window]
+    summary["seat_force_max"] = float(seat.max())
+    impacts = np.flatnonzero((seat[1:] > 0.0) & (seat[:-1] <= 0.0)) + 1
+    summary["seat_impacts"] = int(impacts.size)
+    if impacts.size:
+        speeds = np.abs(velocity[impacts - 1])
+        summary["seating_velocity"] = float(speeds[0])
+        summary["seating_velocity_max"] = float(speeds.max())
+    else:
+        reason = "no seat impact in the analysed window"
+        unavailable["seating_velocity"] = unavailable["seating_velocity_max"] = reason
+
+    events = [_event_dict(e) for e in (getattr(results, "events", None) or [])]
+    summary["events"] = events
+    counts, separation = {}, {}
+    for event in events:
+        counts[event["kind"]] = counts.get(event["kind"], 0) + 1
+        if event["start_angle"] is not None and event["end_angle"] is not None:
+            separation[event["kind"]] = separation.get(event["kind"], 0.0) + abs(event["end_angle"]
+                                                                                 - event["start_angle"])
+    summary["event_counts"] = counts
+    summary["separation_angle"] = separation
+
+    friction = arrays["friction_force"]
+    if friction is None:
+        for name in ("friction_energy_per_revolution", "mean_friction_torque", "friction_force_max"):
+            unavailable[name] = "results have no friction_force (contact model without friction)"
+    else:
+        sliding = getattr(results, "sliding_speed", None)
+        if sliding is None:
+            sliding = flat_follower_kinematics(params.cam.law, angle, params.cam.base_radius, cam_speed,
+                                               check_undercut=False).sliding_speed
+        power = np.abs(friction * np.asarray(sliding, dtype=float))
+        t, p = time[window], power[window]
+        energy = float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(t)))
+        energy_per_revolution = energy / revolutions
+        summary["friction_energy_per_revolution"] = energy_per_revolution
+        summary["mean_friction_torque"] = energy_per_revolution / TWO_PI
+        summary["friction_force_max"] = float(np.abs(friction[window]).max())
+
+    film = arrays["film_thickness_min"]
+    if film is None:
+        reason = "results have no film thickness (contact='hertz' is dry)"
+        for name in ("film_thickness_min", "film_thickness_min_angle", "film_thickness_central_min"):
+            unavailable[name] = reason
+    else:
+        index = int(np.argmin(np.where(window, film, np.inf)))
+        summary["film_thickness_min"] = float(film[index])
+        summary["film_thickness_min_angle"] = float(angle[index])
+        if arrays["film_thickness_central"] is not None:
+            summary["film_thickness_central_min"] = float(arrays["film_thickness_central"][window].min())
+    if arrays["pressure_max"] is not None:
+        summary["pressure_max"] = float(arrays["pressure_max"][window].max())
+    else:
+        unavailable["pressure_max"] = "results have no pressure_max"
+    summary["unavailable"] = unavailable
+    return summary
+
+
+def separates(summary: Mapping, kinds: Sequence[str] = FLOAT_KINDS) -> bool:
+    """True if the case's events contain one of ``kinds`` (default: valve jump or float)."""
+    counts = summary.get("event_counts") or {}
+    return any(counts.get(kind, 0) > 0 for kind in kinds)
+
+
+# --- float onset ---------------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class FloatOnset:
+    """The lowest engine speed with separation, bracketed.
+
+    Attributes
+    ----------
+    status : str
+        ``"bracketed"`` (the onset lies in ``[lower_rpm, upper_rpm]``), ``"above_range"`` (no separation up to
+        the top of the range; ``lower_rpm`` = top) or ``"below_range"`` (separation already at the bottom;
+        ``upper_rpm`` = bottom).
+    lower_rpm, upper_rpm : float or None
+        Highest speed seen without and lowest speed seen with separation [rpm].
+    speed_rpm : float or None
+        Midpoint of the final bracket [rpm]: within ``tolerance_rpm / 2`` of the onset when bracketed.
+    tolerance_rpm : float
+        Requested bracket width [rpm].
+    evaluations : tuple of (float, bool)
+        Every speed evaluated [rpm] and whether it separated, sorted by speed.
+    kinds : tuple of str
+        Event kinds that counted as separation.
+    rounds : int
+        Parallel rounds used (the coarse scan is round 1).
+    """
+
+    status: str
+    lower_rpm: float | None
+    upper_rpm: float | None
+    speed_rpm: float | None
+    tolerance_rpm: float
+    evaluations: tuple
+    kinds: tuple
+    rounds: int
+
+    def __str__(self) -> str:
+        if self.status == "bracketed":
+            return (f"float onset {self.speed_rpm:.1f} rpm (between {self.lower_rpm:.1f} and {self.upper_rpm:.1f} "
+                    f"rpm; kinds {', '.join(self.kinds)}; {len(self.evaluations)} runs)")
+        if self.status == "above_range":
+            return f"no separation ({', '.join(self.kinds)}) up to {self.lower_rpm:.1f} rpm"
+        return f"separation ({', '.join(self.kinds)}) already at {self.upper_rpm:.1f} rpm"
+
+
+def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir, *,
+                     overrides: Mapping | None = None, contact: str = "hertz", settings: Mapping | None = None,
+                     tolerance_rpm: float = 10.0, bracket_points: int | None = None,
+                     kinds: Sequence[str] = FLOAT_KINDS, simulate: Callable | None = None, scheduler=None,
+                     n_workers: int | None = None, progress: bool = False) -> FloatOnset:
+    """The valve jump / float onset speed by a bracketing scan and parallel bisection.
+
+    Parameters
+    ----------
+    scenario : str
+        Engine variant (see :class:`vtmodel.sweep.Case`).
+    low_rpm, high_rpm : float
+        Search range of engine speed [rpm], 0 < low < high <= 30000.
+    results_dir : str or Path
+        Results folder; every run is an ordinary sweep case there, so a repeated search reuses its runs.
+    overrides, contact, settings
+        As in :func:`vtmodel.sweep.make_cases`.
+    tolerance_rpm : float
+        Stop when the bracket is at most this wide [rpm], > 0.
+    bracket_points : int, optional
+        Speeds of the first, evenly spaced scan, including both ends (default ``max(5, 2 workers + 1)``), >= 2.
+    kinds : sequence of str
+        Event kinds that count as separation (default :data:`FLOAT_KINDS`).
+    simulate, scheduler, n_workers, progress
+        As in :func:`vtmodel.sweep.run_sweep`; one cluster serves every round.
+
+    Returns
+    -------
+    FloatOnset
+
+    Raises
+    ------
+    SimulationError
+        A run failed (its error is in its record), so the bracket cannot be trusted.
+    """
+    from . import sweep
+
+    low = check.in_range("low_rpm", low_rpm, "rpm", 0.0, 30000.0, low_inclusive=False)
+    high = check.in_range("high_rpm", high_rpm, "rpm", 0.0, 30000.0, low_inclusive=False)
+    if not high > low:
+        raise ParameterError("high_rpm", high_rpm, "rpm", f"> low_rpm = {low:g}")
+    tolerance = check.in_range("tolerance_rpm", tolerance_rpm, "rpm", 0.0, high - low, low_inclusive=False)
+    kinds = tuple(kinds)
+    if not kinds:
+        raise ParameterError("kinds", kinds, "", "at least one event kind")
+    sweep.make_cases(scenario, [low], [dict(overrides or {})], contact=contact, settings=settings)  # validate
+    seen = {}
+
+    def evaluate(speeds, client):
+        speeds = [round(float(s), 6) for s in speeds if round(float(s), 6) not in seen]
+        if not speeds:
+            return
+        cases = [sweep.Case(scenario, s, overrides=overrides or (), contact=contact, settings=settings)
+                 for s in speeds]
+        report = sweep.run_sweep(cases, results_dir, simulate=simulate, scheduler=client if client is not None
+                                 else sweep.SYNCHRONOUS, progress=progress,
+                                 metadata={"analysis": "float onset", "scenario": scenario})
+        for case in cases:
+            record = report.records[case.key]
+            if record["status"] != sweep.STATUS_OK:
+                error = record["error"] or {}
+                raise SimulationError(f"float-onset run {case.label} failed: {error.get('type')}: "
+                                      f"{error.get('message')} (record {sweep.record_path(results_dir, case.key)})")
+            seen[case.engine_speed_rpm] = separates(record["summary"], kinds)
+
+    with sweep.open_client(scheduler, n_workers=n_workers) as client:
+        workers = sweep.worker_count(client)
+        points = bracket_points if bracket_points is not None else max(5, 2 * workers + 1)
+        points = int(check.in_range("bracket_points", points, "-", 2, 10000))
+        evaluate(np.linspace(low, high, points), client)
+        rounds = 1
+        grid = sorted(seen)
+        flags = [seen[s] for s in grid]
+        if not any(flags):
+            return FloatOnset("above_range", high, None, None, tolerance, tuple((s, seen[s]) for s in grid), kinds,
+                              rounds)
+        first = flags.index(True)
+        if first == 0:
+            return FloatOnset("below_range", None, low, None, tolerance, tuple((s, seen[s]) for s in grid), kinds,
+                              rounds)
+        lower, upper = grid[first - 1], grid[first]
+        while upper - lower > tolerance:
+            interior = list(np.linspace(lower, upper, workers + 2)[1:-1])
+            evaluate(interior, client)
+            rounds += 1
+            inside = sorted(s for s in seen if lower <= s <= upper)
+            for speed in inside:
+                if seen[speed]:
+                    upper = speed
+                    break
+                lower = speed
+    evaluations = tuple((s, seen[s]) for s in sorted(seen))
+    return FloatOnset("bracketed", lower, upper, 0.5 * (lower + upper), tolerance, evaluations, kinds, rounds)
+
+
+# --- speed curves --------------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class SpeedCurve:
+    """The successful cases of one design, sorted by engine speed.
+
+    Attributes
+    ----------
+    design_key : str
+    label : str
+    speeds_rpm : numpy.ndarray
+        Engine speeds [rpm].
+    summaries : tuple of dict
+        The summary of each case (see :func:`summarize_results`).
+    """
+
+    design_key: str
+    label: str
+    speeds_rpm: np.ndarray
+    summaries: tuple
+
+    def values(self, metric: str):
+        """``(speeds_rpm, values)`` of the cases that have ``metric`` (a summary key) [rpm, SI]."""
+        pairs = [(s, m[metric]) for s, m in zip(self.speeds_rpm, self.summaries, strict=True)
+                 if m.get(metric) is not None]
+        if not pairs:
+            return np.empty(0), np.empty(0)
+        speeds, values = zip(*pairs, strict=True)
+        return np.asarray(speeds, dtype=float), np.asarray(values, dtype=float)
+
+    def separation_angle(self, kinds: Sequence[str] = FLOAT_KINDS):
+        """``(speeds_rpm, angle)``: total separation angle of ``kinds`` per case [rpm, rad]."""
+        angles = [sum((m.get("separation_angle") or {}).get(k, 0.0) for k in kinds) for m in self.summaries]
+        return np.asarray(self.speeds_rpm, dtype=float), np.asarray(angles, dtype=float)
+
+
+def _records_of(source) -> list:
+    from . import sweep
+
+    if isinstance(source, sweep.SweepReport):
+        return list(source.records.values())
+    if isinstance(source, (str, Path)):
+        path = Path(source)
+        if (path / sweep.INDEX_NAME).is_file():
+            return list(sweep.read_index(path)["cases"].values())
+        raise ParameterError("results_dir", str(source), "", f"a sweep results folder with {sweep.INDEX_NAME}")
+    if isinstance(source, Iterable):
+        return list(source)
+    raise ParameterError("source", source, "", "a results folder, a SweepReport or an iterable of records")
+
+
+def speed_curves(source) -> list:
+    """One :class:`SpeedCurve` per design from a results folder, a ``SweepReport`` or records (``ok`` only)."""
+    from . import sweep
+
+    groups = {}
+    for record in _records_of(source):
+        if record.get("status") != sweep.STATUS_OK:
+            continue
+        case = sweep.Case.from_dict(record["case"])
+        groups.setdefault(case.design_key, (case.design_label, []))[1].append(record["summary"])
+    curves = []
+    for key, (label, summaries) in groups.items():
+        summaries.sort(key=lambda m: m["engine_speed_rpm"])
+        curves.append(SpeedCurve(key, label, np.array([m["engine_speed_rpm"] for m in summaries]),
+                                 tuple(summaries)))
+    curves.sort(key=lambda c: c.label)
+    return curves
+
+
+def summary_table(curves: Sequence[SpeedCurve], kinds: Sequence[str] = FLOAT_KINDS) -> str:
+    """A plain-text table: speed, separation, seating velocity, friction energy and torque, minimum film."""
+    columns = (("rpm", None, 1.0, "{:8.0f}"), ("sep", None, 1.0, "{:>4s}"),
+               ("v_seat[m/s]", "seating_velocity", 1.0, "{:12.3f}"),
+               ("E_f/rev[mJ]", "friction_energy_per_revolution", 1e3, "{:12.2f}"),
+               ("T_f[N m]", "mean_friction_torque", 1.0, "{:10.4f}"),
+               ("h_min[um]", "film_thickness_min", 1e6, "{:10.3f}"))
+    lines = []
+    for curve in curves:
+        lines.append(curve.label)
+        lines.append(" ".join(f"{name:>{len(fmt.format(0.0) if 's' not in fmt else fmt.format('')) }}"
+                              for name, _, _, fmt in columns))
+        for speed, summary in zip(curve.speeds_rpm, curve.summaries, strict=True):
+            cells = []
+            for name, metric, scale, fmt in columns:
+                if name == "rpm":
+                    cells.append(fmt.format(speed))
+                elif name == "sep":
+                    cells.append(fmt.format("yes" if separates(summary, kinds) else "no"))
+                elif summary.get(metric) is None:
+                    cells.append(f"{'-':>{len(fmt.format(0.0))}}")
+                else:
+                    cells.append(fmt.format(summary[metric] * scale))
+            lines.append(" ".join(cells))
+    return "\n".join(lines)
+
+
+# --- plots (matplotlib Figure + Agg canvas: no pyplot state) -------------------------------------------------
+
+
+def _figure(rows: int = 1):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(7.0, 3.2 * rows), layout="constrained")
+    FigureCanvasAgg(figure)
+    return figure, [figure.add_subplot(rows, 1, i + 1) for i in range(rows)]
+
+
+def _plot_metric(ax, curves, metric, scale, ylabel) -> bool:
+    drawn = False
+    for curve in curves:
+        speeds, values = curve.values(metric)
+        if speeds.size:
+            ax.plot(speeds, values * scale, marker="o", ms=3, label=curve.label)
+            drawn = True
+    ax.set_xlabel("engine speed [rpm]")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    return drawn
+
+
+def _mark_onset(ax, onset: FloatOnset | None):
+    if onset is not None and onset.status == "bracketed":
+        ax.axvspan(onset.lower_rpm, onset.upper_rpm, color="tab:red", alpha=0.25)
+        ax.axvline(onset.speed_rpm, color="tab:red", lw=1, ls="--", label=f"float onset {onset.speed_rpm:.0f} rpm")
+
+
+def plot_sweep(source, out_dir, *, onset: FloatOnset | None = None, kinds: Sequence[str] = FLOAT_KINDS) -> list:
+    """Write the sweep figures as PNG files; a figure whose metric no case has is skipped.
+
+    Parameters
+    ----------
+    source : str, Path, SweepReport or records
+        The sweep (see :func:`speed_curves`).
+    out_dir : str or Path
+        Folder for ``seating_velocity.png``, ``friction.png``, ``film_thickness.png``, ``separation.png``.
+    onset : FloatOnset, optional
+        Drawn as a band on the separation and seating plots.
+    kinds : sequence of str
+        Event kinds counted as separation.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
+    curves = speed_curves(source)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+
+    def save(figure, name, ax):
+        handles, _ = ax.get_legend_handles_labels()
+        if handles:
+            ax.legend(fontsize=7)
+        path = out_dir / name
+        figure.savefig(path, dpi=120)
+        written.append(path)
+
+    figure, (ax,) = _figure()
+    if _plot_metric(ax, curves, "seating_velocity", 1.0, "seating velocity [m/s]"):
+        _mark_onset(ax, onset)
+        ax.set_title("Valve seating velocity vs engine speed")
+        save(figure, "seating_velocity.png", ax)
+
+    figure, (top, bottom) = _figure(2)
+    if _plot_metric(top, curves, "friction_energy_per_revolution", 1e3, "friction energy / cam rev [mJ]"):
+        _plot_metric(bottom, curves, "mean_friction_torque", 1.0, "mean friction torque [N m]")
+        top.set_title("Cam-tappet friction loss vs engine speed")
+        save(figure, "friction.png", top)
+
+    figure, (ax,) = _figure()
+    if _plot_metric(ax, curves, "film_thickness_min", 1e6, "minimum film thickness [um]"):
+        ax.set_title("Minimum cam-tappet film thickness vs engine speed")
+        save(figure, "film_thickness.png", ax)
+
+    figure, (ax,) = _figure()
+    if curves:
+        for curve in curves:
+            speeds, angles = curve.separation_angle(kinds)
+            ax.plot(speeds, np.degrees(angles), marker="o", ms=3, label=curve.label)
+        _mark_onset(ax, onset)
+        ax.set_xlabel("engine speed [rpm]")
+        ax.set_ylabel(f"separation ({', '.join(kinds)}) [cam deg]")
+        ax.grid(True, alpha=0.3)
+        ax.set_title("Valve jump / float vs engine speed")
+        save(figure, "separation.png", ax)
+    return written

@@ -1,0 +1,139 @@
+"""``valvetrain sweep``: speed and design sweeps on Dask from the command line.
+
+Examples
+--------
+Speed sweep of the default engine on a local cluster (one worker per core)::
+
+    valvetrain sweep gx160_ohv --speeds 1000:4000:250
+
+Two spring preloads, the EHL contact, an existing scheduler, and the float onset to 10 rpm::
+
+    valvetrain sweep gx160_ohv --speeds 2000:6000:500 --grid spring.preload=50,60 --contact ehl \\
+        --scheduler tcp://10.0.0.5:8786 --float-onset --tolerance 10
+
+Run the same command again after a kill: finished cases are skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from contact.errors import ParameterError, SimulationError
+
+from . import sweep, sweep_analysis
+
+
+def _value(text: str):
+    try:
+        return json.loads(text)
+    except ValueError:
+        return text
+
+
+def _assignment(text: str, option: str):
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise ParameterError(option, text, "", "NAME=VALUE")
+    return name.strip(), value.strip()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``valvetrain sweep``."""
+    parser = argparse.ArgumentParser(
+        prog="valvetrain sweep", description="Engine-speed x design sweeps on Dask, resumable, with progress.",
+        epilog="Results: OUT/index.json and OUT/cases/<key>.{h5,json}; figures in OUT/plots.")
+    parser.add_argument("scenario", help="engine variant (valvetrain engines) or module:function")
+    parser.add_argument("--speeds", required=True, help="engine speeds [rpm]: START:STOP:STEP (inclusive), A,B,C or A")
+    parser.add_argument("--contact", default="hertz", choices=sweep.CONTACTS, help="cam-tappet contact model")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
+                        help="design change for every case, e.g. spring.preload=60 [SI]; repeatable")
+    parser.add_argument("--grid", action="append", default=[], metavar="PATH=V1,V2,...",
+                        help="design axis; several --grid make a full factorial grid")
+    parser.add_argument("--revolutions", type=int, default=None, help="camshaft revolutions per case")
+    parser.add_argument("--setting", action="append", default=[], metavar="NAME=VALUE",
+                        help="further keyword argument of simulate (JSON value); repeatable")
+    parser.add_argument("--out", default=None, help="results folder (default output/sweep_<scenario>)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="existing Dask scheduler, e.g. tcp://host:8786 (default: a local cluster)")
+    where.add_argument("--synchronous", action="store_true", help="no Dask: run the cases one by one here")
+    parser.add_argument("--workers", type=int, default=None, help="local cluster workers (default: one per core)")
+    parser.add_argument("--retry-failed", action="store_true", help="run failed cases again")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--no-plots", action="store_true", help="write no figures")
+    parser.add_argument("--float-onset", action="store_true",
+                        help="then bisect the valve jump / float onset between the lowest and highest speed")
+    parser.add_argument("--tolerance", type=float, default=10.0, help="float-onset bracket width [rpm]")
+    parser.add_argument("--kinds", default=",".join(sweep_analysis.FLOAT_KINDS),
+                        help="event kinds that count as separation, comma separated")
+    return parser
+
+
+def main(argv=None) -> int:
+    """Run ``valvetrain sweep``; returns 0, 1 if some case failed, 2 for bad input."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return _run(args)
+    except ParameterError as error:
+        print(f"valvetrain sweep: {error}", file=sys.stderr)
+        return 2
+    except SimulationError as error:
+        print(f"valvetrain sweep: {error}", file=sys.stderr)
+        return 1
+
+
+def _run(args) -> int:
+    speeds = sweep.parse_speeds(args.speeds)
+    base = dict(_assignment(text, "--set") for text in args.overrides)
+    base = {name: _value(value) for name, value in base.items()}
+    axes = {}
+    for text in args.grid:
+        name, values = _assignment(text, "--grid")
+        axes[name] = [_value(v.strip()) for v in values.split(",") if v.strip()]
+    designs = [{**base, **design} for design in sweep.design_grid(axes)] if axes else [base]
+    settings = {name: _value(value) for name, value in (_assignment(t, "--setting") for t in args.setting)}
+    if args.revolutions is not None:
+        settings["revolutions"] = args.revolutions
+    kinds = tuple(k.strip() for k in args.kinds.split(",") if k.strip())
+    cases = sweep.make_cases(args.scenario, speeds, designs, contact=args.contact, settings=settings)
+    out = Path(args.out or Path("output") / f"sweep_{args.scenario.replace(':', '_')}")
+    scheduler = sweep.SYNCHRONOUS if args.synchronous else args.scheduler
+    metadata = {"command": "valvetrain sweep", "scenario": args.scenario, "speeds": args.speeds,
+                "contact": args.contact, "designs": designs, "settings": settings}
+    onsets = []
+    with sweep.open_client(scheduler, n_workers=args.workers) as client:
+        where = "synchronous" if client is None else f"{sweep.worker_count(client)} Dask workers"
+        print(f"{len(cases)} cases ({len(designs)} designs x {len(speeds)} speeds) on {where}; results in {out}")
+        report = sweep.run_sweep(cases, out, scheduler=client if client is not None else sweep.SYNCHRONOUS,
+                                 progress=not args.no_progress, retry_failed=args.retry_failed, metadata=metadata)
+        if args.float_onset:
+            for design in designs:
+                onset = sweep_analysis.find_float_onset(
+                    args.scenario, min(speeds), max(speeds), out, overrides=design, contact=args.contact,
+                    settings=settings, tolerance_rpm=args.tolerance, kinds=kinds,
+                    scheduler=client if client is not None else sweep.SYNCHRONOUS, progress=not args.no_progress)
+                onsets.append((design, onset))
+    print(f"{len(report.computed)} run, {len(report.skipped)} skipped (finished before), {len(report.failed)} failed "
+          f"in {report.elapsed_s:.1f} s")
+    for key in report.failed:
+        error = report.records[key]["error"] or {}
+        case = sweep.Case.from_dict(report.records[key]["case"])
+        print(f"  FAILED {case.label}: {error.get('type')}: {error.get('message')}")
+    print(sweep_analysis.summary_table(sweep_analysis.speed_curves(report), kinds))
+    for design, onset in onsets:
+        label = ", ".join(f"{k}={v}" for k, v in design.items()) or "baseline"
+        print(f"{label}: {onset}")
+    if not args.no_plots:
+        onset = onsets[0][1] if len(onsets) == 1 else None
+        files = sweep_analysis.plot_sweep(report, out / "plots", onset=onset, kinds=kinds)
+        for path in files:
+            print(f"figure {path}")
+    return 1 if report.failed else 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
