@@ -192,11 +192,16 @@ def _fourier_coefficients(x, f_stack, centre, L, uses_fft, k_count):
         shift = np.exp(-1j * alpha * xi[0])
         sum_jumps = spectrum[:, k % M] * shift
     else:
+        # exp(-i (k0 + j) t xi) = exp(-i k0 t xi) exp(-i j t xi): one table of exponentials,
+        # then a complex product per chunk of harmonics
         sum_jumps = np.empty((len(f_stack), k_count), dtype=complex)
-        chunk = max(1, 2 ** 20 // xi.size)
+        chunk = int(min(k_count, max(64, 2 ** 19 // xi.size)))
+        step = np.pi / L
+        table = np.exp(-1j * step * np.outer(np.arange(1, chunk + 1), xi))   # k = 1..chunk
         for start in range(0, k_count, chunk):
-            phase = np.exp(-1j * np.outer(alpha[start:start + chunk], xi))
-            sum_jumps[:, start:start + chunk] = jumps @ phase.T
+            count = min(chunk, k_count - start)
+            phase = table[:count] * np.exp(-1j * step * start * xi)[None, :]
+            sum_jumps[:, start:start + count] = jumps @ phase.T
     e_first = np.exp(-1j * alpha * xi[0])
     e_last = np.exp(-1j * alpha * xi[-1])
     ends = np.stack([f[0] * e_first - f[-1] * e_last for f in f_stack])

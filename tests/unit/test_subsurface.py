@@ -160,7 +160,8 @@ def test_fft_and_direct_coefficients_agree():
     plan_direct = harmonic_plan(x, p, tau, X, Y, half_period=L_odd, harmonics=2000)
     assert plan_fft.uses_fft and not plan_direct.uses_fft
     for a, c in zip(fft, direct, strict=True):
-        assert np.max(np.abs(a - c)) < 2e-4 * P_H   # only the period differs (image error ~ 1/L^2)
+        # L differs by 1.4e-5 relative: the image error (~ 1/L^2) moves by ~1e-8 p_H at most
+        assert np.max(np.abs(a - c)) < 1e-7 * P_H
     x_nonuniform = x.copy()
     x_nonuniform[1:-1] += 0.2 * np.diff(x)[:-1] * np.sin(np.arange(1, x.size - 1))
     assert not harmonic_plan(x_nonuniform, p, tau, X, Y).uses_fft
