@@ -6,6 +6,8 @@ with the Agg canvas, so it works headless and never touches pyplot state.
 
 * :func:`stress_map_figure` -- tau1 and tau_xy maps under one EHL field, pressure
   only and pressure + shear side by side, with the surface loads above.
+* :func:`migrating_spike_figure` -- the same maps for several stored steps, one row
+  per cam angle: how the stress follows the migrating pressure spike.
 * :func:`cycle_stress_figure` -- tau1 max and its depth against cam angle, and the
   tau_xy range against depth.
 * :func:`write_stress_maps` -- PNG maps for chosen stored steps (post-processing).
@@ -30,7 +32,8 @@ from matplotlib.figure import Figure
 from contact.errors import ParameterError
 from contact.subsurface_cycle import CycleStress, default_map_region, stress_maps
 
-__all__ = ["cycle_stress_figure", "save_figure", "stress_map_figure", "write_stress_maps"]
+__all__ = ["cycle_stress_figure", "migrating_spike_figure", "save_figure", "stress_map_figure",
+           "write_stress_maps"]
 
 
 def _equivalent_half_width(x, p):
@@ -106,6 +109,89 @@ def stress_map_figure(x, p, tau, x_map=None, depths=None, *, half_width=None, po
             ax.set_title(f"{label}: max |.| = {np.abs(v).max():.3f}", fontsize="small")
             fig.colorbar(image, ax=ax, shrink=0.9)
     fig.suptitle(title or f"Subsurface stress (b = {b * 1e6:.1f} um, p_max = {p_max / 1e6:.0f} MPa)")
+    return fig
+
+
+def migrating_spike_figure(x, p, tau, cam_angles, steps, x_map=None, depths=None, *, tolerance=1e-3,
+                           title=None):
+    """tau1 and tau_xy maps for several stored steps (rows), without and with the shear.
+
+    Columns: surface loads, tau1 (pressure only), tau1 (pressure + shear),
+    tau_xy (pressure only), tau_xy (pressure + shear); one colour scale per
+    quantity over all rows, stresses in units of the largest p_max of the rows,
+    lengths in units of its Hertz-equivalent semi-width b.
+
+    Parameters
+    ----------
+    x : array_like or sequence of array_like
+        Shared sample positions [m], or one array per step.
+    p, tau : sequence of array_like
+        Pressure and shear on the tappet of every step [Pa]; tau may be None.
+    cam_angles : array_like
+        Cam angle of every step [rad].
+    steps : sequence of int
+        Steps to draw, top to bottom.
+    x_map, depths : array_like, optional
+        Common map grid [m]; default from :func:`contact.subsurface_cycle.default_map_region`
+        over the drawn steps.
+    tolerance : float, optional
+        Accuracy of the harmonic method [-].
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    angles = np.asarray(cam_angles, dtype=float)
+    steps = [int(s) for s in steps]
+    if not steps or any(not 0 <= s < angles.size for s in steps):
+        raise ParameterError("steps", steps, "-", f"a non-empty list of indices in [0, {angles.size - 1}]")
+    shared = np.ndim(x) == 1 and np.ndim(np.asarray(x, dtype=object)[0]) == 0
+    xs = [np.asarray(x if shared else x[s], dtype=float) for s in steps]
+    ps = [np.asarray(p[s], dtype=float) for s in steps]
+    taus = [None if tau is None else np.asarray(tau[s], dtype=float) for s in steps]
+    if x_map is None or depths is None:
+        default_x, default_depths = default_map_region(xs, ps, (160, 80))
+        x_map = default_x if x_map is None else x_map
+        depths = default_depths if depths is None else depths
+    scales = [_equivalent_half_width(xi, pi) for xi, pi in zip(xs, ps, strict=True)]
+    p_ref = max(s[1] for s in scales)
+    b = max(s[0] for s in scales)
+    maps = [(stress_maps(xi, pi, None, x_map, depths, tolerance=tolerance),
+             stress_maps(xi, pi, ti, x_map, depths, tolerance=tolerance))
+            for xi, pi, ti in zip(xs, ps, taus, strict=True)]
+    limits = {name: max(float(np.abs(getattr(m, name)).max()) for pair in maps for m in pair) / p_ref
+              for name in ("tau1", "tau_xy")}
+    fig = Figure(figsize=(15.0, 2.4 * len(steps) + 0.8), layout="constrained")
+    FigureCanvasAgg(fig)
+    extent = (x_map[0] / b, x_map[-1] / b, depths[-1] / b, depths[0] / b)
+    columns = (("tau1", False, "viridis", "tau1 / p_ref, p only"), ("tau1", True, "viridis", "tau1, p + shear"),
+               ("tau_xy", False, "RdBu_r", "tau_xy / p_ref, p only"), ("tau_xy", True, "RdBu_r", "tau_xy, p + shear"))
+    axes = fig.subplots(len(steps), 5, squeeze=False)
+    for row, (step, xi, pi, ti, pair) in enumerate(zip(steps, xs, ps, taus, maps, strict=True)):
+        ax = axes[row, 0]
+        ax.plot(xi / b, pi / p_ref, color="k", label="p")
+        if ti is not None:
+            ax.plot(xi / b, ti / p_ref, color="tab:red", label="tau")
+        ax.set_xlim(extent[0], extent[1])
+        ax.set_ylabel(f"{np.degrees(angles[step]):.1f} deg\nload / p_ref [-]")
+        if row == 0:
+            ax.legend(fontsize="small")
+        for col, (name, wet, cmap, label) in enumerate(columns, start=1):
+            v = getattr(pair[1] if wet else pair[0], name) / p_ref
+            vmax = limits[name]
+            image = axes[row, col].imshow(v, extent=extent, aspect="auto", cmap=cmap, interpolation="bilinear",
+                                          vmin=-vmax if name == "tau_xy" else 0.0, vmax=vmax)
+            if row == 0:
+                axes[row, col].set_title(label, fontsize="small")
+            if row == len(steps) - 1:
+                axes[row, col].set_xlabel("x / b [-]")
+            if col in (2, 4):
+                fig.colorbar(image, ax=axes[row, col], shrink=0.9)
+        axes[row, 1].set_ylabel("depth / b [-]")
+    axes[-1, 0].set_xlabel("x / b [-]")
+    fig.suptitle(title or f"Stress under the migrating pressure spike (b = {b * 1e6:.1f} um, "
+                          f"p_ref = {p_ref / 1e6:.0f} MPa)")
     return fig
 
 

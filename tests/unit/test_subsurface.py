@@ -295,8 +295,14 @@ def test_cycle_accepts_per_step_grids_and_default_maps():
 
 @pytest.mark.slow
 def test_figures_render_to_png(tmp_path):
-    """Three Agg renders (about 3-4 s with the matplotlib import)."""
-    from vtmodel.stress_plots import cycle_stress_figure, save_figure, stress_map_figure, write_stress_maps
+    """Agg renders of every figure (about 4 s with the matplotlib import)."""
+    from vtmodel.stress_plots import (
+        cycle_stress_figure,
+        migrating_spike_figure,
+        save_figure,
+        stress_map_figure,
+        write_stress_maps,
+    )
 
     x, p, tau = ehl_like_field(n=128)
     x_map = np.linspace(-1.5 * B, 1.5 * B, 30)
@@ -311,3 +317,8 @@ def test_figures_render_to_png(tmp_path):
     written = write_stress_maps(x, [p, p], [tau, tau], [0.0, 0.1], [1], tmp_path / "out",
                                 tolerance=1e-2, dpi=40)
     assert [w.name for w in written] == ["stress_map_00001.png"]
+    spike = migrating_spike_figure(x, [p, 0.9 * p], [tau, tau], [0.0, 0.1], [0, 1], x_map, depths,
+                                   tolerance=1e-2)
+    assert len(spike.axes) == 2 * 5 + 4   # 5 panels a row plus 2 colour bars a row
+    with pytest.raises(ParameterError):
+        migrating_spike_figure(x, [p], [tau], [0.0], [3])
