@@ -32,8 +32,13 @@ from contact import validation as check
 from contact.errors import ParameterError, SimulationError
 
 TWO_PI = 2.0 * math.pi
-#: Event kinds that mean the valve train has lost control of the valve (jump / float).
-FLOAT_KINDS = ("cam_jump", "valve_float")
+#: Event kinds (``vtmodel.results.EVENT_KINDS``) that mean the chain has lost control of the valve (jump / float).
+FLOAT_KINDS = ("cam_tappet_jump", "valve_float")
+#: Smallest gap [m] of a separation that counts as jump / float in the onset search.  Contact chatter at the
+#: lash take-up and the seat, which the penalty contacts produce at every speed, opens gaps of the order of the
+#: lash (0.15-0.3 mm in the gx160_ohv chain up to 6000 rpm, 1 revolution); a jump of the tappet off the cam opens
+#: millimetres (4 mm at 7000 rpm).  0.5 mm, about 8 % of the gx160_ohv lift, separates the two.
+FLOAT_MIN_GAP = 0.5e-3
 REQUIRED_ARRAYS = ("time", "cam_angle", "valve_lift", "valve_velocity", "seat_force", "cam_contact_force")
 
 
@@ -57,13 +62,10 @@ def _array(results, name: str, required: bool):
 
 
 def _event_dict(event) -> dict:
-    if isinstance(event, Mapping):
-        kind, start, end = event.get("kind"), event.get("start_angle"), event.get("end_angle")
-    else:
-        kind, start, end = getattr(event, "kind", None), getattr(event, "start_angle", None), \
-            getattr(event, "end_angle", None)
-    out = {"kind": str(kind)}
-    for name, value in (("start_angle", start), ("end_angle", end)):
+    get = event.get if isinstance(event, Mapping) else lambda name: getattr(event, name, None)
+    out = {"kind": str(get("kind"))}
+    for name in ("start_angle", "end_angle", "max_gap"):
+        value = get(name)
         out[name] = float(value) if value is not None and math.isfinite(float(value)) else None
     return out
 
@@ -76,8 +78,9 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     results : Results
         Output of ``vtmodel.simulate``: 1-D arrays ``time`` [s], ``cam_angle`` [rad], ``valve_lift`` [m],
         ``valve_velocity`` [m/s], ``seat_force`` [N], ``cam_contact_force`` [N], optionally ``tappet_lift`` [m],
-        ``friction_force`` [N], ``film_thickness_min``, ``film_thickness_central`` [m], ``pressure_max`` [Pa],
-        and the list ``events`` (``kind``, ``start_angle``, ``end_angle`` [rad]).
+        ``friction_force`` or ``cam_friction_force`` [N], ``film_thickness_min``, ``film_thickness_central`` [m],
+        ``pressure_max`` [Pa], and the list ``events`` (``kind``, ``start_angle``, ``end_angle`` [rad],
+        ``max_gap`` [m]).
     params : EngineParameters
         The parameters of the run (cam law and base radius give the sliding speed).
     engine_speed_rpm : float
@@ -88,14 +91,17 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     dict
         ``engine_speed_rpm`` [rpm], ``cam_speed`` [rad/s], ``revolutions_analysed`` [-] (the last camshaft
         revolution of the run, or the whole run if shorter), ``valve_lift_max``, ``tappet_lift_max`` [m],
-        ``cam_contact_force_max``, ``seat_force_max`` [N], ``seat_impacts`` [-], ``seating_velocity`` (closing
-        speed just before the first seat impact of the window) and ``seating_velocity_max`` [m/s], ``events``,
-        ``event_counts`` and ``separation_angle`` (total per kind [rad]); with a friction force
-        ``friction_energy_per_revolution`` [J] (integral of ``|F_f u_s|`` over time, u_s = omega (rb + s) the
-        sliding speed of a flat follower), ``mean_friction_torque`` [N m] (that energy over 2 pi) and
-        ``friction_force_max`` [N]; with EHL ``film_thickness_min`` [m] and its ``film_thickness_min_angle``
-        [rad], ``film_thickness_central_min`` [m] and ``pressure_max`` [Pa].  ``unavailable`` maps each missing
-        metric to the reason.
+        ``cam_contact_force_max``, ``seat_force_max`` [N]; ``seat_impacts`` [-] (landings: the valve lift crosses 0
+        downward), ``seating_velocity`` (closing speed at the first landing of the window, interpolated, as
+        ``Results.seating_velocities``) and ``seating_velocity_max`` [m/s]; ``events`` (kind, start/end angle
+        [rad], max_gap [m]), ``event_counts``, ``separation_angle`` (total per kind [rad]) and
+        ``separation_max_gap`` (per kind [m]).  With a non-zero friction force (``friction_force``, else
+        ``cam_friction_force``): ``friction_energy_per_revolution`` [J] (the integral of ``|F_f u_s|`` over time,
+        u_s = omega (rb + s) the sliding speed of a flat follower), ``mean_friction_torque`` [N m] (that energy
+        over 2 pi, the mean friction part of the camshaft torque), ``friction_force_max`` [N] and
+        ``friction_channel``.  With EHL: ``film_thickness_min`` [m] and its ``film_thickness_min_angle`` [rad],
+        ``film_thickness_central_min`` [m], ``pressure_max`` [Pa].  ``unavailable`` maps each missing metric to
+        the reason.
 
     Raises
     ------
@@ -107,7 +113,8 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     speed = check.in_range("engine_speed_rpm", engine_speed_rpm, "rpm", 0.0, 30000.0, low_inclusive=False)
     cam_speed = speed * math.pi / 60.0
     arrays = {name: _array(results, name, True) for name in REQUIRED_ARRAYS}
-    for name in ("tappet_lift", "friction_force", "film_thickness_min", "film_thickness_central", "pressure_max"):
+    for name in ("tappet_lift", "friction_force", "cam_friction_force", "film_thickness_min",
+                 "film_thickness_central", "pressure_max"):
         arrays[name] = _array(results, name, False)
     time, angle = arrays["time"], arrays["cam_angle"]
     if time.size < 3 or any(a is not None and a.size != time.size for a in arrays.values()):
@@ -128,34 +135,45 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
         summary["tappet_lift_max"] = float(arrays["tappet_lift"][window].max())
     summary["cam_contact_force_max"] = float(arrays["cam_contact_force"][window].max())
 
-    seat, velocity = arrays["seat_force"][window], arrays["valve_velocity"][window]
-    summary["seat_force_max"] = float(seat.max())
-    impacts = np.flatnonzero((seat[1:] > 0.0) & (seat[:-1] <= 0.0)) + 1
-    summary["seat_impacts"] = int(impacts.size)
-    if impacts.size:
-        speeds = np.abs(velocity[impacts - 1])
+    lift, velocity = arrays["valve_lift"][window], arrays["valve_velocity"][window]
+    summary["seat_force_max"] = float(arrays["seat_force"][window].max())
+    landings = np.flatnonzero((lift[:-1] > 0.0) & (lift[1:] <= 0.0))
+    summary["seat_impacts"] = int(landings.size)
+    if landings.size:
+        weight = lift[landings] / (lift[landings] - lift[landings + 1])
+        speeds = np.abs(velocity[landings] + weight * (velocity[landings + 1] - velocity[landings]))
         summary["seating_velocity"] = float(speeds[0])
         summary["seating_velocity_max"] = float(speeds.max())
     else:
-        reason = "no seat impact in the analysed window"
+        reason = "the valve does not land on its seat in the analysed window"
         unavailable["seating_velocity"] = unavailable["seating_velocity_max"] = reason
 
     events = [_event_dict(e) for e in (getattr(results, "events", None) or [])]
     summary["events"] = events
-    counts, separation = {}, {}
+    counts, separation, gaps = {}, {}, {}
     for event in events:
         counts[event["kind"]] = counts.get(event["kind"], 0) + 1
+        if event["max_gap"] is not None:
+            gaps[event["kind"]] = max(gaps.get(event["kind"], 0.0), event["max_gap"])
         if event["start_angle"] is not None and event["end_angle"] is not None:
             separation[event["kind"]] = separation.get(event["kind"], 0.0) + abs(event["end_angle"]
                                                                                  - event["start_angle"])
     summary["event_counts"] = counts
     summary["separation_angle"] = separation
+    summary["separation_max_gap"] = gaps
 
-    friction = arrays["friction_force"]
+    friction, friction_channel = arrays["friction_force"], "friction_force"
     if friction is None:
-        for name in ("friction_energy_per_revolution", "mean_friction_torque", "friction_force_max"):
-            unavailable[name] = "results have no friction_force (contact model without friction)"
+        friction, friction_channel = arrays["cam_friction_force"], "cam_friction_force"
+    names = ("friction_energy_per_revolution", "mean_friction_torque", "friction_force_max")
+    if friction is None:
+        for name in names:
+            unavailable[name] = "results have no friction_force or cam_friction_force"
+    elif not np.any(friction[window]):
+        for name in names:
+            unavailable[name] = f"{friction_channel} is zero throughout: the contact law is frictionless"
     else:
+        summary["friction_channel"] = friction_channel
         sliding = getattr(results, "sliding_speed", None)
         if sliding is None:
             sliding = flat_follower_kinematics(params.cam.law, angle, params.cam.base_radius, cam_speed,
@@ -187,10 +205,25 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     return summary
 
 
-def separates(summary: Mapping, kinds: Sequence[str] = FLOAT_KINDS) -> bool:
-    """True if the case's events contain one of ``kinds`` (default: valve jump or float)."""
-    counts = summary.get("event_counts") or {}
-    return any(counts.get(kind, 0) > 0 for kind in kinds)
+def separates(summary: Mapping, kinds: Sequence[str] = FLOAT_KINDS, min_gap: float = 0.0) -> bool:
+    """True if the case has an event of one of ``kinds`` whose largest gap is at least ``min_gap`` [m].
+
+    Parameters
+    ----------
+    summary : mapping
+        A case summary (:func:`summarize_results`).
+    kinds : sequence of str
+        Event kinds that count (default :data:`FLOAT_KINDS`: valve jump or float).
+    min_gap : float
+        Smallest separation that counts [m], >= 0 (0: every event; events without a gap then count too).
+    """
+    min_gap = check.non_negative("min_gap", min_gap, "m")
+    for event in summary.get("events") or ():
+        if event["kind"] in kinds:
+            gap = event.get("max_gap")
+            if (gap is None and min_gap == 0.0) or (gap is not None and gap >= min_gap):
+                return True
+    return False
 
 
 # --- float onset ---------------------------------------------------------------------------------------------
@@ -216,6 +249,8 @@ class FloatOnset:
         Every speed evaluated [rpm] and whether it separated, sorted by speed.
     kinds : tuple of str
         Event kinds that counted as separation.
+    min_gap : float
+        Smallest gap that counted [m].
     rounds : int
         Parallel rounds used (the coarse scan is round 1).
     """
@@ -227,12 +262,14 @@ class FloatOnset:
     tolerance_rpm: float
     evaluations: tuple
     kinds: tuple
+    min_gap: float
     rounds: int
 
     def __str__(self) -> str:
         if self.status == "bracketed":
             return (f"float onset {self.speed_rpm:.1f} rpm (between {self.lower_rpm:.1f} and {self.upper_rpm:.1f} "
-                    f"rpm; kinds {', '.join(self.kinds)}; {len(self.evaluations)} runs)")
+                    f"rpm; {', '.join(self.kinds)} with gaps >= {self.min_gap * 1e3:g} mm; "
+                    f"{len(self.evaluations)} runs)")
         if self.status == "above_range":
             return f"no separation ({', '.join(self.kinds)}) up to {self.lower_rpm:.1f} rpm"
         return f"separation ({', '.join(self.kinds)}) already at {self.upper_rpm:.1f} rpm"
@@ -241,8 +278,9 @@ class FloatOnset:
 def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir, *,
                      overrides: Mapping | None = None, contact: str = "hertz", settings: Mapping | None = None,
                      tolerance_rpm: float = 10.0, bracket_points: int | None = None,
-                     kinds: Sequence[str] = FLOAT_KINDS, simulate: Callable | None = None, scheduler=None,
-                     n_workers: int | None = None, progress: bool = False) -> FloatOnset:
+                     kinds: Sequence[str] = FLOAT_KINDS, min_gap: float = FLOAT_MIN_GAP,
+                     simulate: Callable | None = None, scheduler=None, n_workers: int | None = None,
+                     progress: bool = False) -> FloatOnset:
     """The valve jump / float onset speed by a bracketing scan and parallel bisection.
 
     Parameters
@@ -261,6 +299,8 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
         Speeds of the first, evenly spaced scan, including both ends (default ``max(5, 2 workers + 1)``), >= 2.
     kinds : sequence of str
         Event kinds that count as separation (default :data:`FLOAT_KINDS`).
+    min_gap : float
+        Smallest gap that counts as separation [m] (default :data:`FLOAT_MIN_GAP`; 0 counts every event).
     simulate, scheduler, n_workers, progress
         As in :func:`vtmodel.sweep.run_sweep`; one cluster serves every round.
 
@@ -283,6 +323,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
     kinds = tuple(kinds)
     if not kinds:
         raise ParameterError("kinds", kinds, "", "at least one event kind")
+    min_gap = check.non_negative("min_gap", min_gap, "m")
     sweep.make_cases(scenario, [low], [dict(overrides or {})], contact=contact, settings=settings)  # validate
     seen = {}
 
@@ -301,7 +342,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
                 error = record["error"] or {}
                 raise SimulationError(f"float-onset run {case.label} failed: {error.get('type')}: "
                                       f"{error.get('message')} (record {sweep.record_path(results_dir, case.key)})")
-            seen[case.engine_speed_rpm] = separates(record["summary"], kinds)
+            seen[case.engine_speed_rpm] = separates(record["summary"], kinds, min_gap)
 
     with sweep.open_client(scheduler, n_workers=n_workers) as client:
         workers = sweep.worker_count(client)
@@ -313,11 +354,11 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
         flags = [seen[s] for s in grid]
         if not any(flags):
             return FloatOnset("above_range", high, None, None, tolerance, tuple((s, seen[s]) for s in grid), kinds,
-                              rounds)
+                              min_gap, rounds)
         first = flags.index(True)
         if first == 0:
             return FloatOnset("below_range", None, low, None, tolerance, tuple((s, seen[s]) for s in grid), kinds,
-                              rounds)
+                              min_gap, rounds)
         lower, upper = grid[first - 1], grid[first]
         while upper - lower > tolerance:
             interior = list(np.linspace(lower, upper, workers + 2)[1:-1])
@@ -330,7 +371,8 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
                     break
                 lower = speed
     evaluations = tuple((s, seen[s]) for s in sorted(seen))
-    return FloatOnset("bracketed", lower, upper, 0.5 * (lower + upper), tolerance, evaluations, kinds, rounds)
+    return FloatOnset("bracketed", lower, upper, 0.5 * (lower + upper), tolerance, evaluations, kinds, min_gap,
+                      rounds)
 
 
 # --- speed curves --------------------------------------------------------------------------------------------
@@ -404,8 +446,10 @@ def speed_curves(source) -> list:
     return curves
 
 
-def summary_table(curves: Sequence[SpeedCurve], kinds: Sequence[str] = FLOAT_KINDS) -> str:
-    """A plain-text table: speed, separation, seating velocity, friction energy and torque, minimum film."""
+def summary_table(curves: Sequence[SpeedCurve], kinds: Sequence[str] = FLOAT_KINDS,
+                  min_gap: float = FLOAT_MIN_GAP) -> str:
+    """A plain-text table: speed, separation (``kinds`` with a gap >= ``min_gap`` [m]), seating velocity [m/s],
+    friction energy per revolution [mJ] and mean torque [N m], minimum film [um]."""
     columns = (("rpm", None, 1.0, "{:8.0f}"), ("sep", None, 1.0, "{:>4s}"),
                ("v_seat[m/s]", "seating_velocity", 1.0, "{:12.3f}"),
                ("E_f/rev[mJ]", "friction_energy_per_revolution", 1e3, "{:12.2f}"),
@@ -422,7 +466,7 @@ def summary_table(curves: Sequence[SpeedCurve], kinds: Sequence[str] = FLOAT_KIN
                 if name == "rpm":
                     cells.append(fmt.format(speed))
                 elif name == "sep":
-                    cells.append(fmt.format("yes" if separates(summary, kinds) else "no"))
+                    cells.append(fmt.format("yes" if separates(summary, kinds, min_gap) else "no"))
                 elif summary.get(metric) is None:
                     cells.append(f"{'-':>{len(fmt.format(0.0))}}")
                 else:

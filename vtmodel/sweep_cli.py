@@ -17,6 +17,7 @@ Run the same command again after a kill: finished cases are skipped.
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import sys
 from pathlib import Path
@@ -55,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--revolutions", type=int, default=None, help="camshaft revolutions per case")
     parser.add_argument("--setting", action="append", default=[], metavar="NAME=VALUE",
                         help="further keyword argument of simulate (JSON value); repeatable")
+    parser.add_argument("--simulate", default=None, metavar="MODULE:FUNCTION",
+                        help="another simulate function with vtmodel.simulate's signature (e.g. a surrogate model); "
+                             "it must be importable on every worker")
     parser.add_argument("--out", default=None, help="results folder (default output/sweep_<scenario>)")
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", default=None, metavar="ADDRESS",
@@ -86,7 +90,20 @@ def main(argv=None) -> int:
         return 1
 
 
+def _simulate_function(text):
+    if text is None:
+        return None
+    module_name, sep, function_name = text.partition(":")
+    try:
+        if not sep:
+            raise ValueError(text)
+        return getattr(importlib.import_module(module_name), function_name)
+    except (ImportError, AttributeError, ValueError) as error:
+        raise ParameterError("--simulate", text, "", "an importable 'module:function'", str(error)) from None
+
+
 def _run(args) -> int:
+    simulate = _simulate_function(args.simulate)
     speeds = sweep.parse_speeds(args.speeds)
     base = dict(_assignment(text, "--set") for text in args.overrides)
     base = {name: _value(value) for name, value in base.items()}
@@ -108,14 +125,15 @@ def _run(args) -> int:
     with sweep.open_client(scheduler, n_workers=args.workers) as client:
         where = "synchronous" if client is None else f"{sweep.worker_count(client)} Dask workers"
         print(f"{len(cases)} cases ({len(designs)} designs x {len(speeds)} speeds) on {where}; results in {out}")
-        report = sweep.run_sweep(cases, out, scheduler=client if client is not None else sweep.SYNCHRONOUS,
+        target = client if client is not None else sweep.SYNCHRONOUS
+        report = sweep.run_sweep(cases, out, simulate=simulate, scheduler=target,
                                  progress=not args.no_progress, retry_failed=args.retry_failed, metadata=metadata)
         if args.float_onset:
             for design in designs:
                 onset = sweep_analysis.find_float_onset(
                     args.scenario, min(speeds), max(speeds), out, overrides=design, contact=args.contact,
-                    settings=settings, tolerance_rpm=args.tolerance, kinds=kinds,
-                    scheduler=client if client is not None else sweep.SYNCHRONOUS, progress=not args.no_progress)
+                    settings=settings, tolerance_rpm=args.tolerance, kinds=kinds, simulate=simulate,
+                    scheduler=target, progress=not args.no_progress)
                 onsets.append((design, onset))
     print(f"{len(report.computed)} run, {len(report.skipped)} skipped (finished before), {len(report.failed)} failed "
           f"in {report.elapsed_s:.1f} s")

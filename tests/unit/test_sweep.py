@@ -8,6 +8,7 @@ import h5py
 import numpy as np
 import pytest
 from scipy.integrate import quad
+from scipy.optimize import brentq
 
 from contact.errors import ParameterError, SimulationError
 from vtmodel import engines, sweep, sweep_analysis
@@ -22,8 +23,11 @@ class TinyResults(types.SimpleNamespace):
                 handle[name] = getattr(self, name)
 
 
+SEAT_OFFSET = 0.3e-3  # [m] the synthetic valve leaves its seat where the cam lift exceeds this
+
+
 def tiny_simulate(params, *, engine_speed_rpm, contact="hertz", log=None, fail_at=(), interrupt_at=(), samples=721):
-    """Valve follows the lift law rigidly; seat closes when the lift returns to zero."""
+    """Valve follows the lift law rigidly, offset by SEAT_OFFSET; it is seated where its lift is <= 0."""
     if log is not None:
         with open(log, "a") as handle:
             handle.write(f"{engine_speed_rpm!r}\n")
@@ -34,8 +38,9 @@ def tiny_simulate(params, *, engine_speed_rpm, contact="hertz", log=None, fail_a
     omega = engine_speed_rpm * math.pi / 60.0
     theta = np.linspace(-math.pi, math.pi, samples)
     s, ds, _ = params.cam.law.derivatives(theta)
-    lifted = s > 0.0
-    return TinyResults(time=(theta - theta[0]) / omega, cam_angle=theta, valve_lift=s, valve_velocity=ds * omega,
+    lifted = s > SEAT_OFFSET
+    return TinyResults(time=(theta - theta[0]) / omega, cam_angle=theta, valve_lift=s - SEAT_OFFSET,
+                       valve_velocity=ds * omega,
                        seat_force=np.where(lifted, 0.0, params.spring.preload),
                        cam_contact_force=np.where(lifted, 100.0, 0.0), events=[])
 
@@ -128,20 +133,32 @@ def test_make_cases_grid_parse_speeds():
 # --- summary metrics --------------------------------------------------------------------------------------------
 
 
-def test_seating_velocity_is_the_closing_speed_and_scales_with_speed():
+def test_seating_velocity_is_the_closing_speed_at_landing():
+    """Rigid synthetic valve: it lands where s(theta_c) = SEAT_OFFSET on the closing flank, at omega |s'(theta_c)|."""
     params = engines.get()
-    slow = sweep_analysis.summarize_results(tiny_simulate(params, engine_speed_rpm=2000.0, samples=20001),
-                                            params=params, engine_speed_rpm=2000.0)
-    fast = sweep_analysis.summarize_results(tiny_simulate(params, engine_speed_rpm=4000.0, samples=20001),
-                                            params=params, engine_speed_rpm=4000.0)
-    assert slow["seat_impacts"] == 1
-    # Rigid follower: seating speed = omega |s'| at the closing point; s' -> 0 at a smooth cam's closing, so take
-    # the sample before contact and compare with the exact value there (the ratio is exactly 2 by linearity).
-    assert fast["seating_velocity"] / slow["seating_velocity"] == pytest.approx(2.0, rel=1e-12)
-    assert slow["valve_lift_max"] == pytest.approx(params.cam.law.max_lift, rel=1e-6)
-    assert {"friction_energy_per_revolution", "film_thickness_min"} <= set(slow["unavailable"])
-    assert "film_thickness_min" not in slow
-    json.dumps(slow, allow_nan=False)  # JSON-safe, no NaN
+    law = params.cam.law
+    closing = brentq(lambda t: float(law.lift(np.array([t]))[0]) - SEAT_OFFSET, 0.0, law.theta_close)
+    slope = float(law.derivatives(np.array([closing]))[1][0])
+    for rpm in (2000.0, 4000.0):
+        summary = sweep_analysis.summarize_results(tiny_simulate(params, engine_speed_rpm=rpm, samples=20001),
+                                                   params=params, engine_speed_rpm=rpm)
+        assert summary["seat_impacts"] == 1
+        # linear interpolation between samples 0.018 deg apart: relative error ~1e-5; 1e-4 stated
+        assert summary["seating_velocity"] == pytest.approx(rpm * math.pi / 60.0 * abs(slope), rel=1e-4)
+    assert summary["valve_lift_max"] == pytest.approx(law.max_lift - SEAT_OFFSET, rel=1e-6)
+    assert summary["seat_force_max"] == params.spring.preload
+    assert {"friction_energy_per_revolution", "film_thickness_min"} <= set(summary["unavailable"])
+    assert "film_thickness_min" not in summary
+    json.dumps(summary, allow_nan=False)  # JSON-safe, no NaN
+
+
+def test_frictionless_contact_reports_friction_as_unavailable():
+    params = engines.get()
+    results = tiny_simulate(params, engine_speed_rpm=3000.0)
+    results.cam_friction_force = np.zeros(results.time.size)
+    summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
+    assert "frictionless" in summary["unavailable"]["mean_friction_torque"]
+    assert "mean_friction_torque" not in summary
 
 
 def test_friction_energy_per_revolution_against_quadrature():
@@ -160,12 +177,17 @@ def test_friction_energy_per_revolution_against_quadrature():
 def test_summary_rejects_non_finite_and_counts_events():
     params = engines.get()
     results = tiny_simulate(params, engine_speed_rpm=3000.0)
-    results.events = [{"kind": "valve_float", "start_angle": 0.1, "end_angle": 0.3},
-                      types.SimpleNamespace(kind="valve_float", start_angle=0.5, end_angle=0.6)]
+    results.events = [{"kind": "valve_float", "start_angle": 0.1, "end_angle": 0.3, "max_gap": 2e-4},
+                      types.SimpleNamespace(kind="valve_float", start_angle=0.5, end_angle=0.6, max_gap=1e-3),
+                      types.SimpleNamespace(kind="seat_bounce", start_angle=1.5, end_angle=1.6, max_gap=5e-3)]
     summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
-    assert summary["event_counts"] == {"valve_float": 2}
+    assert summary["event_counts"] == {"valve_float": 2, "seat_bounce": 1}
     assert summary["separation_angle"]["valve_float"] == pytest.approx(0.3)
-    assert sweep_analysis.separates(summary) and not sweep_analysis.separates(summary, kinds=("cam_jump",))
+    assert summary["separation_max_gap"] == {"valve_float": 1e-3, "seat_bounce": 5e-3}
+    assert sweep_analysis.separates(summary) and not sweep_analysis.separates(summary, kinds=("cam_tappet_jump",))
+    assert sweep_analysis.separates(summary, min_gap=1e-3) and not sweep_analysis.separates(summary, min_gap=2e-3)
+    with pytest.raises(ParameterError, match="min_gap"):
+        sweep_analysis.separates(summary, min_gap=-1.0)
     results.valve_velocity = results.valve_velocity.copy()
     results.valve_velocity[7] = np.nan
     with pytest.raises(SimulationError, match="valve_velocity is not finite at sample 7"):
