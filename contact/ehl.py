@@ -40,7 +40,7 @@ from .asperity import Surfaces, asperity_area_fraction
 from .elasticity import hertz_half_width
 from .errors import ContactSolverError, ParameterError
 from .friction import shear_stresses
-from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, solve
+from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
 from .rheology import Lubricant
 
 #: Martin's rigid isoviscous load coefficient with the Reynolds outlet condition.
@@ -460,7 +460,7 @@ class TransientLineContact:
     """
 
     def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
-                 scheme="bdf2", tolerance=1e-8, max_iterations=40, max_substep_levels=4):
+                 scheme="bdf2", tolerance=1e-7, max_iterations=40, max_substep_levels=4):
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
         self.lubricant = _check_lubricant(lubricant)
         self.rigid = bool(rigid)
@@ -473,6 +473,8 @@ class TransientLineContact:
         self.max_substep_levels = int(max_substep_levels)
         self.system: ReynoldsSystem | None = None
         self._state: dict | None = None
+        # Cache of LU factors used as the preconditioner (not part of the history).
+        self.workspace = Workspace()
 
     # ------------------------------------------------------------ properties
     @property
@@ -540,6 +542,7 @@ class TransientLineContact:
             half = RIGID_INLET * a
         domain = self._domain_override or (-half, half)
         scales = Scales(length=length, radius=radius, reduced_modulus=e_red)
+        self.workspace = Workspace()
         self.system = ReynoldsSystem(_grid(domain, self.nodes), scales, lub, rigid=self.rigid,
                                      surfaces=self.surfaces)
         curvature = scales.radius / (2.0 * radius)
@@ -572,7 +575,8 @@ class TransientLineContact:
 
     def _solve_or_raise(self, P, H0, op, *, inputs):
         try:
-            return solve(self.system, P, H0, op, tolerance=self.tolerance, max_iterations=80)
+            return solve(self.system, P, H0, op, tolerance=self.tolerance, max_iterations=80,
+                         workspace=self.workspace)
         except NewtonFailure as err:
             raise ContactSolverError(f"transient initialisation failed: {err}", inputs=inputs,
                                      state=err.state) from None
@@ -581,15 +585,18 @@ class TransientLineContact:
     def snapshot(self) -> dict:
         """A deep copy of the full history state (restore with :meth:`restore`)."""
         self._require_initialised()
-        return copy.deepcopy({"state": self._state, "system": self.system})
+        # The discrete system is immutable after initialise() (only scratch buffers), so it is
+        # shared, not copied; the history state is deep-copied.
+        return {"state": copy.deepcopy(self._state), "system": self.system}
 
     def restore(self, snapshot: dict) -> None:
         """Return to a state saved by :meth:`snapshot` (the snapshot stays reusable)."""
         if not isinstance(snapshot, dict) or "state" not in snapshot:
             raise ParameterError("snapshot", type(snapshot).__name__, "", "a dict from snapshot()")
-        restored = copy.deepcopy(snapshot)
-        self._state = restored["state"]
-        self.system = restored["system"]
+        self._state = copy.deepcopy(snapshot["state"])
+        if self.system is not snapshot["system"]:
+            self.system = snapshot["system"]
+            self.workspace = Workspace()
 
     # ------------------------------------------------------------ stepping
     def step(self, dt, *, radius, entrainment_speed, sliding_speed=0.0, load_per_length=None, h0=None,
@@ -691,10 +698,24 @@ class TransientLineContact:
             H0 = state["H0"]
         else:
             H0 = mode[1] / sc.film
-        result = solve(self.system, state["P"], H0, op, tolerance=self.tolerance,
-                       max_iterations=self.max_iterations)
+        guesses = [(state["P"], H0)]
+        if state.get("P_old") is not None and state["dt_old"]:
+            # First try a linear extrapolation of the history (projected on P >= 0).
+            ratio = dt / state["dt_old"]
+            P_guess = np.maximum(state["P"] + ratio * (state["P"] - state["P_old"]), 0.0)
+            H0_guess = state["H0"] + ratio * (state["H0"] - state["H0_old"]) if mode[0] == "load" else H0
+            guesses.insert(0, (P_guess, H0_guess))
+        for k, (P_guess, H0_guess) in enumerate(guesses):
+            try:
+                result = solve(self.system, P_guess, H0_guess, op, tolerance=self.tolerance,
+                               max_iterations=self.max_iterations, workspace=self.workspace)
+                break
+            except NewtonFailure:
+                if k == len(guesses) - 1:
+                    raise
         new = dict(state)
         new.update(time=state["time"] + dt, q_old=state["q"], dt_old=dt, q=self._mass(result),
+                   P_old=state["P"], H0_old=state["H0"],
                    P=result.P.copy(), H0=float(result.H0), H=result.evaluation.film.copy(), radius=radius,
                    speed=speed, steps=state["steps"] + 1)
         w_film, w_asp = self.system.load(result.P, result.evaluation.asperity)

@@ -42,7 +42,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy import linalg
+from scipy.linalg import lapack
 
 from . import rheology
 from .asperity import Surfaces, asperity_pressure, asperity_pressure_derivative
@@ -52,6 +54,8 @@ from .rheology import Lubricant
 #: Exponent cap for the viscosity evaluation (the pressure is capped so that
 #: eta/eta0 <= exp(_LOG_VISCOSITY_CAP)); only reached by absurd Newton trial iterates.
 _LOG_VISCOSITY_CAP = 600.0
+#: Relative GMRES tolerance of the load-stiffness sensitivity solve.
+STIFFNESS_TOLERANCE = 1e-3
 
 
 class NewtonFailure(Exception):
@@ -135,10 +139,11 @@ class Evaluation:
 
     residual: np.ndarray
     film: np.ndarray
-    jac_p: np.ndarray
-    jac_h: np.ndarray
+    jac_p: np.ndarray | None
+    jac_h: np.ndarray | None
     asperity: np.ndarray
     asperity_derivative: np.ndarray
+    parts: dict | None = None  # intermediates kept for :meth:`ReynoldsSystem.complete`
 
 
 class ReynoldsSystem:
@@ -173,6 +178,9 @@ class ReynoldsSystem:
         alpha = lubricant.alpha if lubricant.viscosity != "isoviscous" else 0.0
         self._pressure_cap = (_LOG_VISCOSITY_CAP / alpha / scales.pressure) if alpha > 0 else np.inf
         self._couette_bands = {1: self._upwind_bands(+1), -1: self._upwind_bands(-1)}
+        # Work buffer and its (5, N) sliding view for band products: window[k, i] = v[i + k - 2].
+        self._pad = np.zeros(self.nodes + 4)
+        self._window = sliding_window_view(self._pad, self.nodes)
 
     # ------------------------------------------------------------------ pieces
     def _upwind_bands(self, direction: int) -> np.ndarray:
@@ -205,17 +213,37 @@ class ReynoldsSystem:
         return H0 + curvature * self.X2 + self.elastic(P)
 
     def properties(self, P: np.ndarray):
-        """rho_bar, d rho_bar/dP, 1/eta_bar, d(1/eta_bar)/dP at scaled pressures P."""
+        """rho_bar, d rho_bar/dP, 1/eta_bar and d(1/eta_bar)/dP at scaled pressures P >= 0.
+
+        Evaluated through ln(eta) so that 1/eta underflows to 0 instead of eta
+        overflowing; the laws are those of :mod:`contact.rheology`.
+        """
         p_ref = self.scales.pressure
         lub = self.lubricant
-        p = np.minimum(P, self._pressure_cap) * p_ref
-        rho = rheology.density(p, lub) / lub.rho0
-        drho = rheology.density_derivative(p, lub) * (p_ref / lub.rho0)
-        eta = rheology.viscosity(p, lub) / lub.eta0
-        deta = rheology.viscosity_derivative(p, lub) * (p_ref / lub.eta0)
-        deta = np.where(P > self._pressure_cap, 0.0, deta)
-        inv_eta = 1.0 / eta
-        return rho, drho, inv_eta, -deta * inv_eta**2
+        p = P * p_ref
+        if lub.viscosity == "roelands":
+            c = rheology.ROELANDS_PRESSURE_COEFFICIENT
+            ln_ratio = np.log(lub.eta0) - rheology.ROELANDS_LN_ETA_INFINITY
+            z = lub.alpha / (c * ln_ratio)
+            base = 1.0 + c * p
+            power = base**z
+            inv_eta = np.exp(-ln_ratio * (power - 1.0))
+            dln_eta = ln_ratio * z * c * power / base * p_ref
+        elif lub.viscosity == "barus":
+            inv_eta = np.exp(-lub.alpha * p)
+            dln_eta = lub.alpha * p_ref
+        else:
+            inv_eta = np.ones_like(P)
+            dln_eta = 0.0
+        if lub.compressible:
+            a, b = rheology.DOWSON_HIGGINSON_A, rheology.DOWSON_HIGGINSON_B
+            denominator = 1.0 / (1.0 + b * p)
+            rho = 1.0 + a * p * denominator
+            drho = a * denominator**2 * p_ref
+        else:
+            rho = np.ones_like(P)
+            drho = np.zeros_like(P)
+        return rho, drho, inv_eta, -dln_eta * inv_eta
 
     def asperity(self, H: np.ndarray):
         """Scaled asperity pressure and its H-derivative (zeros for smooth surfaces)."""
@@ -230,25 +258,24 @@ class ReynoldsSystem:
 
     # ------------------------------------------------------------------ system
     def evaluate(self, P: np.ndarray, H0: float, op: Operating, *, jacobian: bool = True) -> Evaluation:
-        """Residual R (boundary rows: P) and the banded local Jacobians w.r.t. P and H."""
+        """Residual R (boundary rows: P) and, if asked, the banded local Jacobians w.r.t. P and H."""
         n = self.nodes
-        dx2 = self.dX**2
+        inv_dx2 = 1.0 / self.dX**2
         H = self.film(P, H0, op.curvature)
         rho, drho, inv_eta, dinv_eta = self.properties(P)
         Hc = np.maximum(H, 0.0)
-        eps = rho * Hc**3 * inv_eta
+        H2 = Hc * Hc
+        rho_inv_eta = rho * inv_eta
+        eps = rho_inv_eta * H2 * Hc
         q = rho * H
         face = 0.5 * (eps[:-1] + eps[1:])
+        dP = np.diff(P)
+        flux = face * dP
         residual = np.empty(n)
-        dP_right = P[2:] - P[1:-1]
-        dP_left = P[1:-1] - P[:-2]
-        residual[1:-1] = (face[1:] * dP_right - face[:-1] * dP_left) / dx2
+        residual[1:-1] = (flux[1:] - flux[:-1]) * inv_dx2
         bands = self._couette_bands[1 if op.kappa_u >= 0.0 else -1]
-        couette = bands[2] * q
-        couette[2:] += bands[0, 2:] * q[:-2]
-        couette[1:] += bands[1, 1:] * q[:-1]
-        couette[:-1] += bands[3, :-1] * q[1:]
-        couette[:-2] += bands[4, :-2] * q[2:]
+        self._pad[2:-2] = q
+        couette = np.einsum("ij,ij->j", bands, self._window)
         residual -= op.kappa_u * couette
         if op.time_coefficient:
             residual -= op.time_coefficient * q
@@ -257,35 +284,56 @@ class ReynoldsSystem:
         residual[0] = P[0]
         residual[-1] = P[-1]
         pa, dpa = self.asperity(H)
-        if not jacobian:
-            return Evaluation(residual, H, None, None, pa, dpa)
-        # d residual / d eps_{i+o} and / d q_{i+o}, then chain rule to P and H.
+        parts = dict(H=H, Hc=Hc, H2=H2, rho=rho, drho=drho, inv_eta=inv_eta, dinv_eta=dinv_eta,
+                     rho_inv_eta=rho_inv_eta, face=face, dP=dP, bands=bands, op=op)
+        ev = Evaluation(residual, H, None, None, pa, dpa, parts)
+        if jacobian:
+            self.complete(ev)
+        return ev
+
+    def complete(self, ev: Evaluation) -> Evaluation:
+        """Add the Jacobian bands to an evaluation made with ``jacobian=False`` (in place)."""
+        if ev.jac_p is not None:
+            return ev
+        n = self.nodes
+        inv_2dx2 = 0.5 / self.dX**2
+        k = ev.parts
+        op = k["op"]
+        dP_left = k["dP"][:-1]
+        dP_right = k["dP"][1:]
+        # d residual / d eps_{i+o} (o = -1, 0, 1) and / d q_{i+o}, then the chain rule to P and H.
         d_eps = np.zeros((5, n))
-        d_eps[1, 1:-1] = -dP_left / (2 * dx2)
-        d_eps[2, 1:-1] = (dP_right - dP_left) / (2 * dx2)
-        d_eps[3, 1:-1] = dP_right / (2 * dx2)
-        d_q = -op.kappa_u * bands
+        d_eps[1, 1:-1] = -dP_left * inv_2dx2
+        d_eps[2, 1:-1] = (dP_right - dP_left) * inv_2dx2
+        d_eps[3, 1:-1] = dP_right * inv_2dx2
+        d_q = -op.kappa_u * k["bands"]
         d_q[2] -= op.time_coefficient
         d_q[:, 0] = 0.0
         d_q[:, -1] = 0.0
-        deps_dP = Hc**3 * (drho * inv_eta + rho * dinv_eta)
-        deps_dH = 3.0 * rho * Hc**2 * inv_eta
-        dq_dP = drho * H
-        dq_dH = rho
-        jac_p = np.zeros((5, n))
-        jac_h = np.zeros((5, n))
-        for o in range(-2, 3):
-            lo, hi = max(0, -o), min(n, n - o)
-            rows = slice(lo, hi)
-            cols = slice(lo + o, hi + o)
-            jac_p[o + 2, rows] = d_eps[o + 2, rows] * deps_dP[cols] + d_q[o + 2, rows] * dq_dP[cols]
-            jac_h[o + 2, rows] = d_eps[o + 2, rows] * deps_dH[cols] + d_q[o + 2, rows] * dq_dH[cols]
-        jac_p[1, 1:-1] += face[:-1] / dx2
-        jac_p[2, 1:-1] -= (face[:-1] + face[1:]) / dx2
-        jac_p[3, 1:-1] += face[1:] / dx2
+        Hc, H2 = k["Hc"], k["H2"]
+        deps_dP = H2 * Hc * (k["drho"] * k["inv_eta"] + k["rho"] * k["dinv_eta"])
+        deps_dH = 3.0 * k["rho_inv_eta"] * H2
+        dq_dP = k["drho"] * k["H"]
+        dq_dH = k["rho"]
+        window = self._window
+        pad = self._pad
+        pad[2:-2] = deps_dP
+        jac_p = d_eps * window
+        pad[2:-2] = dq_dP
+        jac_p += d_q * window
+        pad[2:-2] = deps_dH
+        jac_h = d_eps * window
+        pad[2:-2] = dq_dH
+        jac_h += d_q * window
+        face = k["face"]
+        two = 2.0 * inv_2dx2
+        jac_p[1, 1:-1] += face[:-1] * two
+        jac_p[2, 1:-1] -= (face[:-1] + face[1:]) * two
+        jac_p[3, 1:-1] += face[1:] * two
         jac_p[2, 0] = 1.0
         jac_p[2, -1] = 1.0
-        return Evaluation(residual, H, jac_p, jac_h, pa, dpa)
+        ev.jac_p, ev.jac_h = jac_p, jac_h
+        return ev
 
     def dense_jacobian(self, ev: Evaluation) -> np.ndarray:
         """dR/dP as a dense matrix: local bands plus the H bands times the influence matrix."""
@@ -320,8 +368,217 @@ class NewtonResult:
     stiffness: float  # -dW/dH0 (dimensionless)
 
 
+class Workspace:
+    """Reusable factorisation of a recent Newton matrix (the preconditioner).
+
+    The transient solver keeps one per contact so that consecutive time steps
+    reuse the LU factors: a Newton system is solved by GMRES preconditioned
+    with the stored factors, and the factors are refreshed (one dense LU) only
+    when GMRES does not converge in ``max_krylov`` iterations.
+
+    Attributes
+    ----------
+    factorisations : int
+        Dense LU factorisations done so far.
+    krylov_iterations : int
+        GMRES iterations done so far.
+    """
+
+    def __init__(self, max_krylov: int = 12, krylov_tolerance: float = 1e-4):
+        self.lu = None
+        self.size = None
+        self.max_krylov = int(max_krylov)
+        self.krylov_tolerance = float(krylov_tolerance)
+        self.factorisations = 0
+        self.krylov_iterations = 0
+
+    def reset(self):
+        """Forget the stored factors."""
+        self.lu = None
+        self.size = None
+
+    def copy(self) -> Workspace:
+        """A copy sharing the (read-only) factors."""
+        other = Workspace(self.max_krylov, self.krylov_tolerance)
+        other.lu, other.size = self.lu, self.size
+        other.factorisations, other.krylov_iterations = self.factorisations, self.krylov_iterations
+        return other
+
+
+def _band_product(bands: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """sum_o bands[o+2, i] v[i+o] for the five offsets o = -2..2."""
+    out = bands[2] * v
+    out[2:] += bands[0, 2:] * v[:-2]
+    out[1:] += bands[1, 1:] * v[:-1]
+    out[:-1] += bands[3, :-1] * v[1:]
+    out[:-2] += bands[4, :-2] * v[2:]
+    return out
+
+
+def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iterations: int):
+    """Right-preconditioned GMRES from x = 0 (classical Gram-Schmidt twice, Givens rotations).
+
+    Returns
+    -------
+    x : ndarray
+        Approximate solution.
+    converged : bool
+        ||rhs - A x|| <= tolerance ||rhs|| (estimated by the rotated residual).
+    iterations : int
+    """
+    n = rhs.size
+    beta = float(np.sqrt(rhs @ rhs))
+    if beta == 0.0:
+        return np.zeros(n), True, 0
+    m = max_iterations
+    basis = np.empty((m + 1, n))
+    directions = np.empty((m, n))
+    r = np.zeros((m + 1, m))
+    cs = np.zeros(m)
+    sn = np.zeros(m)
+    g = np.zeros(m + 1)
+    g[0] = beta
+    basis[0] = rhs / beta
+    converged = False
+    j = 0
+    for j in range(m):
+        directions[j] = precondition(basis[j])
+        w = matvec(directions[j])
+        h = basis[: j + 1] @ w
+        w -= h @ basis[: j + 1]
+        h2 = basis[: j + 1] @ w
+        w -= h2 @ basis[: j + 1]
+        h += h2
+        norm_w = float(np.sqrt(w @ w))
+        column = np.empty(j + 2)
+        column[: j + 1] = h
+        column[j + 1] = norm_w
+        for i in range(j):  # previous rotations
+            a, b = column[i], column[i + 1]
+            column[i] = cs[i] * a + sn[i] * b
+            column[i + 1] = -sn[i] * a + cs[i] * b
+        a, b = column[j], column[j + 1]
+        radius = float(np.hypot(a, b))
+        if radius == 0.0 or not np.isfinite(radius):
+            return np.zeros(n), False, j + 1
+        cs[j], sn[j] = a / radius, b / radius
+        column[j], column[j + 1] = radius, 0.0
+        g[j + 1] = -sn[j] * g[j]
+        g[j] = cs[j] * g[j]
+        r[: j + 1, j] = column[: j + 1]
+        if abs(g[j + 1]) <= tolerance * beta or norm_w <= 1e-14 * beta:
+            converged = True
+            break
+        basis[j + 1] = w / norm_w
+    k = j + 1
+    y = linalg.solve_triangular(r[:k, :k], g[:k], check_finite=False)
+    return y @ directions[:k], converged, k
+
+
+class _NewtonMatrix:
+    """The (scaled, active-set) Newton matrix at one iterate, as an operator and densely."""
+
+    def __init__(self, system: ReynoldsSystem, ev: Evaluation, scale_c, active, load_scale, load_mode):
+        self.system = system
+        self.ev = ev
+        self.scale_c = scale_c
+        self.active = active
+        self.rows = np.flatnonzero(active)
+        self.load_scale = load_scale
+        self.load_mode = load_mode
+        n = system.nodes
+        self.n = n
+        self.size = n + 1 if load_mode else n
+        dRdH0 = ev.jac_h.sum(axis=0)
+        dRdH0[0] = dRdH0[-1] = 0.0
+        self.column = dRdH0
+        # Scaled bands with the active rows replaced by identity rows (for fast products).
+        self._bands_p = ev.jac_p * scale_c
+        self._bands_p[:, self.rows] = 0.0
+        self._bands_p[2, self.rows] = 1.0
+        self._bands_h = ev.jac_h * scale_c
+        self._bands_h[:, self.rows] = 0.0
+        self._column_scaled = dRdH0 * scale_c
+        self._column_scaled[self.rows] = 0.0
+        if load_mode:
+            dpa = ev.asperity_derivative
+            self.load_row = system.dX * (1.0 + (system.elastic(dpa) if system.kernel is not None else 0.0))
+            self.load_corner = system.dX * dpa.sum()
+
+    def _banded(self, bands: np.ndarray, v: np.ndarray) -> np.ndarray:
+        self.system._pad[2:-2] = v
+        return np.einsum("ij,ij->j", bands, self.system._window)
+
+    def matvec(self, v: np.ndarray) -> np.ndarray:
+        n = self.n
+        vp = v[:n]
+        out = self._banded(self._bands_p, vp)
+        if self.system.kernel is not None:
+            out += self._banded(self._bands_h, self.system.kernel.apply(vp))
+        if not self.load_mode:
+            return out
+        result = np.empty(n + 1)
+        result[:n] = out + self._column_scaled * v[n]
+        result[n] = (self.load_row @ vp + self.load_corner * v[n]) / self.load_scale
+        return result
+
+    def dense(self, J: np.ndarray | None = None) -> np.ndarray:
+        n = self.n
+        if J is None:
+            J = self.system.dense_jacobian(self.ev)
+        A = np.empty((self.size, self.size))
+        A[:n, :n] = J * self.scale_c[:, None]
+        A[self.rows, :n] = 0.0
+        A[self.rows, self.rows] = 1.0
+        if self.load_mode:
+            A[:n, n] = self.column * self.scale_c
+            A[self.rows, n] = 0.0
+            A[n, :n] = self.load_row / self.load_scale
+            A[n, n] = self.load_corner / self.load_scale
+        return A
+
+
+def _jacobian_diagonal(system: ReynoldsSystem, ev: Evaluation) -> np.ndarray:
+    """Diagonal of dR/dP (local bands plus the elastic part) without forming the matrix."""
+    diag = ev.jac_p[2].copy()
+    if system.kernel is not None:
+        k = system.kernel.column
+        n = system.nodes
+        diag += ev.jac_h[2] * k[0]
+        diag[1:] += ev.jac_h[1, 1:] * k[1]
+        diag[:-1] += ev.jac_h[3, :-1] * k[1]
+        if n > 2:
+            diag[2:] += ev.jac_h[0, 2:] * k[2]
+            diag[:-2] += ev.jac_h[4, :-2] * k[2]
+    return diag
+
+
+def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, stats: dict,
+                  tolerance: float | None = None) -> np.ndarray:
+    """Solve the Newton system: GMRES preconditioned by the stored LU, refactoring when needed."""
+    if workspace.lu is not None and workspace.size == matrix.size:
+        lu = workspace.lu
+        x, converged, its = gmres(matrix.matvec, lambda r: lapack.dgetrs(lu[0], lu[1], r)[0], rhs,
+                                  workspace.krylov_tolerance if tolerance is None else tolerance,
+                                  workspace.max_krylov)
+        workspace.krylov_iterations += its
+        stats["krylov"] = stats.get("krylov", 0) + its
+        if converged and np.all(np.isfinite(x)):
+            return x
+    A = matrix.dense()
+    if not np.all(np.isfinite(A)):
+        raise np.linalg.LinAlgError("non-finite Newton matrix")
+    lu = linalg.lu_factor(A, check_finite=False)
+    if not np.all(np.isfinite(lu[0])) or np.any(np.diag(lu[0]) == 0.0):
+        raise np.linalg.LinAlgError("singular Newton matrix")
+    workspace.lu, workspace.size = lu, matrix.size
+    workspace.factorisations += 1
+    stats["factorisations"] = stats.get("factorisations", 0) + 1
+    return linalg.lu_solve(lu, rhs, check_finite=False)
+
+
 def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, tolerance: float = 1e-8,
-          max_iterations: int = 60) -> NewtonResult:
+          max_iterations: int = 60, workspace: Workspace | None = None) -> NewtonResult:
     """Damped semismooth Newton for min(P, -c R) = 0 (and the load balance in load mode).
 
     Raises
@@ -330,6 +587,7 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
         No convergence within ``max_iterations``, or a non-finite iterate.
     """
     n = system.nodes
+    workspace = Workspace() if workspace is None else workspace
     load_mode = op.load is not None
     P = np.maximum(np.asarray(P, dtype=float).copy(), 0.0)
     P[0] = P[-1] = 0.0
@@ -337,14 +595,17 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
     interior = np.zeros(n, dtype=bool)
     interior[1:-1] = True
     load_scale = max(abs(op.load), 1e-300) if load_mode else 1.0
+    stats: dict = {}
     if load_mode and not P.any():
         # With P = 0 the linearised load balance does not see H0 (a uniform shift has no
         # Couette effect): first find the pressure for the guessed H0, then balance the load.
         fixed = Operating(op.curvature, op.kappa_u, op.time_coefficient, op.history, None)
-        P = solve(system, P, H0, fixed, tolerance=1e-4, max_iterations=max_iterations).P
+        P = solve(system, P, H0, fixed, tolerance=1e-4, max_iterations=max_iterations,
+                  workspace=Workspace(workspace.max_krylov, workspace.krylov_tolerance)).P
 
     def merit_parts(ev, P_, scale_c):
-        phi = np.where(interior, np.minimum(P_, -scale_c * ev.residual), P_)
+        phi = np.minimum(P_, -scale_c * ev.residual)
+        phi[0], phi[-1] = P_[0], P_[-1]
         if load_mode:
             w_film, w_asp = system.load(P_, ev.asperity)
             load_res = (w_film + w_asp - op.load) / load_scale
@@ -353,47 +614,30 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
         return phi, load_res
 
     ev = system.evaluate(P, H0, op)
-    last_stats = {}
+    res_value = np.inf
+    matrix = None
     for iteration in range(1, max_iterations + 1):
-        J = system.dense_jacobian(ev)
-        diag = np.abs(np.diag(J))
-        scale_c = 1.0 / np.maximum(diag, 1e-300)
+        scale_c = 1.0 / np.maximum(np.abs(_jacobian_diagonal(system, ev)), 1e-300)
         phi, load_res = merit_parts(ev, P, scale_c)
         p_scale = max(float(P.max()), 1e-12)
         res_value = max(float(np.abs(phi).max()) / p_scale, abs(load_res))
-        last_stats = {"iteration": iteration, "residual": res_value}
+        stats.update(iteration=iteration, residual=res_value)
         if not np.isfinite(res_value):
-            raise NewtonFailure("non-finite residual", _failure_state(P, H0, ev, last_stats))
-        if res_value <= tolerance and iteration > 1 or res_value <= 0.01 * tolerance:
+            raise NewtonFailure("non-finite residual", _failure_state(P, H0, ev, stats))
+        active = ~interior | (P <= -scale_c * ev.residual)
+        matrix = _NewtonMatrix(system, ev, scale_c, active, load_scale, load_mode)
+        if (res_value <= tolerance and iteration > 1) or res_value <= 0.01 * tolerance:
             break
-        active = interior & (P <= -scale_c * ev.residual)
-        active[0] = active[-1] = True
-        dRdH0 = ev.jac_h.sum(axis=0)
-        dRdH0[~interior] = 0.0
-        size = n + 1 if load_mode else n
-        A = np.empty((size, size))
-        rhs = np.empty(size)
-        A[:n, :n] = J * scale_c[:, None]
-        rhs[:n] = -ev.residual * scale_c
-        rows = np.flatnonzero(active)
-        A[rows, :n] = 0.0
-        A[rows, rows] = 1.0
-        rhs[rows] = -P[rows]
+        rhs = -scale_c * ev.residual
+        rhs[matrix.rows] = -P[matrix.rows]
         if load_mode:
-            A[:n, n] = dRdH0 * scale_c
-            A[rows, n] = 0.0
-            dpa_k = ev.asperity_derivative
-            row = system.dX * (1.0 + (system.elastic(dpa_k) if system.kernel is not None else 0.0))
-            A[n, :n] = row / load_scale
-            A[n, n] = system.dX * dpa_k.sum() / load_scale
-            rhs[n] = -load_res
+            rhs = np.append(rhs, -load_res)
         try:
-            lu = linalg.lu_factor(A, check_finite=True)
-        except (ValueError, linalg.LinAlgError) as err:
-            raise NewtonFailure(f"singular Newton matrix: {err}", _failure_state(P, H0, ev, last_stats)) from None
-        step = linalg.lu_solve(lu, rhs)
+            step = _linear_solve(matrix, rhs, workspace, stats)
+        except (ValueError, np.linalg.LinAlgError) as err:
+            raise NewtonFailure(f"Newton linear solve failed: {err}", _failure_state(P, H0, ev, stats)) from None
         if not np.all(np.isfinite(step)):
-            raise NewtonFailure("non-finite Newton step", _failure_state(P, H0, ev, last_stats))
+            raise NewtonFailure("non-finite Newton step", _failure_state(P, H0, ev, stats))
         dP = step[:n]
         dH0 = step[n] if load_mode else 0.0
         merit0 = float(np.sum(phi**2) / p_scale**2 + load_res**2)
@@ -402,7 +646,7 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
         for _ in range(12):
             P_try = np.maximum(P + omega * dP, 0.0)
             H0_try = H0 + omega * dH0
-            ev_try = system.evaluate(P_try, H0_try, op)
+            ev_try = system.evaluate(P_try, H0_try, op, jacobian=False)
             if np.all(np.isfinite(ev_try.residual)) and ev_try.film.min() > 0.0:
                 phi_t, load_t = merit_parts(ev_try, P_try, scale_c)
                 merit_t = float(np.sum(phi_t**2) / p_scale**2 + load_t**2)
@@ -413,34 +657,37 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
             omega *= 0.5
         if best is None:
             raise NewtonFailure("line search found no admissible iterate (film <= 0 or non-finite)",
-                                _failure_state(P, H0, ev, last_stats))
+                                _failure_state(P, H0, ev, stats))
         _, P, H0, ev = best
+        system.complete(ev)
     else:
         raise NewtonFailure(f"no convergence in {max_iterations} iterations (residual {res_value:.3g})",
-                            _failure_state(P, H0, ev, last_stats))
-    stiffness = _stiffness(system, ev, P, H0, op, J, scale_c, interior)
-    return NewtonResult(P, H0, ev, iteration, res_value, active=interior & (P <= 0.0), stiffness=stiffness)
+                            _failure_state(P, H0, ev, stats))
+    stiffness = _stiffness(system, matrix, workspace, stats)
+    return NewtonResult(P, H0, ev, iteration, res_value, active=matrix.active & (P <= 0.0), stiffness=stiffness)
 
 
-def _stiffness(system, ev, P, H0, op, J, scale_c, interior) -> float:
-    """-dW/dH0 at the solution with the active set frozen (dimensionless)."""
+def _stiffness(system: ReynoldsSystem, matrix: _NewtonMatrix, workspace: Workspace, stats: dict) -> float:
+    """-dW/dH0 at the solution with the active set frozen (dimensionless).
+
+    Load mode: the bordered matrix M gives M [y; z] = [0; 1] -> dW/dH0 = load_scale / z.
+    H0 mode: A y = -dR/dH0 (scaled), dW/dH0 = dX (sum y + sum dpa (1 + K y)).
+    """
     n = system.nodes
-    active = ~interior | (P <= -scale_c * ev.residual)
-    A = J * scale_c[:, None]
-    rows = np.flatnonzero(active)
-    A[rows, :] = 0.0
-    A[rows, rows] = 1.0
-    dRdH0 = ev.jac_h.sum(axis=0) * scale_c
-    dRdH0[active] = 0.0
     try:
-        dP = linalg.solve(A, -dRdH0, check_finite=True)
-    except (ValueError, linalg.LinAlgError):
-        return float("nan")
-    dpa = ev.asperity_derivative
-    dH = 1.0 + system.elastic(dP)
-    dW = system.dX * (dP.sum() + np.sum(dpa * dH))
-    del n, H0, op
-    return float(-dW)
+        if matrix.load_mode:
+            rhs = np.zeros(n + 1)
+            rhs[n] = 1.0
+            z = _linear_solve(matrix, rhs, workspace, stats, STIFFNESS_TOLERANCE)[n]
+            return float(-matrix.load_scale / z) if z != 0.0 and np.isfinite(z) else 0.0
+        rhs = -matrix.column * matrix.scale_c
+        rhs[matrix.rows] = 0.0
+        y = _linear_solve(matrix, rhs, workspace, stats, STIFFNESS_TOLERANCE)
+    except (ValueError, np.linalg.LinAlgError):
+        return 0.0
+    dpa = matrix.ev.asperity_derivative
+    dW = system.dX * (y.sum() + np.sum(dpa * (1.0 + system.elastic(y))))
+    return float(-dW) if np.isfinite(dW) else 0.0
 
 
 def _failure_state(P, H0, ev, stats) -> dict:
