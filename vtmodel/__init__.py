@@ -2,4 +2,8 @@
 
 from contact.errors import ContactSolverError, ParameterError, SimulationError, ValveTrainError
 
-__all__ = ["ContactSolverError", "ParameterError", "SimulationError", "ValveTrainError"]
+from .results import Results, load_results
+from .simulation import simulate
+
+__all__ = ["ContactSolverError", "ParameterError", "Results", "SimulationError", "ValveTrainError", "load_results",
+           "simulate"]

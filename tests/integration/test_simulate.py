@@ -1,0 +1,120 @@
+"""End-to-end runs of vtmodel.simulate: the API contract, files, errors (short runs)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import vtmodel
+from vtmodel import engines
+from vtmodel.contact_laws import CamContactLaw, HertzContact
+from vtmodel.results import REQUIRED
+
+
+@pytest.fixture(scope="module")
+def rated_run():
+    """Default engine at 3600 engine rpm over 0.6 revolution (base circle -> past the event)."""
+    return vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, revolutions=0.6)
+
+
+def test_required_channels_are_finite_1d_arrays_of_equal_length(rated_run):
+    for name in REQUIRED:
+        values = getattr(rated_run, name)
+        assert values.ndim == 1 and values.size == rated_run.time.size
+        assert np.all(np.isfinite(values))
+
+
+def test_cam_angle_starts_on_base_circle_half_a_revolution_before_nose_and_is_unwrapped(rated_run):
+    assert rated_run.cam_angle[0] == pytest.approx(-math.pi)
+    assert np.all(np.diff(rated_run.cam_angle) > 0.0)
+    omega = 3600.0 * math.pi / 60.0
+    np.testing.assert_allclose(rated_run.cam_angle, -math.pi + omega * rated_run.time, rtol=0, atol=1e-12)
+    assert rated_run.cam_angle[-1] == pytest.approx(-math.pi + 0.6 * 2 * math.pi, abs=1e-9)
+
+
+def test_cam_lift_channel_is_the_cam_law(rated_run):
+    law = engines.get().cam.law
+    np.testing.assert_allclose(rated_run.cam_lift, law.lift(rated_run.cam_angle), rtol=0, atol=1e-12)
+
+
+def test_lift_drives_the_chain(rated_run):
+    """The cam lift reaches the explicit integrator through the contact element (not a constraint)."""
+    lift = engines.get().cam.law.max_lift
+    assert rated_run.tappet_lift.max() == pytest.approx(lift, rel=0.02)
+    assert rated_run.valve_lift.max() > 0.9 * engines.get().rocker_ratio * (lift - engines.get().valve.lash)
+    assert rated_run.cam_contact_force.max() > engines.get().spring.preload
+
+
+def test_valve_rests_on_seat_with_the_preload_before_the_event(rated_run):
+    before = rated_run.cam_angle < -math.radians(100.0)
+    np.testing.assert_allclose(rated_run.seat_force[before], engines.get().spring.preload, rtol=1e-6)
+    assert np.all(rated_run.valve_seated[before] == 1)
+
+
+def test_save_and_load_give_an_equal_results(rated_run, tmp_path):
+    path = tmp_path / "run.h5"
+    rated_run.save(path)
+    loaded = vtmodel.load_results(path)
+    assert loaded == rated_run
+    assert loaded.units["valve_lift"] == "m" and loaded.units["camshaft_torque"] == "N m"
+    assert loaded.metadata["parameters"]["name"] == "gx160_ohv"
+    assert loaded.metadata["versions"]["exudyn"].startswith("1.13")
+    assert "commit" in loaded.metadata["git_revision"]
+    assert [e.kind for e in loaded.events] == [e.kind for e in rated_run.events]
+
+
+def test_contact_ehl_without_coupling_names_the_provider():
+    with pytest.raises(vtmodel.ParameterError, match="vtmodel.coupling"):
+        vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, contact="ehl")
+
+
+def test_unknown_contact_suggests_close_names():
+    with pytest.raises(vtmodel.ParameterError, match="hertz"):
+        vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, contact="herz")
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    ({"revolutions": 0.0}, "revolutions"),
+    ({"integrator": "euler"}, "integrator"),
+    ({"step_angle": -1.0}, "step_angle"),
+])
+def test_bad_input_names_the_field(kwargs, field):
+    with pytest.raises(vtmodel.ParameterError, match=field):
+        vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, **kwargs)
+
+
+class _CountingHertz(HertzContact):
+    """A Hertz law with a step hook and one extra channel, like an EHL law would have."""
+
+    needs_step_hook = True
+
+    def setup(self, context):
+        self.accepted = 0
+        self.times = []
+        self.finished = False
+
+    def accept_step(self, *args):
+        self.accepted += 1
+        self.times.append(args[0])
+        return super().accept_step(*args)
+
+    def result_channels(self):
+        return {"accepted_steps": "1"}
+
+    def sample(self):
+        return (float(self.accepted),)
+
+    def finish(self):
+        self.finished = True
+
+
+def test_contact_law_object_hooks_are_called_once_per_accepted_step():
+    params = engines.get()
+    law = _CountingHertz.from_parameters(params)
+    assert isinstance(law, CamContactLaw)
+    results = vtmodel.simulate(params, engine_speed_rpm=3600.0, revolutions=0.1, contact=law)
+    assert law.finished
+    assert law.accepted == results.metadata["statistics"]["steps"]
+    assert np.all(np.diff(law.times) > 0.0)
+    assert results.accepted_steps[-1] == law.accepted
+    assert results.units["accepted_steps"] == "1"

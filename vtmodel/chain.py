@@ -1,0 +1,560 @@
+"""The valve-train chain as 1-D mass points with spring-dampers and unilateral contacts (SPEC section 2).
+
+The chain is first described as plain data (:class:`ChainModel`, built by
+:func:`build_chain_model` from an :class:`~vtmodel.parameters.EngineParameters`),
+then put into an Exudyn system by :func:`add_chain_to_exudyn`.
+
+Coordinates and the rocker ratio
+--------------------------------
+Every coordinate is a displacement in the opening direction.  Exudyn's
+``CoordinateSpringDamper`` joins two coordinates one to one and cannot apply a
+lever ratio, so the valve side of the rocker is *referred to the pushrod side*:
+the Exudyn coordinate of the valve is q_v = z_v / r (z_v the physical valve
+lift, r = valve_arm / pushrod_arm), its Exudyn mass is r^2 m, and every
+stiffness, damping and force on the valve side is multiplied by r^2 (stiffness,
+damping) or r (force) and every length divided by r.  This is exact for the
+linear lever (virtual work: F_valve dz_v = (r F_valve) dq_v).  The tappet,
+pushrod and rocker are not scaled; the rocker coordinate is the motion of its
+pushrod cup and its mass the equivalent I / a^2.  ``Body.scale`` maps an
+Exudyn coordinate to the physical one.
+
+Elements per layout
+-------------------
+``pushrod``: cam -(contact)- tappet -(2 k_p, 2 c_p)- pushrod -(2 k_p, 2 c_p)- rocker
+-(tip contact with lash, k_rocker in series with k_stem)- valve -(spring with preload,
+seat contact)- ground.  The pushrod's mass sits at its middle between two halves of
+its stiffness (the halves in series give k_p).
+``two_mass``: cam -(contact)- m1 -(tip contact with lash: rocker.stiffness in series with
+the stem, through the ratio)- m2 -(spring, seat)- ground.
+``bucket``: cam -(contact, with the lash if ``lash_location == "cam"``)- bucket -(tip
+contact, stem stiffness)- valve -(spring, seat)- ground.
+
+The valve mass includes one third of the spring mass.  The valve spring force is
+F0 + k_s (z_v - z_rest), with z_rest = -F0 / k_seat the seated rest position, so
+that at rest the valve sits on its seat with the installed load F0 on the seat.
+Gravity is neglected (weights are < 0.5 N against a 55 N preload).  Contacts are
+unilateral penalty elements: force = max(0, k closure + c d(closure)/dt) while
+closed, zero while open (no tension).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from contact.errors import ParameterError
+
+TWO_PI = 2.0 * math.pi
+BORE_FRICTION_VELOCITY = 1.0e-3
+"""Velocity scale of the tanh-regularised Coulomb friction in the tappet bore [m/s]."""
+
+
+def _series(first: float, second: float) -> float:
+    """Series combination 1 / (1/a + 1/b) (0 if either is 0)."""
+    if first <= 0.0 or second <= 0.0:
+        return 0.0
+    return first * second / (first + second)
+
+
+# --- cam kinematics table -------------------------------------------------------
+
+
+class CamTable:
+    """Fast scalar lift s, s', s'' of a cam by periodic quintic Hermite interpolation.
+
+    The cam law is sampled once (``samples`` points over a revolution, s, s' and
+    s'' at each node) and interpolated by the quintic Hermite polynomial of each
+    interval, which reproduces s, s', s'' continuously with errors of order
+    h^6, h^5, h^4 (h the node spacing; 3e-10 m on s'' scale for 7200 nodes on
+    the default cam).  One call costs about a microsecond in pure Python,
+    versus tens of microseconds for the numpy cam law on a scalar.
+
+    Parameters
+    ----------
+    cam : vtmodel.cam.Cam
+    samples : int
+        Nodes per revolution (default 7200, i.e. every 0.05 deg).
+    """
+
+    def __init__(self, cam, samples: int = 7200):
+        samples = int(samples)
+        if samples < 360:
+            raise ParameterError("CamTable.samples", samples, "-", ">= 360")
+        self.samples = samples
+        self.spacing = TWO_PI / samples
+        theta = -math.pi + self.spacing * np.arange(samples + 1)
+        s, ds, d2s = cam.derivatives(theta)
+        h = self.spacing
+        p0, p1 = s[:-1], s[1:]
+        v0, v1 = ds[:-1] * h, ds[1:] * h
+        a0, a1 = d2s[:-1] * h * h, d2s[1:] * h * h
+        # coefficients of p(t) = sum c_k t^k on t in [0, 1] (quintic Hermite)
+        c0 = p0
+        c1 = v0
+        c2 = 0.5 * a0
+        c3 = -10.0 * p0 - 6.0 * v0 - 1.5 * a0 + 10.0 * p1 - 4.0 * v1 + 0.5 * a1
+        c4 = 15.0 * p0 + 8.0 * v0 + 1.5 * a0 - 15.0 * p1 + 7.0 * v1 - a1
+        c5 = -6.0 * p0 - 3.0 * v0 - 0.5 * a0 + 6.0 * p1 - 3.0 * v1 + 0.5 * a1
+        self._coefficients = [tuple(map(float, row)) for row in np.column_stack([c0, c1, c2, c3, c4, c5])]
+
+    def __call__(self, theta: float):
+        """(s, s', s'') [m, m/rad, m/rad^2] at the cam angle ``theta`` [rad, any value]."""
+        x = (theta + math.pi) / self.spacing
+        index = math.floor(x)
+        t = x - index
+        c0, c1, c2, c3, c4, c5 = self._coefficients[index % self.samples]
+        h = self.spacing
+        s = c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * c5))))
+        ds = (c1 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * 5.0 * c5)))) / h
+        d2s = (2.0 * c2 + t * (6.0 * c3 + t * (12.0 * c4 + t * 20.0 * c5))) / (h * h)
+        return s, ds, d2s
+
+
+# --- plain-data chain -------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Body:
+    """A mass point of the chain.
+
+    Parameters
+    ----------
+    name : str
+    mass : float  Mass in the Exudyn (pushrod-side referred) coordinate [kg].
+    scale : float  Physical displacement = scale * coordinate [-] (r for the valve, else 1).
+    """
+
+    name: str
+    mass: float
+    scale: float = 1.0
+
+
+@dataclass(frozen=True)
+class Spring:
+    """Bilateral linear spring-damper between bodies ``lower`` and ``upper`` (index, or -1 = ground).
+
+    Force (compression positive) = stiffness (q_lower - q_upper - offset) + damping (v_lower - v_upper),
+    in referred units [N, N/m, N s/m, m].
+    """
+
+    name: str
+    lower: int
+    upper: int
+    stiffness: float
+    damping: float
+    offset: float = 0.0
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Unilateral penalty contact: ``driver`` pushes ``driven`` in the opening direction.
+
+    closure = q_driver - q_driven - clearance (referred units); force = max(0, k closure + c rate)
+    while closure > 0, else 0.  ``driver = -1`` is the ground (the seat).  ``scale`` converts the
+    referred force into the physical force at the contact (force_physical = force / scale).
+    """
+
+    name: str
+    driver: int
+    driven: int
+    stiffness: float
+    damping: float
+    clearance: float = 0.0
+    scale: float = 1.0
+
+
+@dataclass(frozen=True)
+class ChainModel:
+    """Plain-data chain: bodies, linear springs, unilateral contacts and the cam contact.
+
+    Attributes
+    ----------
+    bodies : tuple of Body
+    springs : tuple of Spring  (including the valve spring to ground, ``name == "valve_spring"``)
+    contacts : tuple of Contact  (rocker/bucket-valve tip and valve seat)
+    tappet, valve : int  Body indices.
+    cam_clearance : float  Lash at the cam [m] (0 unless lash_location == "cam").
+    ratio : float  Rocker ratio r [-].
+    spring_preload, spring_rest : float  F0 [N] and the seated rest valve lift z_rest [m].
+    bore_friction_coefficient : float  [-]
+    weights : tuple of float  Constant gravity force on each coordinate, opening positive [N, referred].
+    gravity : float  Gravitational acceleration used for ``weights`` [m/s^2].
+    """
+
+    layout: str
+    bodies: tuple
+    springs: tuple
+    contacts: tuple
+    tappet: int
+    valve: int
+    cam_clearance: float
+    ratio: float
+    spring_preload: float
+    spring_rest: float
+    bore_friction_coefficient: float
+    base_radius: float
+    cam_width: float
+    weights: tuple = ()
+    gravity: float = 0.0
+    names: dict = field(default_factory=dict)
+
+    @property
+    def size(self) -> int:
+        """Number of coordinates."""
+        return len(self.bodies)
+
+    def mass_matrix(self) -> np.ndarray:
+        """Diagonal mass matrix in referred coordinates [kg]."""
+        return np.diag([body.mass for body in self.bodies])
+
+    def stiffness_matrix(self, cam_stiffness: float, closed=None) -> np.ndarray:
+        """Stiffness matrix [N/m] of the linearised chain (referred coordinates).
+
+        Parameters
+        ----------
+        cam_stiffness : float
+            Tangent stiffness of the cam contact [N/m] (0 = open).
+        closed : dict, optional
+            ``{contact name: bool}``; contacts not named are taken as closed.
+        """
+        closed = closed or {}
+        size = self.size
+        matrix = np.zeros((size, size))
+
+        def add(i, j, k):
+            if i >= 0:
+                matrix[i, i] += k
+            if j >= 0:
+                matrix[j, j] += k
+            if i >= 0 and j >= 0:
+                matrix[i, j] -= k
+                matrix[j, i] -= k
+
+        for spring in self.springs:
+            add(spring.lower, spring.upper, spring.stiffness)
+        for contact in self.contacts:
+            if closed.get(contact.name, True):
+                add(contact.driver, contact.driven, contact.stiffness)
+        add(-1, self.tappet, cam_stiffness)
+        return matrix
+
+    def highest_natural_frequency(self, cam_stiffness: float) -> float:
+        """Largest circular natural frequency [rad/s] with every contact closed."""
+        from scipy.linalg import eigh
+
+        values = eigh(self.stiffness_matrix(cam_stiffness), self.mass_matrix(), eigvals_only=True)
+        return float(math.sqrt(max(values.max(), 0.0)))
+
+    def spring_force(self, spring: Spring, q, v) -> float:
+        """Compressive force of a linear spring [N, referred]."""
+        q_lower = q[spring.lower] if spring.lower >= 0 else 0.0
+        v_lower = v[spring.lower] if spring.lower >= 0 else 0.0
+        q_upper = q[spring.upper] if spring.upper >= 0 else 0.0
+        v_upper = v[spring.upper] if spring.upper >= 0 else 0.0
+        return spring.stiffness * (q_lower - q_upper - spring.offset) + spring.damping * (v_lower - v_upper)
+
+    @staticmethod
+    def contact_force(contact: Contact, q, v) -> float:
+        """Force of a unilateral contact [N, referred] (>= 0)."""
+        q_driver = q[contact.driver] if contact.driver >= 0 else 0.0
+        v_driver = v[contact.driver] if contact.driver >= 0 else 0.0
+        closure = q_driver - q[contact.driven] - contact.clearance
+        if closure <= 0.0:
+            return 0.0
+        force = contact.stiffness * closure + contact.damping * (v_driver - v[contact.driven])
+        return force if force > 0.0 else 0.0
+
+    def contact_closure(self, contact: Contact, q) -> float:
+        """Closure (overlap) of a contact [m, referred]; > 0 closed."""
+        q_driver = q[contact.driver] if contact.driver >= 0 else 0.0
+        return q_driver - q[contact.driven] - contact.clearance
+
+    def generalized_forces(self, q, v, cam_force: float, bore_force: float = 0.0) -> np.ndarray:
+        """Sum of element forces on each coordinate (opening positive) [N, referred]."""
+        forces = np.zeros(self.size)
+        for spring in self.springs:
+            f = self.spring_force(spring, q, v)
+            if spring.lower >= 0:
+                forces[spring.lower] -= f
+            if spring.upper >= 0:
+                forces[spring.upper] += f
+        for contact in self.contacts:
+            f = self.contact_force(contact, q, v)
+            if contact.driver >= 0:
+                forces[contact.driver] -= f
+            forces[contact.driven] += f
+        forces[self.tappet] += cam_force + bore_force
+        if self.weights:
+            forces += np.asarray(self.weights)
+        return forces
+
+    def rest_state(self) -> np.ndarray:
+        """Static rest coordinates on the base circle [referred m].
+
+        The valve sits on its seat under the spring preload (and its weight); with lash at
+        the valve tip the tappet, pushrod and rocker rest at zero on the base circle; with
+        lash at the cam they rest on the valve tip.  Raises ParameterError if the lash does
+        not exceed the seat deflection under the preload (the chain would then be preloaded
+        into the cam; a zero-lash chain needs a hydraulic lifter, which is not modelled).
+        """
+        q = np.zeros(self.size)
+        spring = self.springs[-1]
+        seat = self.contacts[self.names["seat_contact"]]
+        tip = self.contacts[self.names["tip_contact"]]
+        weights = np.asarray(self.weights) if self.weights else np.zeros(self.size)
+        load = weights[self.valve]
+        if self.cam_clearance > 0.0:
+            load += max(float(weights.sum() - weights[self.valve]), 0.0)
+        # valve: -k_spring (q - offset) + k_seat (-q) + load = 0
+        q[self.valve] = (spring.stiffness * spring.offset + load) / (spring.stiffness + seat.stiffness)
+        seat_deflection = -q[self.valve] * self.ratio
+        lash = self.cam_clearance if self.cam_clearance > 0.0 else tip.clearance * self.ratio
+        if not lash > seat_deflection:
+            raise ParameterError("ValveParameters.lash", lash, "m",
+                                 f"> {seat_deflection:.3g} (the seat deflection under the spring preload)")
+        if self.cam_clearance > 0.0:
+            rest_on_tip = max(float(weights.sum() - weights[self.valve]), 0.0) / tip.stiffness
+            for index in range(self.size):
+                if index != self.valve:
+                    q[index] = q[self.valve] + rest_on_tip
+        return q
+
+
+def build_chain_model(params, gravity: float = 9.81) -> ChainModel:
+    """The :class:`ChainModel` of an :class:`~vtmodel.parameters.EngineParameters`.
+
+    Parameters
+    ----------
+    params : EngineParameters
+    gravity : float
+        Gravitational acceleration [m/s^2] (0 to neglect weights).  Only the follower side
+        weighs: in the pushrod and two-mass layouts the cam is below and the tappet and
+        pushrod (m1) weigh towards the cam, which keeps the free pushrod side on the cam
+        while the lash is open (nothing else does); the rocker is taken as balanced on its
+        pivot.  In the bucket layout the cam is above and the bucket weighs on the valve
+        tip.  The valve's weight (< 0.5 % of the preload) is neglected so that the seat
+        carries exactly the installed preload at rest.
+    """
+    layout = params.layout
+    valve, spring, seat = params.valve, params.spring, params.seat
+    ratio = params.rocker_ratio
+    r2 = ratio * ratio
+    valve_mass = valve.mass + spring.mass / 3.0
+    lash_at_tip = params.lash_location == "valve_tip"
+    tip_clearance = valve.lash / ratio if lash_at_tip else 0.0
+    cam_clearance = 0.0 if lash_at_tip else valve.lash
+    bodies = [Body("tappet", params.tappet.mass)]
+    springs = []
+    if layout == "pushrod":
+        pushrod, rocker = params.pushrod, params.rocker
+        bodies.append(Body("pushrod", pushrod.mass))
+        bodies.append(Body("rocker", rocker.equivalent_mass_pushrod_side))
+        if rocker.equivalent_mass_pushrod_side <= 0.0:
+            raise ParameterError("RockerParameters.inertia", rocker.inertia, "kg m^2",
+                                 "> 0 for layout 'pushrod' (the rocker is a mass point)")
+        springs.append(Spring("pushrod_tappet_end", 0, 1, 2.0 * pushrod.stiffness, 2.0 * pushrod.damping))
+        springs.append(Spring("pushrod_rocker_end", 1, 2, 2.0 * pushrod.stiffness, 2.0 * pushrod.damping))
+        driver = 2
+        tip_stiffness = _series(rocker.stiffness, valve.stem_stiffness)
+        tip_damping = _series(rocker.damping, valve.stem_damping)
+    elif layout == "two_mass":
+        rocker = params.rocker
+        driver = 0
+        tip_stiffness = _series(rocker.stiffness, valve.stem_stiffness)
+        tip_damping = _series(rocker.damping, valve.stem_damping)
+    else:  # bucket
+        driver = 0
+        tip_stiffness = valve.stem_stiffness
+        tip_damping = valve.stem_damping
+    bodies.append(Body("valve", valve_mass * r2, ratio))
+    valve_index = len(bodies) - 1
+    spring_rest = -spring.preload / seat.stiffness
+    spring_stiffness = spring.stiffness * r2
+    # compression force k (q_ground - q_v - offset) = r F0 + r^2 k_s (q_v - q_rest)  =>  offset:
+    q_rest = spring_rest / ratio
+    offset = q_rest - ratio * spring.preload / spring_stiffness
+    springs.append(Spring("valve_spring", valve_index, -1, spring_stiffness, spring.damping * r2, offset))
+    contacts = (
+        Contact("tip_contact", driver, valve_index, tip_stiffness * r2, tip_damping * r2, tip_clearance, ratio),
+        Contact("seat_contact", -1, valve_index, seat.stiffness * r2, seat.damping * r2, 0.0, ratio),
+    )
+    gravity = float(gravity)
+    # weights of the follower side only (see the docstring); the valve's weight is neglected
+    follower_sign = 1.0 if layout == "bucket" else -1.0
+    weights = [follower_sign * params.tappet.mass * gravity] + [0.0] * (len(bodies) - 1)
+    if layout == "pushrod":
+        weights[1] = follower_sign * params.pushrod.mass * gravity
+    weights = tuple(weights)
+    return ChainModel(
+        layout=layout, weights=weights, gravity=gravity, bodies=tuple(bodies), springs=tuple(springs),
+        contacts=contacts, tappet=0,
+        valve=valve_index, cam_clearance=cam_clearance, ratio=ratio, spring_preload=spring.preload,
+        spring_rest=spring_rest, bore_friction_coefficient=params.tappet.bore_friction_coefficient,
+        base_radius=params.cam.base_radius, cam_width=params.cam.width,
+        names={"tip_contact": 0, "seat_contact": 1})
+
+
+# --- Exudyn assembly ----------------------------------------------------------------
+
+
+@dataclass
+class ExudynChain:
+    """Handles of a chain assembled in an Exudyn ``MainSystem`` (see :func:`add_chain_to_exudyn`).
+
+    Attributes
+    ----------
+    nodes : list of int  Node1D numbers, one per body (same order as ``model.bodies``).
+    markers : list of int
+    cam_connector : int  Object number of the cam-tappet element.
+    connectors : dict  ``{element name: object number}``.
+    failure : list  Messages of non-finite forces met inside user functions (empty = fine).
+    """
+
+    model: ChainModel
+    nodes: list
+    markers: list
+    ground_marker: int
+    cam_connector: int
+    connectors: dict
+    failure: list
+
+
+class CamDrive:
+    """Cam angle and flat-follower kinematics at a time: theta = start_angle + omega t.
+
+    Parameters
+    ----------
+    table : CamTable
+    cam_speed : float  omega [rad/s].
+    start_angle : float  Cam angle at t = 0 [rad from the nose].
+    base_radius : float  rb [m].
+    """
+
+    def __init__(self, table: CamTable, cam_speed: float, start_angle: float, base_radius: float):
+        self.table = table
+        self.cam_speed = float(cam_speed)
+        self.start_angle = float(start_angle)
+        self.base_radius = float(base_radius)
+
+    def angle(self, time: float) -> float:
+        """Cam angle [rad] at ``time`` [s]."""
+        return self.start_angle + self.cam_speed * time
+
+    def kinematics(self, time: float):
+        """(theta, s, s', s'', Rc, u, us) at ``time`` [rad, m, m/rad, m/rad^2, m, m/s, m/s]."""
+        theta = self.start_angle + self.cam_speed * time
+        s, ds, d2s = self.table(theta)
+        radius = self.base_radius + s + d2s
+        omega = self.cam_speed
+        return theta, s, ds, d2s, radius, 0.5 * omega * (radius + d2s), omega * (self.base_radius + s)
+
+
+def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_coordinates=None,
+                        initial_velocities=None) -> ExudynChain:
+    """Add the chain to the Exudyn system ``mbs`` (not yet assembled).
+
+    Bodies become ``Node1D`` + ``ObjectMass1D``; linear springs become C++
+    ``CoordinateSpringDamper`` items; the unilateral contacts and the cam-tappet
+    contact become ``CoordinateSpringDamper`` items with Python spring-force user
+    functions.  The cam lift enters only through the cam-tappet user function
+    (approach = s(theta(t)) - cam clearance - z_tappet), so explicit integrators
+    see it (a lift prescribed by a constraint is ignored by Exudyn's explicit
+    solvers).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    model : ChainModel
+    law : vtmodel.contact_laws.CamContactLaw
+    drive : CamDrive
+    initial_coordinates, initial_velocities : array_like, optional
+        Referred coordinates [m] and velocities [m/s] at t = 0 (default: rest state, at rest).
+    """
+    import exudyn.itemInterface as items
+
+    q0 = model.rest_state() if initial_coordinates is None else np.asarray(initial_coordinates, dtype=float)
+    v0 = np.zeros(model.size) if initial_velocities is None else np.asarray(initial_velocities, dtype=float)
+    ground = mbs.AddNode(items.NodePointGround())
+    ground_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    nodes, markers = [], []
+    for index, body in enumerate(model.bodies):
+        node = mbs.AddNode(items.Node1D(name=body.name, referenceCoordinates=[0.0],
+                                        initialCoordinates=[float(q0[index])],
+                                        initialVelocities=[float(v0[index])],
+                                        visualization={"show": False}))
+        mbs.AddObject(items.ObjectMass1D(name=body.name + "_mass", nodeNumber=node, mass=body.mass,
+                                         visualization={"show": False, "graphicsData": []}))
+        nodes.append(node)
+        markers.append(mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=0)))
+
+    def marker_of(index):
+        return ground_marker if index < 0 else markers[index]
+
+    connectors = {}
+    for spring in model.springs:
+        # Exudyn: f = k (q_m1 - q_m0 - offset) + c (v_m1 - v_m0), -f on marker 1, +f on marker 0
+        connectors[spring.name] = mbs.AddObject(items.CoordinateSpringDamper(
+            name=spring.name, markerNumbers=[marker_of(spring.upper), marker_of(spring.lower)],
+            stiffness=spring.stiffness, damping=spring.damping, offset=spring.offset))
+    failure = []
+    for contact in model.contacts:
+        connectors[contact.name] = mbs.AddObject(items.CoordinateSpringDamper(
+            name=contact.name, markerNumbers=[marker_of(contact.driven), marker_of(contact.driver)],
+            springForceUserFunction=_unilateral_user_function(contact.stiffness, contact.damping,
+                                                               contact.clearance)))
+    cam_connector = mbs.AddObject(items.CoordinateSpringDamper(
+        name="cam_contact", markerNumbers=[markers[model.tappet], ground_marker],
+        springForceUserFunction=_cam_user_function(model, law, drive, failure)))
+    connectors["cam_contact"] = cam_connector
+    for index, weight in enumerate(model.weights):
+        if weight != 0.0:
+            mbs.AddLoad(items.LoadCoordinate(name=model.bodies[index].name + "_weight", markerNumber=markers[index],
+                                             load=float(weight)))
+    return ExudynChain(model=model, nodes=nodes, markers=markers, ground_marker=ground_marker,
+                       cam_connector=cam_connector, connectors=connectors, failure=failure)
+
+
+def _unilateral_user_function(stiffness: float, damping: float, clearance: float):
+    """Spring-force user function of a unilateral penalty contact (markers [driven, driver])."""
+
+    def force(mbs, t, item_number, displacement, velocity, unused_stiffness, unused_damping, unused_offset):
+        closure = displacement - clearance
+        if closure <= 0.0:
+            return 0.0
+        value = stiffness * closure + damping * velocity
+        return value if value > 0.0 else 0.0
+
+    return force
+
+
+def _cam_user_function(model: ChainModel, law, drive: CamDrive, failure: list):
+    """Spring-force user function of the cam-tappet element (markers [tappet, ground])."""
+    table = drive.table
+    omega = drive.cam_speed
+    start = drive.start_angle
+    base_radius = drive.base_radius
+    clearance = model.cam_clearance
+    width = model.cam_width
+    bore = model.bore_friction_coefficient
+    evaluate = law.evaluate
+
+    def force(mbs, t, item_number, displacement, velocity, unused_stiffness, unused_damping, unused_offset):
+        theta = start + omega * t
+        s, ds, d2s = table(theta)
+        approach = s - clearance + displacement  # displacement = -z_tappet
+        radius = base_radius + s + d2s
+        normal, friction = evaluate(t, theta, approach, omega * ds + velocity, radius,
+                                    0.5 * omega * (radius + d2s), omega * (base_radius + s), width)
+        if not (math.isfinite(normal) and math.isfinite(friction)) or normal < 0.0:
+            if not failure:
+                failure.append(f"cam contact law {law.name!r} returned normal force {normal!r}, friction "
+                               f"{friction!r} at t = {t!r} s, cam angle {theta!r} rad, approach {approach!r} m")
+            return 0.0
+        if bore > 0.0 and friction != 0.0:
+            # Coulomb friction in the bore against the tappet velocity (-velocity), tanh-regularised
+            return normal + bore * abs(friction) * math.tanh(velocity / BORE_FRICTION_VELOCITY)
+        return normal
+
+    return force

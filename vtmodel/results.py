@@ -1,0 +1,306 @@
+"""Results of a valve-train run: plain arrays with units, events and provenance; HDF5 files.
+
+A :class:`Results` holds 1-D SI arrays (one value per output sample) by channel
+name, a unit per channel, the list of separation events and a metadata dict
+(every parameter, the integrator settings, package versions, git revision).
+It never refers to a live Exudyn system; :func:`load_results` reads a file
+written by :meth:`Results.save` without importing Exudyn.
+
+Channels every run has (SI): ``time`` [s], ``cam_angle`` [rad, from the nose,
+unwrapped], ``cam_lift`` [m], ``tappet_lift``, ``tappet_velocity``,
+``tappet_acceleration``, ``valve_lift``, ``valve_velocity``, ``valve_acceleration``
+[m, m/s, m/s^2], the same for ``pushrod_*`` and ``rocker_*`` (pushrod layout; the
+rocker moves as its pushrod cup), ``cam_contact_force``, ``cam_friction_force``,
+``tip_contact_force``, ``seat_force``, ``spring_force`` [N], the states
+``cam_contact_closed``, ``tip_contact_closed``, ``valve_seated`` [0/1],
+``camshaft_torque`` [N m] and ``kinematic_valve_lift`` [m] = r (s - lash), plus any
+channels the contact law adds.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from contact.errors import ParameterError, SimulationError
+
+FORMAT = "valvetrain-results"
+FORMAT_VERSION = 1
+
+REQUIRED = ("time", "cam_angle", "cam_lift", "tappet_lift", "tappet_velocity", "valve_lift", "valve_velocity",
+            "cam_contact_force", "seat_force")
+
+EVENT_KINDS = ("cam_tappet_jump", "valve_float", "tip_bounce", "seat_bounce")
+
+
+@dataclass(frozen=True)
+class SeparationEvent:
+    """A separation interval.
+
+    Attributes
+    ----------
+    kind : str
+        ``"cam_tappet_jump"`` (tappet off the cam), ``"valve_float"`` (valve off the rocker
+        or bucket while off its seat, starting where the cam decelerates the follower,
+        s'' < 0: the spring cannot hold the valve on the cam's path), ``"tip_bounce"``
+        (valve off the rocker or bucket while off its seat, starting where s'' >= 0: a
+        rebound of the lash take-up impact) or ``"seat_bounce"`` (valve off its seat again
+        after closing, while the cam does not lift it).
+    start_angle, end_angle : float
+        Cam angles [rad, unwrapped] where the separation starts and ends (interpolated
+        between samples; ``end_angle`` is the last sample if it had not ended).
+    start_time, end_time : float  [s]
+    max_gap : float  Largest separation during the event [m].
+    ended : bool  False if the run ended during the separation.
+    """
+
+    kind: str
+    start_angle: float
+    end_angle: float
+    start_time: float
+    end_time: float
+    max_gap: float
+    ended: bool = True
+
+    @property
+    def duration(self) -> float:
+        """end_time - start_time [s]."""
+        return self.end_time - self.start_time
+
+    @property
+    def angular_duration(self) -> float:
+        """end_angle - start_angle [rad]."""
+        return self.end_angle - self.start_angle
+
+
+class Results:
+    """Output of :func:`vtmodel.simulate` (see the module docstring for the channels).
+
+    Parameters
+    ----------
+    channels : dict of str -> 1-D array
+    units : dict of str -> str
+    events : list of SeparationEvent
+    metadata : dict  JSON-serialisable provenance and settings.
+
+    Channels are attributes: ``results.valve_lift``.
+    """
+
+    def __init__(self, channels: dict, units: dict, events=(), metadata=None):
+        channels = {name: np.asarray(values) for name, values in channels.items()}
+        missing = [name for name in REQUIRED if name not in channels]
+        if missing:
+            raise ParameterError("Results.channels", sorted(channels), "", "must include " + ", ".join(missing))
+        size = channels["time"].shape
+        for name, values in channels.items():
+            if values.ndim != 1 or values.shape != size:
+                raise ParameterError(f"Results.channels[{name!r}]", f"shape {values.shape}", "",
+                                     f"a 1-D array of {size[0]} samples like 'time'")
+            if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
+                bad = int(np.flatnonzero(~np.isfinite(values))[0])
+                raise SimulationError(f"channel {name!r} has a non-finite value at sample {bad} "
+                                      f"(t = {channels['time'][bad]!r} s)")
+            if name not in units:
+                raise ParameterError(f"Results.units[{name!r}]", None, "", "a unit string for every channel")
+        self._channels = channels
+        self.units = {name: str(units[name]) for name in channels}
+        self.events = list(events)
+        self.metadata = dict(metadata or {})
+
+    def __getattr__(self, name):
+        channels = self.__dict__.get("_channels")
+        if channels is not None and name in channels:
+            return channels[name]
+        raise AttributeError(f"Results has no channel or attribute {name!r}")
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | set(self._channels))
+
+    @property
+    def channel_names(self) -> tuple:
+        """Names of all channels, in storage order."""
+        return tuple(self._channels)
+
+    def channel(self, name: str) -> np.ndarray:
+        """The array of channel ``name`` (ParameterError with close matches if unknown)."""
+        if name not in self._channels:
+            from contact import validation as check
+
+            check.choice("channel", name, self.channel_names)
+        return self._channels[name]
+
+    def __len__(self):
+        return int(self._channels["time"].size)
+
+    def __eq__(self, other):
+        if not isinstance(other, Results):
+            return NotImplemented
+        if self.channel_names != other.channel_names or self.units != other.units:
+            return False
+        if any(not np.array_equal(self._channels[n], other._channels[n]) for n in self.channel_names):
+            return False
+        return self.events == other.events and _json_normal(self.metadata) == _json_normal(other.metadata)
+
+    __hash__ = None
+
+    # --- derived quantities ---------------------------------------------------
+
+    def events_of(self, kind: str) -> list:
+        """Events of one kind."""
+        return [event for event in self.events if event.kind == kind]
+
+    @property
+    def seating_velocities(self) -> np.ndarray:
+        """Valve velocity [m/s] (negative: closing) at every landing on the seat, interpolated."""
+        return _landing_velocities(self.time, self.valve_lift, self.valve_velocity)
+
+    @property
+    def valve_seating_velocity(self) -> float:
+        """Valve velocity [m/s] at the first landing after the main opening (NaN if none)."""
+        values = self.seating_velocities
+        return float(values[0]) if values.size else math.nan
+
+    # --- files --------------------------------------------------------------------
+
+    def save(self, path) -> None:
+        """Write an HDF5 file: one dataset per channel (attribute ``unit``), events, provenance."""
+        import h5py
+
+        with h5py.File(path, "w") as handle:
+            handle.attrs["format"] = FORMAT
+            handle.attrs["format_version"] = FORMAT_VERSION
+            handle.attrs["metadata_json"] = json.dumps(_json_normal(self.metadata), sort_keys=True)
+            group = handle.create_group("channels")
+            group.attrs["order"] = json.dumps(list(self.channel_names))
+            for name, values in self._channels.items():
+                dataset = group.create_dataset(name, data=values)
+                dataset.attrs["unit"] = self.units[name]
+            events = handle.create_group("events")
+            events.attrs["json"] = json.dumps([asdict(event) for event in self.events])
+            events.attrs["description"] = ("separation events: kind, start/end cam angle [rad], start/end time [s], "
+                                           "max_gap [m], ended")
+
+
+def load_results(path) -> Results:
+    """Read a file written by :meth:`Results.save` (no Exudyn needed)."""
+    import h5py
+
+    with h5py.File(path, "r") as handle:
+        if handle.attrs.get("format") != FORMAT:
+            raise ParameterError("results file format", handle.attrs.get("format"), "", f"{FORMAT!r}")
+        version = int(handle.attrs["format_version"])
+        if version > FORMAT_VERSION:
+            raise ParameterError("results file format_version", version, "", f"<= {FORMAT_VERSION}")
+        metadata = json.loads(handle.attrs["metadata_json"])
+        group = handle["channels"]
+        order = json.loads(group.attrs["order"])
+        channels = {name: group[name][()] for name in order}
+        units = {name: _text(group[name].attrs["unit"]) for name in order}
+        events = [SeparationEvent(**item) for item in json.loads(handle["events"].attrs["json"])]
+    return Results(channels, units, events, metadata)
+
+
+def _text(value) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def _json_normal(value):
+    """Round-trip through JSON so that tuples/lists and numpy scalars compare equal."""
+    return json.loads(json.dumps(value, default=_json_default, sort_keys=True))
+
+
+def _json_default(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return repr(value)
+
+
+# --- event detection --------------------------------------------------------------
+
+
+def _crossing(time, angle, values, index):
+    """Interpolated (time, angle) where ``values`` changes sign between index-1 and index."""
+    if index <= 0:
+        return float(time[0]), float(angle[0])
+    a, b = values[index - 1], values[index]
+    w = 0.0 if b == a else float(np.clip(a / (a - b), 0.0, 1.0))
+    return (float(time[index - 1] + w * (time[index] - time[index - 1])),
+            float(angle[index - 1] + w * (angle[index] - angle[index - 1])))
+
+
+def _intervals(mask):
+    """(start, stop) index pairs of the True runs of a boolean array (stop exclusive)."""
+    padded = np.concatenate([[False], mask, [False]])
+    edges = np.flatnonzero(np.diff(padded.astype(np.int8)))
+    return list(zip(edges[::2], edges[1::2], strict=True))
+
+
+def detect_events(time, angle, cam_gap, tip_gap, valve_lift, kinematic_valve_lift, cam_acceleration, threshold,
+                  cam_engaged=None):
+    """Separation events from sampled gaps.
+
+    Parameters
+    ----------
+    time, angle : 1-D arrays  [s], [rad]
+    cam_gap : array  Tappet above the cam surface (-approach) [m].
+    tip_gap : array  Valve tip away from the rocker/bucket (-closure of the tip contact, physical) [m].
+    valve_lift : array  [m]
+    kinematic_valve_lift : array  r (s - lash) [m]: > 0 where the cam lifts the valve.
+    cam_acceleration : array  s'' [m/rad^2] (sign separates float from tip bounce).
+    threshold : float  A separation counts where the gap exceeds it [m].
+    cam_engaged : array of bool, optional
+        Where a cam-tappet gap counts as a jump (default everywhere; with the lash at the
+        cam, only where the lift exceeds the lash).
+
+    Returns
+    -------
+    list of SeparationEvent, sorted by start time
+    """
+    events = []
+
+    def add(kind, mask, gap, alternative=None):
+        for start, stop in _intervals(mask):
+            if alternative is not None and cam_acceleration[start] >= 0.0:
+                kind_here = alternative
+            else:
+                kind_here = kind
+            t0, a0 = _crossing(time, angle, gap - threshold, start)
+            ended = bool(stop < mask.size)
+            if ended:
+                t1, a1 = _crossing(time, angle, gap - threshold, stop)
+            else:
+                t1, a1 = float(time[-1]), float(angle[-1])
+            events.append(SeparationEvent(kind_here, a0, a1, t0, t1, float(np.max(gap[start:stop])), ended))
+
+    jump = cam_gap > threshold
+    if cam_engaged is not None:
+        jump &= np.asarray(cam_engaged, dtype=bool)
+    add("cam_tappet_jump", jump, cam_gap)
+    off_seat = valve_lift > threshold
+    add("valve_float", (tip_gap > threshold) & off_seat, tip_gap, alternative="tip_bounce")
+    driven = kinematic_valve_lift > 0.0
+    for start, stop in _intervals(off_seat):
+        if not np.any(driven[start:stop]):
+            t0, a0 = _crossing(time, angle, valve_lift - threshold, start)
+            ended = bool(stop < off_seat.size)
+            t1, a1 = (_crossing(time, angle, valve_lift - threshold, stop) if ended
+                      else (float(time[-1]), float(angle[-1])))
+            events.append(SeparationEvent("seat_bounce", a0, a1, t0, t1, float(np.max(valve_lift[start:stop])),
+                                          ended))
+    events.sort(key=lambda event: (event.start_time, event.kind))
+    return events
+
+
+def _landing_velocities(time, lift, velocity):
+    """Velocity interpolated where ``lift`` crosses 0 downward."""
+    down = np.flatnonzero((lift[:-1] > 0.0) & (lift[1:] <= 0.0))
+    out = []
+    for i in down:
+        w = lift[i] / (lift[i] - lift[i + 1])
+        out.append(velocity[i] + w * (velocity[i + 1] - velocity[i]))
+    return np.asarray(out, dtype=float)

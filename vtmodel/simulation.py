@@ -1,0 +1,392 @@
+"""The orchestrator: build the chain in Exudyn, drive the cam, integrate, collect :class:`Results`.
+
+Integrators (``integrator=``)
+-----------------------------
+``"rk44"`` (default)
+    Exudyn's explicit classical Runge-Kutta, fixed step.  The step is tied to the
+    cam angle, h = step_angle / omega (default 0.02 deg of camshaft), and capped
+    by the stiffest mode of the closed chain, h <= 0.25 / omega_max, so the
+    contact switching is resolved to a fraction of the fastest period at every
+    speed.  Explicit, so no Newton iterations, no Jacobians and no
+    discontinuous iterations at contact switches: nothing to stall at a seat
+    impact (Exudyn's explicit solvers ignore constraints, which is why the lift
+    enters through the cam-contact user function).
+``"dopri5"``
+    Exudyn's adaptive Dormand-Prince 5(4), the same maximum step, tolerances
+    ``tolerance`` (relative and absolute, default 1e-6 scaled by the lift), and
+    ``minimumStepSize = 1e-12`` (the default 1e-8 makes it crawl after
+    "reached minStepSize" at seat impacts).
+``"generalized_alpha"``
+    Exudyn's implicit Generalized-alpha (spectral radius 0.9), fixed step as rk44,
+    with ``minimumStepSize = 1e-12`` and ``discontinuous.iterationTolerance = 100``
+    (Exudyn's defaults, 1e-8 and 1, abort at the first seat impact) and a numerical
+    Jacobian of the user-function connectors.
+
+The cam angle is theta(t) = start_angle + omega t with start_angle = -pi (the base
+circle half a revolution before the nose), unwrapped.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import time as clock
+from pathlib import Path
+
+import numpy as np
+
+from contact import validation as check
+from contact.errors import ParameterError, SimulationError
+
+from .chain import CamDrive, CamTable, add_chain_to_exudyn, build_chain_model
+from .contact_laws import ContactContext, make_contact_law
+from .results import Results, detect_events
+
+INTEGRATORS = ("rk44", "dopri5", "generalized_alpha")
+DEFAULT_STEP_ANGLE = math.radians(0.02)
+DEFAULT_OUTPUT_ANGLE = math.radians(0.1)
+STABILITY_FRACTION = 0.25
+SEPARATION_THRESHOLD = 1.0e-6
+
+
+def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=None, contact_options=None,
+             integrator="rk44", step_angle=None, output_angle=None, start_angle=-math.pi, tolerance=1e-6,
+             solution_file=None, separation_threshold=SEPARATION_THRESHOLD, initial_coordinates=None,
+             initial_velocities=None, gravity=9.81, verbose=False) -> Results:
+    """Simulate the valve train over whole or partial camshaft revolutions.
+
+    Parameters
+    ----------
+    params : EngineParameters
+        The parameter set; its operating point is replaced by ``engine_speed_rpm``.
+    engine_speed_rpm : float
+        Crankshaft speed [rpm]; the camshaft turns at half of it.
+    revolutions : float
+        Camshaft revolutions to simulate (> 0, may be fractional) [-].
+    contact : str or CamContactLaw
+        ``"hertz"`` (dry Hertzian line contact), another registered name
+        (:func:`vtmodel.contact_laws.register_contact_law`) or a law object.
+    nodes : int, optional
+        Grid size passed to the contact-law factory as ``nodes=`` (EHL laws).
+    contact_options : dict, optional
+        Further keyword options for the contact-law factory.
+    integrator : str
+        ``"rk44"`` (default), ``"dopri5"`` or ``"generalized_alpha"`` (module docstring).
+    step_angle : float, optional
+        Cam angle per time step [rad] (default 0.02 deg); the step is also capped by
+        0.25 / omega_max of the stiffest chain mode.
+    output_angle : float, optional
+        Cam angle between output samples [rad] (default 0.1 deg).
+    start_angle : float
+        Cam angle at t = 0 [rad from the nose] (default -pi: on the base circle).
+    tolerance : float
+        Relative tolerance of ``"dopri5"`` [-].
+    solution_file : str or Path, optional
+        Write Exudyn's solution file there (for :mod:`vtmodel.replay`).
+    separation_threshold : float
+        Gap that counts as a separation in the event detection [m].
+    initial_coordinates, initial_velocities : array_like, optional
+        Referred chain coordinates [m] / velocities [m/s] at t = 0 (default: at rest).
+    gravity : float
+        Gravitational acceleration [m/s^2] on the chain masses (orientation: see
+        :func:`vtmodel.chain.build_chain_model`); 0 neglects the weights.
+    verbose : bool
+        Let Exudyn print its progress.
+
+    Returns
+    -------
+    Results
+    """
+    import exudyn as exu
+
+    params = params.with_engine_speed(engine_speed_rpm)
+    revolutions = check.in_range("revolutions", revolutions, "-", 0.0, 1000.0, low_inclusive=False)
+    integrator = check.choice("integrator", integrator, INTEGRATORS)
+    step_angle = DEFAULT_STEP_ANGLE if step_angle is None else check.in_range(
+        "step_angle", step_angle, "rad", 1e-7, math.radians(1.0))
+    output_angle = DEFAULT_OUTPUT_ANGLE if output_angle is None else check.in_range(
+        "output_angle", output_angle, "rad", 1e-6, math.radians(10.0))
+    start_angle = check.finite("start_angle", start_angle, "rad")
+    tolerance = check.in_range("tolerance", tolerance, "-", 1e-12, 1e-2)
+    separation_threshold = check.positive("separation_threshold", separation_threshold, "m")
+    options = dict(contact_options or {})
+    if nodes is not None:
+        options["nodes"] = nodes
+    law = make_contact_law(contact, params, **options)
+
+    omega = params.operating_point.cam_speed
+    model = build_chain_model(params, check.non_negative("gravity", gravity, "m/s^2"))
+    table = CamTable(params.cam.law)
+    drive = CamDrive(table, omega, start_angle, params.cam.base_radius)
+    end_time = revolutions * 2.0 * math.pi / omega
+    omega_max = model.highest_natural_frequency(law.stiffness_bound())
+    step = min(step_angle / omega, STABILITY_FRACTION / omega_max)
+    steps = max(int(math.ceil(end_time / step - 1e-9)), 1)
+    step = end_time / steps
+    output_period = max(output_angle / omega, step)
+
+    system_container = exu.SystemContainer()
+    mbs = system_container.AddSystem()
+    chain = add_chain_to_exudyn(mbs, model, law, drive, initial_coordinates, initial_velocities)
+    recorder = _Recorder(mbs, model, law, drive, chain, output_period)
+    mbs.SetPostStepUserFunction(recorder.post_step)
+    mbs.Assemble()
+
+    settings = _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file,
+                         params.cam.law.max_lift, verbose)
+    solver_type = {"rk44": exu.DynamicSolverType.RK44, "dopri5": exu.DynamicSolverType.DOPRI5,
+                   "generalized_alpha": exu.DynamicSolverType.GeneralizedAlpha}[integrator]
+    law.setup(ContactContext(params=params, cam_speed=omega, start_time=0.0, end_time=end_time,
+                             start_angle=start_angle, time_step=step))
+    wall = clock.perf_counter()
+    try:
+        recorder.record_state(0.0)
+        success = mbs.SolveDynamic(settings, solverType=solver_type)
+    except SimulationError:
+        raise
+    except RuntimeError as error:  # Exudyn reports solver aborts as RuntimeError
+        raise SimulationError(f"Exudyn {integrator} aborted: {error}") from error
+    finally:
+        law.finish()
+    wall = clock.perf_counter() - wall
+    if chain.failure:
+        raise SimulationError(chain.failure[0])
+    if recorder.failure:
+        raise SimulationError(recorder.failure)
+    if not success:
+        raise SimulationError(f"Exudyn {integrator} did not reach the end time {end_time:g} s "
+                              f"(stopped at {recorder.last_time:g} s)")
+    if recorder.last_time < end_time * (1.0 - 1e-9):
+        raise SimulationError(f"simulation stopped at t = {recorder.last_time:g} s before {end_time:g} s")
+    if recorder.times[-1] < recorder.last_time:
+        recorder.record_state(recorder.last_time)
+    statistics = {"wall_time": wall, "steps": int(recorder.steps), "time_step": step,
+                  "highest_natural_frequency": omega_max, "end_time": end_time}
+    metadata = {
+        "engine": params.name,
+        "engine_speed_rpm": float(engine_speed_rpm),
+        "cam_speed": omega,
+        "revolutions": revolutions,
+        "start_angle": start_angle,
+        "contact_law": law.describe(),
+        "integrator": {"name": integrator, "exudyn_solver": str(solver_type), "time_step": step,
+                       "steps": steps, "step_angle": step_angle, "output_angle": output_angle,
+                       "tolerance": tolerance if integrator == "dopri5" else None,
+                       "minimum_step_size": settings.timeIntegration.minimumStepSize,
+                       "discontinuous_iteration_tolerance": settings.timeIntegration.discontinuous.iterationTolerance},
+        "statistics": statistics,
+        "separation_threshold": separation_threshold,
+        "parameters": params.to_dict(),
+        "chain": _chain_description(model),
+        "geometry": _geometry(params, table),
+        "solution_file": str(solution_file) if solution_file is not None else None,
+        "versions": package_versions(),
+        "git_revision": git_revision(),
+        "units_note": "SI: m, s, kg, N, rad",
+    }
+    return recorder.results(params, metadata, separation_threshold)
+
+
+def _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file, lift, verbose):
+    settings = exu.SimulationSettings()
+    ti = settings.timeIntegration
+    ti.endTime = end_time
+    ti.numberOfSteps = steps
+    ti.verboseMode = 1 if verbose else 0
+    ti.minimumStepSize = 1e-12
+    ti.discontinuous.iterationTolerance = 100.0
+    ti.discontinuous.maxIterations = 5
+    ti.stepInformation = 0
+    if integrator == "dopri5":
+        ti.automaticStepSize = True
+        ti.relativeTolerance = tolerance
+        ti.absoluteTolerance = tolerance * lift
+    if integrator == "generalized_alpha":
+        ti.generalizedAlpha.spectralRadius = 0.9
+        ti.newton.useModifiedNewton = True
+        ti.newton.relativeTolerance = 1e-8
+        ti.newton.absoluteTolerance = 1e-10
+        ti.adaptiveStep = True
+    settings.solution.file.write = solution_file is not None
+    if solution_file is not None:
+        Path(solution_file).parent.mkdir(parents=True, exist_ok=True)
+        settings.solution.file.name = str(solution_file)
+        settings.solution.file.writePeriod = output_period
+        settings.solution.file.binary = True
+    settings.show.computationTime = False
+    return settings
+
+
+class _Recorder:
+    """Post-step hook: calls the law's accept_step and stores output samples (reentrant, no globals)."""
+
+    def __init__(self, mbs, model, law, drive, chain, output_period):
+        self.model = model
+        self.law = law
+        self.drive = drive
+        self.chain = chain
+        self.period = output_period
+        self.next_time = 0.0
+        self.steps = 0
+        self.last_time = 0.0
+        self.failure = ""
+        self.times, self.q, self.v, self.a, self.cam, self.extra = [], [], [], [], [], []
+        self.last_forces = (0.0, 0.0)
+        self.mbs = mbs
+
+    def _state(self):
+        data = self.mbs.systemData
+        return (np.array(data.GetODE2Coordinates()), np.array(data.GetODE2Coordinates_t()),
+                np.array(data.GetODE2Coordinates_tt()))
+
+    def _contact_arguments(self, time, q, v):
+        theta, s, ds, d2s, radius, u, us = self.drive.kinematics(time)
+        approach = s - self.model.cam_clearance - q[self.model.tappet]
+        rate = self.drive.cam_speed * ds - v[self.model.tappet]
+        return (time, theta, approach, rate, radius, u, us, self.model.cam_width)
+
+    def record_state(self, time):
+        q, v, a = self._state()
+        if not self.law.needs_step_hook or not self.times:
+            self.last_forces = self.law.evaluate(*self._contact_arguments(time, q, v))
+        self.times.append(time)
+        self.q.append(q)
+        self.v.append(v)
+        self.a.append(a)
+        self.cam.append(self.last_forces)
+        self.extra.append(tuple(self.law.sample()))
+        self.next_time = (math.floor(time / self.period + 1e-6) + 1) * self.period
+
+    def post_step(self, mbs, time):
+        self.steps += 1
+        self.last_time = time
+        if self.chain.failure:
+            return False
+        if self.law.needs_step_hook:
+            q, v, _ = self._state()
+            forces = self.law.accept_step(*self._contact_arguments(time, q, v))
+            if not all(math.isfinite(f) for f in forces):
+                self.failure = f"contact law accept_step returned {forces!r} at t = {time!r} s"
+                return False
+            self.last_forces = forces
+        if time >= self.next_time * (1.0 - 1e-9) - 1e-15:
+            self.record_state(time)
+            if not np.all(np.isfinite(self.q[-1])) or not np.all(np.isfinite(self.v[-1])):
+                self.failure = f"non-finite chain state at t = {time!r} s"
+                return False
+        return True
+
+    def results(self, params, metadata, threshold) -> Results:
+        model = self.model
+        time = np.asarray(self.times)
+        q = np.vstack(self.q)
+        v = np.vstack(self.v)
+        a = np.vstack(self.a)
+        cam_forces = np.asarray(self.cam, dtype=float).reshape(-1, 2)
+        scales = np.array([body.scale for body in model.bodies])
+        z, zd, zdd = q * scales, v * scales, a * scales
+        theta = self.drive.start_angle + self.drive.cam_speed * time
+        s, ds, d2s = params.cam.law.derivatives(theta)
+        channels = {"time": time, "cam_angle": theta, "cam_lift": s}
+        units = {"time": "s", "cam_angle": "rad", "cam_lift": "m"}
+        for index, body in enumerate(model.bodies):
+            label = "valve" if index == model.valve else body.name
+            for suffix, values, unit in (("lift" if label in ("tappet", "valve") else "displacement", z, "m"),
+                                         ("velocity", zd, "m/s"), ("acceleration", zdd, "m/s^2")):
+                channels[f"{label}_{suffix}"] = values[:, index]
+                units[f"{label}_{suffix}"] = unit
+        normal, friction = cam_forces[:, 0], cam_forces[:, 1]
+        tip, seat = model.contacts
+        tip_force = np.array([model.contact_force(tip, qi, vi) for qi, vi in zip(q, v, strict=True)]) / tip.scale
+        seat_force = np.array([model.contact_force(seat, qi, vi) for qi, vi in zip(q, v, strict=True)]) / seat.scale
+        valve_spring = model.springs[-1]
+        spring_force = np.array([model.spring_force(valve_spring, qi, vi) for qi, vi in zip(q, v, strict=True)])
+        spring_force /= model.ratio
+        rb = model.base_radius
+        approach = s - model.cam_clearance - q[:, model.tappet]
+        tip_gap = -np.array([model.contact_closure(tip, qi) for qi in q]) * tip.scale
+        lash = params.valve.lash
+        kinematic = model.ratio * (s - lash)
+        more = {
+            "cam_contact_force": (normal, "N"), "cam_friction_force": (friction, "N"),
+            "tip_contact_force": (tip_force, "N"), "seat_force": (seat_force, "N"),
+            "spring_force": (spring_force, "N"),
+            "cam_contact_closed": ((normal > 0.0).astype(np.int8), "1"),
+            "tip_contact_closed": ((tip_force > 0.0).astype(np.int8), "1"),
+            "valve_seated": ((seat_force > 0.0).astype(np.int8), "1"),
+            "camshaft_torque": (normal * ds + friction * (rb + s), "N m"),
+            "cam_approach": (approach, "m"),
+            "tip_gap": (tip_gap, "m"),
+            "kinematic_valve_lift": (kinematic, "m"),
+            "contact_offset": (ds, "m"),
+        }
+        for name, (values, unit) in more.items():
+            channels[name] = values
+            units[name] = unit
+        extra_units = self.law.result_channels()
+        if extra_units:
+            extra = np.asarray(self.extra, dtype=float).reshape(len(self.extra), len(extra_units))
+            for column, (name, unit) in enumerate(extra_units.items()):
+                if name in channels:
+                    raise ParameterError("contact law result channel", name, "", "a name not used by the chain")
+                channels[name] = extra[:, column]
+                units[name] = unit
+        events = detect_events(time, theta, -approach, tip_gap, channels["valve_lift"], kinematic, d2s,
+                               threshold, cam_engaged=s > model.cam_clearance if model.cam_clearance > 0 else None)
+        metadata = dict(metadata)
+        metadata["events_note"] = (f"separations with gaps > {threshold:g} m; cam_tappet_jump: tappet above the "
+                                   "cam; valve_float / tip_bounce: valve off its driver while off the seat, "
+                                   "starting in the cam's deceleration (s'' < 0) / elsewhere; seat_bounce: "
+                                   "valve off the seat while the cam does not lift it")
+        return Results(channels, units, events, metadata)
+
+
+def _chain_description(model) -> dict:
+    return {
+        "layout": model.layout,
+        "bodies": [{"name": b.name, "mass_referred": b.mass, "scale": b.scale} for b in model.bodies],
+        "springs": [{"name": s.name, "lower": s.lower, "upper": s.upper, "stiffness": s.stiffness,
+                     "damping": s.damping, "offset": s.offset} for s in model.springs],
+        "contacts": [{"name": c.name, "driver": c.driver, "driven": c.driven, "stiffness": c.stiffness,
+                      "damping": c.damping, "clearance": c.clearance, "scale": c.scale} for c in model.contacts],
+        "ratio": model.ratio, "cam_clearance": model.cam_clearance,
+        "note": "valve side referred to the pushrod side: q_valve = z_valve / r, masses and stiffnesses x r^2",
+    }
+
+
+def _geometry(params, table) -> dict:
+    """What the replay needs to draw the train without the parameter objects."""
+    theta = np.linspace(-math.pi, math.pi, 721)
+    lift = params.cam.law.derivatives(theta)[0]
+    return {"base_radius": params.cam.base_radius, "cam_width": params.cam.width,
+            "profile_angle": theta.tolist(), "profile_lift": lift.tolist(), "rocker_ratio": params.rocker_ratio,
+            "lash": params.valve.lash, "lash_location": params.lash_location, "layout": params.layout,
+            "pushrod_arm": params.rocker.pushrod_arm if params.rocker is not None else None,
+            "valve_arm": params.rocker.valve_arm if params.rocker is not None else None}
+
+
+def package_versions() -> dict:
+    """Versions of Python and the packages a run depends on."""
+    from importlib import metadata
+
+    versions = {"python": sys.version.split()[0]}
+    for name in ("valvetrain", "exudyn", "numpy", "scipy", "h5py"):
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
+def git_revision() -> dict:
+    """Git commit of the source tree and whether it had local changes (None outside git)."""
+    root = Path(__file__).resolve().parent.parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True,
+                                timeout=10, check=True).stdout.strip()
+        status = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                                capture_output=True, text=True, timeout=10, check=True).stdout
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": None, "dirty": None}
+    return {"commit": commit, "dirty": bool(status.strip())}
