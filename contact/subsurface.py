@@ -171,6 +171,7 @@ class _Setup:
     mean_tau: float
     coefficients: np.ndarray  # (4, K_cap): a_k, b_k (pressure), c_k, d_k (shear), k = 1..K_cap
     envelope: np.ndarray      # (K_cap,): max over j >= k of |a|+|b|+2(|c|+|d|)
+    tail_sum: np.ndarray      # (K_cap + 1,): sum over j > K of the same magnitudes (+ beyond K_cap)
 
 
 def _fourier_coefficients(x, f_stack, centre, L, uses_fft, k_count):
@@ -256,12 +257,18 @@ def _setup(x, p, tau, X, Y, half_period, harmonics, tolerance):
     envelope = np.maximum.accumulate(magnitude[::-1])[::-1]
     # beyond k_cap: |F| <= J/alpha + S/alpha^2 per load (J end values, S total slope jumps)
     alpha_cap = k_cap * np.pi / L
-    tail = 0.0
+    tail, ends, slopes = 0.0, 0.0, 0.0
     for weight, f in ((1.0, p), (2.0, tau)):
         J = abs(f[0]) + abs(f[-1])
         S = float(np.abs(_slope_jumps(x, f)).sum())
         tail += weight * np.sqrt(2.0) * (J / alpha_cap + S / alpha_cap ** 2) / L
+        ends += weight * J
+        slopes += weight * S
     envelope = np.maximum(envelope, tail)
+    # sum over k > K of the magnitudes (a bound at any depth, G <= 1); beyond k_cap the
+    # S / alpha^2 terms sum to sqrt(2) S L / (pi^2 k_cap); end jumps (J / alpha) do not converge
+    beyond = np.inf if ends > 0.0 else np.sqrt(2.0) * slopes * L / (np.pi ** 2 * k_cap)
+    tail_sum = np.append(np.cumsum(magnitude[::-1])[::-1], 0.0) + beyond
     setup = _Setup(
         plan=HarmonicPlan(centre=float(centre), half_period=float(L), harmonics=k_cap,
                           uses_fft=uses_fft, reference_stress=p_ref, image_error=float(image_error),
@@ -269,18 +276,24 @@ def _setup(x, p, tau, X, Y, half_period, harmonics, tolerance):
         x=x, p=p, tau=tau,
         mean_p=float(np.trapezoid(p, x) / (2.0 * L)),
         mean_tau=float(np.trapezoid(tau, x) / (2.0 * L)),
-        coefficients=coefficients, envelope=envelope)
+        coefficients=coefficients, envelope=envelope, tail_sum=tail_sum)
     return setup, budget, harmonics is not None
 
 
 def _truncation_bound(setup, K, depth):
-    """Bound [Pa] on the harmonics k > K at depth y > 0 (G(s) = (1+s) e^-s decreasing)."""
+    """Bound [Pa] on the harmonics k > K at depth y > 0 (G(s) = (1+s) e^-s decreasing, <= 1).
+
+    The smaller of env_K sum_{k>K} G(alpha_k y) <= env_K (L/(pi y)) (2 + s_K) e^-s_K + G(s_K)
+    and the plain sum of the magnitudes beyond K.
+    """
     L = setup.plan.half_period
     K = np.asarray(K)
     env = np.where(K < setup.envelope.size, setup.envelope[np.minimum(K, setup.envelope.size - 1)],
                    setup.envelope[-1])
     s = K * np.pi / L * depth
-    return env * (L / (np.pi * depth) * (2.0 + s) * np.exp(-s) + (1.0 + s) * np.exp(-s))
+    decaying = env * (L / (np.pi * depth) * (2.0 + s) * np.exp(-s) + (1.0 + s) * np.exp(-s))
+    plain = setup.tail_sum[np.minimum(K, setup.tail_sum.size - 1)]
+    return np.minimum(decaying, plain)
 
 
 def _harmonics_for_depths(setup, depths, budget, fixed):
@@ -305,8 +318,12 @@ def _harmonics_for_depths(setup, depths, budget, fixed):
 # --------------------------------------------------------------------------- evaluation
 
 
-def _cos_sin_table(xi, step, count):
-    """[cos(k step xi) | sin(k step xi)] for k = 1..count, shape (xi.size, 2 count).
+#: smallest chunk of harmonics summed at once (chunks bound the memory of the trig tables)
+_HARMONIC_CHUNK = 512
+
+
+def _cos_sin_table(xi, step, first, count):
+    """cos and sin of (k step xi) for k = first..first+count-1, each of shape (xi.size, count).
 
     exp(i (k0 + j) t) = exp(i k0 t) exp(i j t): two short exponential tables and
     one broadcast product instead of 2 count xi.size trigonometric calls
@@ -315,49 +332,79 @@ def _cos_sin_table(xi, step, count):
     block = 64
     n_blocks = -(-count // block)
     theta = xi * step
-    inner = np.exp(1j * np.outer(theta, np.arange(1, block + 1)))       # k = 1..block
-    outer = np.exp(1j * np.outer(theta, np.arange(n_blocks) * block))   # k0 = 0, block, ...
+    inner = np.exp(1j * np.outer(theta, np.arange(block)))                       # j = 0..block-1
+    outer = np.exp(1j * np.outer(theta, first + np.arange(n_blocks) * block))   # k0 = first + n block
     phase = (outer[:, :, None] * inner[:, None, :]).reshape(xi.size, n_blocks * block)[:, :count]
-    table = np.empty((xi.size, 2 * count))
-    table[:, :count] = phase.real
-    table[:, count:] = phase.imag
-    return table
+    return np.ascontiguousarray(phase.real), np.ascontiguousarray(phase.imag)
 
 
-def _series_on_grid(setup, xi, depths, counts):
-    """Harmonic sums on the tensor grid xi (Nx) x depths (Ny > 0): arrays (3, Nx, Ny)."""
-    L = setup.plan.half_period
-    out = np.zeros((3, xi.size, depths.size))
-    if depths.size == 0 or xi.size == 0:
-        return out
+def _harmonic_terms(coefficients, alpha, depth, active):
+    """Right-hand factors (K, 3 n) of the separable sums for cos and for sin of alpha xi.
+
+    With s = alpha y, e0 = exp(-s), e1 = s exp(-s) (zeroed where ``active`` is
+    False) and the coefficients a, b (pressure cos, sin), c, d (shear cos, sin)
+    of the table in the module docstring:
+
+        sigma_x = cos [(2d - a) e0 + (a - d) e1] + sin [(-b - 2c) e0 + (b + c) e1]
+        sigma_y = cos [-a e0 + (d - a) e1]       + sin [-b e0 - (b + c) e1]
+        tau_xy  = cos [-c e0 + (b + c) e1]       + sin [-d e0 + (d - a) e1]
+    """
+    s = np.multiply.outer(alpha, depth)
+    e0 = np.exp(-s)
+    if active is not None:
+        e0 = np.where(active, e0, 0.0)
+    e1 = s * e0
+    a, b, c, d = (v[:, None] for v in coefficients)
+    rhs_cos = np.concatenate([(2 * d - a) * e0 + (a - d) * e1,
+                              -a * e0 + (d - a) * e1,
+                              -c * e0 + (b + c) * e1], axis=1)
+    rhs_sin = np.concatenate([(-b - 2 * c) * e0 + (b + c) * e1,
+                              -b * e0 - (b + c) * e1,
+                              -d * e0 + (d - a) * e1], axis=1)
+    return rhs_cos, rhs_sin
+
+
+def _depth_blocks(counts):
+    """Group depth rows (largest count first) so that a block's count is < 2x each row's count."""
     order = np.argsort(-counts, kind="stable")
-    k_max = int(counts.max())
-    alpha = np.arange(1, k_max + 1) * (np.pi / L)
-    trig = _cos_sin_table(xi, np.pi / L, k_max)  # (Nx, 2K): cos(alpha_k xi) | sin(alpha_k xi)
-    a, b, c, d = setup.coefficients[:, :k_max]
-    start = 0
+    blocks, start = [], 0
     while start < order.size:
         K = int(counts[order[start]])
         stop = start + 1
         while stop < order.size and 2 * counts[order[stop]] > K:
             stop += 1
-        rows = order[start:stop]
-        s = np.outer(alpha[:K], depths[rows])
-        e0 = np.exp(-s)
-        e1 = s * e0
-        aa, bb, cc, dd = (v[:K, None] for v in (a, b, c, d))
-        rhs_cos = np.concatenate([(2 * dd - aa) * e0 + (aa - dd) * e1,
-                                  -aa * e0 + (dd - aa) * e1,
-                                  -cc * e0 + (bb + cc) * e1], axis=1)
-        rhs_sin = np.concatenate([(-bb - 2 * cc) * e0 + (bb + cc) * e1,
-                                  -bb * e0 - (bb + cc) * e1,
-                                  -dd * e0 + (dd - aa) * e1], axis=1)
-        block = trig[:, :K] @ rhs_cos + trig[:, k_max:k_max + K] @ rhs_sin
-        n = rows.size
-        out[0][:, rows] = block[:, :n]
-        out[1][:, rows] = block[:, n:2 * n]
-        out[2][:, rows] = block[:, 2 * n:]
+        blocks.append((order[start:stop], K))
         start = stop
+    return blocks
+
+
+def _series_on_grid(setup, xi, depths, counts):
+    """Harmonic sums on the tensor grid xi (Nx) x depths (Ny > 0): array (3, Nx, Ny).
+
+    Depth rows are grouped into blocks whose harmonic count is less than twice
+    that of each row (deep rows need few harmonics); each block is two matrix
+    products per chunk of harmonics, chunks bounding the memory of the trig tables.
+    """
+    L = setup.plan.half_period
+    out = np.zeros((3, xi.size, depths.size))
+    if depths.size == 0 or xi.size == 0:
+        return out
+    k_max = int(counts.max())
+    chunk = max(_HARMONIC_CHUNK, 2 ** 21 // max(xi.size, 1))
+    blocks = _depth_blocks(counts)
+    for k0 in range(0, k_max, chunk):
+        k1 = min(k0 + chunk, k_max)
+        cos, sin = _cos_sin_table(xi, np.pi / L, k0 + 1, k1 - k0)
+        for rows, K in blocks:
+            if K <= k0:
+                break
+            kk = min(K, k1)
+            alpha = np.arange(k0 + 1, kk + 1) * (np.pi / L)
+            rhs_cos, rhs_sin = _harmonic_terms(setup.coefficients[:, k0:kk], alpha, depths[rows], None)
+            block = cos[:, :kk - k0] @ rhs_cos + sin[:, :kk - k0] @ rhs_sin
+            n = rows.size
+            for component in range(3):
+                out[component][:, rows] += block[:, component * n:(component + 1) * n]
     return out
 
 
@@ -365,23 +412,23 @@ def _series_scattered(setup, xi, depth, counts):
     """Harmonic sums at scattered points (xi, depth > 0): array (3, N)."""
     L = setup.plan.half_period
     out = np.zeros((3, xi.size))
-    order = np.argsort(-counts, kind="stable")
-    a_all, b_all, c_all, d_all = setup.coefficients
-    chunk = 256
-    for start in range(0, order.size, chunk):
-        idx = order[start:start + chunk]
-        K = int(counts[idx].max())
-        alpha = np.arange(1, K + 1) * (np.pi / L)
-        theta = np.outer(xi[idx], alpha)
-        cos, sin = np.cos(theta), np.sin(theta)
-        s = np.outer(depth[idx], alpha)
-        e0 = np.exp(-s)
-        e1 = s * e0
-        a, b, c, d = a_all[:K], b_all[:K], c_all[:K], d_all[:K]
-        out[0, idx] = np.sum(cos * ((2 * d - a) * e0 + (a - d) * e1)
-                             + sin * ((-b - 2 * c) * e0 + (b + c) * e1), axis=1)
-        out[1, idx] = np.sum(cos * (-a * e0 + (d - a) * e1) + sin * (-b * e0 - (b + c) * e1), axis=1)
-        out[2, idx] = np.sum(cos * (-c * e0 + (b + c) * e1) + sin * (-d * e0 + (d - a) * e1), axis=1)
+    points = 256
+    for start in range(0, xi.size, points):
+        idx = np.arange(start, min(start + points, xi.size))
+        k_top = int(counts[idx].max())
+        for k0 in range(0, k_top, _HARMONIC_CHUNK):
+            k1 = min(k0 + _HARMONIC_CHUNK, k_top)
+            live = idx[counts[idx] > k0]
+            k = np.arange(k0 + 1, k1 + 1)
+            alpha = k * (np.pi / L)
+            active = k[:, None] <= counts[live][None, :]
+            rhs_cos, rhs_sin = _harmonic_terms(setup.coefficients[:, k0:k1], alpha, depth[live], active)
+            theta = np.outer(alpha, xi[live])
+            cos, sin = np.cos(theta), np.sin(theta)
+            n = live.size
+            for component in range(3):
+                out[component, live] += np.sum(cos * rhs_cos[:, component * n:(component + 1) * n]
+                                               + sin * rhs_sin[:, component * n:(component + 1) * n], axis=0)
     return out
 
 
