@@ -33,21 +33,26 @@ Accuracy.  Two errors are controlled, each to half of ``tolerance * p_ref``
 
 * the periodic images: the expansion represents copies of the load every 2L,
   and the strip stands in for the mean only on the central period.  The residual
-  is of second order, ~ 0.12 (W_p y + W_tau (|x - x_c| + y)) / L^2 with W the load
-  integrals [N/m] (a moment expansion of the image sum, checked numerically
-  in the tests); L is chosen from it.
-* truncation: each depth row gets the number of harmonics for which the bound
-  env_K (L / (pi y)) (2 + alpha_K y) exp(-alpha_K y) of the neglected terms
-  meets the budget (env_K the envelope of the coefficient magnitudes beyond K).
-  At most 4L/dx harmonics are used (four times the Nyquist number of the input
-  grid): within about dx/10 of the surface the accuracy is limited by the
-  resolution of the samples, not by the series.
+  is of second order, c (W_p y + W_tau (|x - x_c| + y)) / L^2 with W the load
+  integrals [N/m]; a moment expansion of the image sum gives c = 0.113 (the
+  tests confirm it to 20 %), c = 0.15 is used, and L is chosen from it.
+* truncation: each depth row gets the fewest harmonics K for which the
+  neglected terms are bounded below the budget, by the smaller of
+  env_K (L / (pi y)) (2 + alpha_K y) exp(-alpha_K y) (env_K the envelope of the
+  coefficient magnitudes beyond K) and their plain sum.  At most 4L/dx
+  harmonics are used (four times the Nyquist number of the input grid).
+
+The series converges to the stress of the piecewise-linear load.  How well
+that load represents the physical one near the surface is up to the samples:
+for a Hertz profile sampled with 2048 nodes the square-root edges cost ~3e-4
+p_H at y = 0.02 b.  Rows shallower than ~dx/10 (but > 0) need the cap and are
+slow; evaluate the surface itself at y = 0, which is exact.
 
 References
 ----------
 Teodorescu, M. et al. (2007) Proc. IMechE K 221, eqs (18)-(20).
 Johnson, K.L. (1985) *Contact Mechanics*, sections 2.2-2.7 (half-plane, Flamant, strip loads).
-Timoshenko, S.P., Goodier, J.N. (1970) *Theory of Elasticity*, section 24 (Fourier-series loads).
+Timoshenko, S.P., Goodier, J.N. (1970) *Theory of Elasticity*, ch. 3 (Fourier-series solutions in 2-D).
 """
 
 from __future__ import annotations
