@@ -449,14 +449,23 @@ def _surface(setup, xs):
                 raise ParameterError("X", float(x[end]), "m",
                                      "surface points off an end of the samples where tau jumps "
                                      "(sigma_x is logarithmically singular there)")
+        # PV int tau(s)/(x - s) ds of the piecewise-linear tau, summed by nodes:
+        # sum_j d_j u_j ln|u_j| + tau_0 ln|u_0| - tau_last ln|u_last| - (tau_last - tau_0), u_j = x - x_j.
+        # The ln coefficients sum to zero, so lengths are scaled by the span (fewer cancelling digits).
         jumps = _slope_jumps(x, tau)
-        u = xs[:, None] - x[None, :]
-        absu = np.abs(u)
+        scale = x[-1] - x[0]
+        hilbert = np.empty_like(xs)
+        rows = max(1, 2 ** 20 // x.size)
         with np.errstate(divide="ignore", invalid="ignore"):
-            ulog = np.where(absu > 0.0, u * np.log(np.where(absu > 0.0, absu, 1.0)), 0.0)
-            log_first = np.log(np.abs(xs - x[0])) if tau[0] != 0.0 else 0.0
-            log_last = np.log(np.abs(xs - x[-1])) if tau[-1] != 0.0 else 0.0
-        hilbert = ulog @ jumps + tau[0] * log_first - tau[-1] * log_last - (tau[-1] - tau[0])
+            for start in range(0, xs.size, rows):
+                part = xs[start:start + rows]
+                u = (part[:, None] - x[None, :]) / scale
+                absu = np.abs(u)
+                ulog = np.where(absu > 0.0, u * np.log(np.where(absu > 0.0, absu, 1.0)), 0.0)
+                log_first = np.log(np.abs(u[:, 0])) if tau[0] != 0.0 else 0.0
+                log_last = np.log(np.abs(u[:, -1])) if tau[-1] != 0.0 else 0.0
+                hilbert[start:start + rows] = (scale * (ulog @ jumps) + tau[0] * log_first
+                                               - tau[-1] * log_last - (tau[-1] - tau[0]))
         sigma_x = sigma_x - (2.0 / np.pi) * hilbert
     return np.stack([sigma_x, -p_s, -tau_s])
 
