@@ -15,7 +15,7 @@ from .errors import ParameterError
 
 
 def _as_float(field: str, value, unit: str) -> float:
-    if isinstance(value, bool):
+    if isinstance(value, (bool, str, bytes)):
         raise ParameterError(field, value, unit, "a finite real number")
     try:
         number = float(value)

@@ -35,8 +35,12 @@ TWO_PI = 2.0 * math.pi
 
 
 def wrap_angle(theta):
-    """Map angles [rad] to [-pi, pi)."""
-    return (np.asarray(theta, dtype=float) + math.pi) % TWO_PI - math.pi
+    """Map angles [rad] to [-pi, pi); angles already inside are returned unchanged (bit for bit)."""
+    theta = np.asarray(theta, dtype=float)
+    outside = (theta < -math.pi) | (theta >= math.pi)
+    if not np.any(outside):
+        return theta.copy()
+    return np.where(outside, (theta + math.pi) % TWO_PI - math.pi, theta)
 
 
 class Cam:
@@ -156,7 +160,7 @@ def symmetric_polynomial_cam(lift, half_event_angle, shape=(0.0, 0.0)):
 
 # --- dwell-rise-return-dwell laws -------------------------------------------------
 
-_DRRD_LAWS = {"3-4-5": 2, "4-5-6-7": 3}  # number of matched derivatives beyond the first at each end
+_DRRD_LAWS = {"3-4-5": 1, "4-5-6-7": 2}  # derivatives matched at each end beyond s and s' (s''; s'', s''')
 
 
 class DwellRiseReturnCam(Cam):
@@ -265,7 +269,8 @@ class LiftTableCam(Cam):
         Lift [m] at those angles.
     harmonics : int
         K, the number of harmonics (default 60).  The fit converges fast for cams whose
-        s''' is continuous (4-5-6-7: 1e-3 relative error in s'' at K = 60 from 1440 points);
+        s''' is continuous (4-5-6-7 over +-1.1 rad: rms error 4e-4 and maximum error 3e-3 of max|s''| at K = 60
+        from 1440 points, falling like K^-2);
         for cams that are only C2 at the event ends the error in s'' falls like 1/K.
     """
 
@@ -299,6 +304,11 @@ class LiftTableCam(Cam):
         self._b = solution[harmonics + 1:]
         self._k = k.astype(float)
         self.fit_residual_rms = float(np.sqrt(np.mean((design @ solution - lift_all) ** 2)))
+        self.table_angle = angle.copy()
+        self.table_lift = lift.copy()
+        self.fourier_mean = float(self._a0)
+        self.fourier_cos = self._a.copy()
+        self.fourier_sin = self._b.copy()
         self.theta_open = float(angle[0])
         self.theta_close = float(angle[-1])
 
@@ -310,6 +320,11 @@ class LiftTableCam(Cam):
         ds = -s_ @ (self._k * self._a) + c @ (self._k * self._b)
         d2s = -(c @ (self._k**2 * self._a) + s_ @ (self._k**2 * self._b))
         return s, ds, d2s
+
+    def __repr__(self):
+        return (f"LiftTableCam(points={self.table_angle.size}, harmonics={self.harmonics}, "
+                f"theta_open={self.theta_open:.4f}, theta_close={self.theta_close:.4f}, "
+                f"fit_residual_rms={self.fit_residual_rms:.3e})")
 
     def noise_in_second_derivative(self, noise_rms: float, table_points: int) -> float:
         """Estimated rms error of s'' [m/rad^2] from white table noise ``noise_rms`` [m]."""

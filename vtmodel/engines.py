@@ -124,7 +124,7 @@ def gx160_ohv() -> EngineParameters:
     )
 
 
-def lumped_two_mass(engine: EngineParameters) -> EngineParameters:
+def lumped_two_mass(engine: EngineParameters, name: str | None = None) -> EngineParameters:
     """The paper's two-mass chain lumped from a pushrod engine (SPEC section 2).
 
     m1 = tappet + pushrod + rocker share on the pushrod side; m2 = valve + rocker
@@ -147,7 +147,7 @@ def lumped_two_mass(engine: EngineParameters) -> EngineParameters:
     c_link = 1.0 / (r**2 / max(pushrod.damping, 1e-12) + 1.0 / max(rocker.damping, 1e-12))
     lumped_rocker = replace(rocker, inertia=0.0, stiffness=k_link, damping=c_link)
     return replace(
-        engine, name=f"{engine.name}_two_mass", layout="two_mass",
+        engine, name=name or f"{engine.name}_two_mass", layout="two_mass",
         description="Two-mass lumped chain of: " + engine.description,
         tappet=replace(engine.tappet, mass=m1), valve=replace(engine.valve, mass=m2),
         pushrod=None, rocker=lumped_rocker,
@@ -156,7 +156,7 @@ def lumped_two_mass(engine: EngineParameters) -> EngineParameters:
 
 def gx160_two_mass() -> EngineParameters:
     """The paper's lumped two-mass model of the GX160-class engine."""
-    return lumped_two_mass(gx160_ohv())
+    return lumped_two_mass(gx160_ohv(), name="gx160_two_mass")
 
 
 def ohc_bucket() -> EngineParameters:

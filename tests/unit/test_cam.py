@@ -79,10 +79,6 @@ def test_asymmetric_polynomial_with_discontinuity_allowed():
         np.testing.assert_array_equal(value, 0.0)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "Cam.derivatives wraps every angle with (theta + pi) % 2 pi - pi, which moves in-range angles by ~1 ulp "
-    "(wrap_angle(0.6) = 0.6000000000000001), so theta == theta_close falls outside the closed event and gets "
-    "s = s' = s'' = 0; wrap only angles outside [-pi, pi)"))
 def test_closed_event_end_belongs_to_the_event():
     """The event is [theta_open, theta_close] (closed): at theta_close a cam with allow_discontinuity=True
     returns the polynomial's value, s = 2e-3 + 0.6e-3 - 1.08e-3 + 0.108e-3 = 1.628e-3 m at t = 0.6."""

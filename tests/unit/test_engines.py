@@ -35,13 +35,7 @@ def test_get_without_name_is_the_default():
     assert engines.get().to_dict() == engines.get(engines.DEFAULT).to_dict()
 
 
-_NAME_BUG = pytest.mark.xfail(strict=True, reason=(
-    "engines.get('gx160_two_mass').name is 'gx160_ohv_two_mass' (lumped_two_mass appends '_two_mass' to "
-    "'gx160_ohv'), which is not a registered name: the name recorded in results cannot be passed back to get()"))
-
-
-@pytest.mark.parametrize("name", [pytest.param(n, marks=_NAME_BUG) if n == "gx160_two_mass" else n
-                                  for n in engines.available()])
+@pytest.mark.parametrize("name", engines.available())
 def test_registered_name_is_the_parameter_set_name(name):
     assert engines.get(name).name == name
 
@@ -149,7 +143,8 @@ def test_lumped_two_mass_conserves_equivalent_mass_and_series_stiffness():
 
 
 def test_registered_two_mass_engine_is_the_lumped_default():
-    assert engines.get("gx160_two_mass").to_dict() == engines.lumped_two_mass(engines.get("gx160_ohv")).to_dict()
+    lumped = engines.lumped_two_mass(engines.get("gx160_ohv"), name="gx160_two_mass")
+    assert engines.get("gx160_two_mass").to_dict() == lumped.to_dict()
 
 
 def test_lumping_needs_a_pushrod_engine():

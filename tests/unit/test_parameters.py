@@ -154,10 +154,6 @@ def test_non_numbers_are_rejected(value):
         dataclasses.replace(BASES[TappetParameters], mass=value)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "contact.validation._as_float uses float(value), which accepts numeric strings; the check returns the float "
-    "but __post_init__ discards it, so Material(youngs_modulus='206e9', ...) is built with a str field and "
-    "fails later (TypeError in reduced_modulus) instead of raising ParameterError at construction"))
 def test_numeric_strings_are_rejected_at_construction():
     with pytest.raises(ParameterError, match="Material.youngs_modulus"):
         Material(youngs_modulus="206e9", poisson_ratio=0.3)
@@ -258,11 +254,6 @@ def test_to_dict_of_other_cam_laws_is_json_serialisable(law):
     assert data["cam"]["law"]["theta_open"] == law.theta_open
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "EngineParameters.to_dict of a LiftTableCam law keeps only harmonics, fit_residual_rms and the event ends "
-    "(the Fourier coefficients are private _a0/_a/_b and skipped) plus repr(), which for LiftTableCam is the "
-    "default '<vtmodel.cam.LiftTableCam object at 0x...>': the provenance record neither describes the lift "
-    "nor is reproducible between runs"))
 def test_to_dict_of_lift_table_law_is_reproducible_and_complete():
     angle = np.linspace(-math.pi, math.pi, 360, endpoint=False)
     lift = symmetric_polynomial_cam(5.0e-3, 1.2).lift(angle)

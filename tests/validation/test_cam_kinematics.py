@@ -80,12 +80,8 @@ def test_hand_derived_laws_are_self_consistent():
         assert rise_return(np.array([0.0]), law)[0][0] == pytest.approx(LIFT, rel=1e-12)
 
 
-_BUG_DEGREE = ("DwellRiseReturnCam matches one derivative too many at each end: _DRRD_LAWS = "
-               "{'3-4-5': 2, '4-5-6-7': 3} gives s, s', s'', s''' (+ s'''') boundary conditions, so '3-4-5' "
-               "builds the degree-7 (4-5-6-7) polynomial and '4-5-6-7' the degree-9 one; values should be 1 and 2")
 
 
-@pytest.mark.xfail(strict=True, reason=_BUG_DEGREE)
 @pytest.mark.parametrize("law", ["3-4-5", "4-5-6-7"])
 def test_rise_return_law_matches_norton_closed_form(law):
     """Norton (2009) ch. 3 closed forms of s, s', s''; tolerance 1e-9 of the peak of each (round-off only)."""
@@ -95,7 +91,6 @@ def test_rise_return_law_matches_norton_closed_form(law):
         np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
 
 
-@pytest.mark.xfail(strict=True, reason=_BUG_DEGREE)
 @pytest.mark.parametrize("law, degree", [("3-4-5", 5), ("4-5-6-7", 7)])
 def test_rise_with_ramp_is_hermite_polynomial_of_the_law_degree(law, degree):
     """With a constant-velocity ramp the main rise is the Hermite polynomial of the law's degree (cam docstring).
