@@ -325,6 +325,71 @@ def _initial_guess(system: ReynoldsSystem, load_scaled, h_est, curvature, b):
     return P, H0
 
 
+#: Steady solves on grids finer than this start from the solution on a grid half as fine.
+COARSE_GRID_NODES = 200
+
+
+def _steady_discrete(system: ReynoldsSystem, load, h_est, b, curvature, kappa_u, tolerance, max_iterations,
+                     workspace=None):
+    """Steady discrete solution in load mode, robustly.
+
+    Grid sequencing: on fine grids the initial guess is the solution on a grid
+    half as fine (recursively), which converges from the Hertz guess far more
+    reliably; if that fails, the Hertz guess and then a load continuation from
+    1/64 of the load are tried.
+
+    Returns
+    -------
+    (NewtonResult, int)
+        The result and the Newton iterations spent (all stages).
+
+    Raises
+    ------
+    NewtonFailure
+        When every strategy failed (the last failure).
+    """
+    scales = system.scales
+    target = load / scales.load
+    op = Operating(curvature, kappa_u, load=target)
+    iterations = 0
+    if system.nodes > COARSE_GRID_NODES:
+        coarse = ReynoldsSystem(np.linspace(system.x[0], system.x[-1], (system.nodes + 1) // 2), scales,
+                                system.lubricant, rigid=system.rigid, surfaces=system.surfaces)
+        try:
+            coarse_result, iterations = _steady_discrete(coarse, load, h_est, b, curvature, kappa_u,
+                                                         max(tolerance, 1e-6), max_iterations)
+            P = np.interp(system.x, coarse.x, coarse_result.P)
+            result = solve(system, P, coarse_result.H0, op, tolerance=tolerance, max_iterations=max_iterations,
+                           workspace=workspace)
+            return result, iterations + result.iterations
+        except NewtonFailure as err:
+            iterations += err.state.get("iteration", 0)
+    P, H0 = _initial_guess(system, target, h_est, curvature, b)
+    try:
+        result = solve(system, P, H0, op, tolerance=tolerance, max_iterations=max_iterations,
+                       workspace=workspace)
+        return result, iterations + result.iterations
+    except NewtonFailure as err:
+        iterations += err.state.get("iteration", 0)
+    # Load continuation from a light load, where the Newton iteration converges easily.
+    fractions = (1.0 / 64, 1.0 / 16, 1.0 / 4, 0.5, 1.0)
+    e_red = scales.reduced_modulus
+    radius = scales.radius
+    result = None
+    for k, fraction in enumerate(fractions):
+        stage = Operating(curvature, kappa_u, load=target * fraction)
+        if k == 0:
+            h_stage = h_est * fraction ** -0.13 if h_est is not None else None
+            P, H0 = _initial_guess(system, stage.load, h_stage, curvature,
+                                   hertz_half_width(load * fraction, radius, e_red))
+        else:
+            P, H0 = result.P * (fraction / fractions[k - 1]), result.H0
+        result = solve(system, P, H0, stage, tolerance=tolerance, max_iterations=max_iterations,
+                       workspace=workspace)
+        iterations += result.iterations
+    return result, iterations
+
+
 def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lubricant, *, rigid=False,
                  nodes=None, domain=None, sliding_speed=0.0, surfaces=None, tolerance=1e-8,
                  max_iterations=80) -> LineContactSolution:
@@ -390,32 +455,11 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
     inputs = dict(load_per_length=load, radius=radius, reduced_modulus=e_red, entrainment_speed=speed,
                   lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces)
-    target = load / scales.load
-    P, H0 = _initial_guess(system, target, h_est, curvature, b)
     try:
-        result = solve(system, P, H0, Operating(curvature, kappa_u, load=target), tolerance=tolerance,
-                       max_iterations=max_iterations)
-        iterations = result.iterations
-    except NewtonFailure as first:
-        # Load continuation from a light load, where the Newton iteration always converges.
-        iterations = first.state.get("iteration", 0)
-        result = None
-        fractions = (1.0 / 64, 1.0 / 16, 1.0 / 4, 0.5, 1.0)
-        for k, fraction in enumerate(fractions):
-            stage = target * fraction
-            if k == 0:
-                h_stage = _film_estimate(load * fraction, radius, e_red, speed, lubricant, rigid)
-                P, H0 = _initial_guess(system, stage, h_stage, curvature,
-                                       hertz_half_width(load * fraction, radius, e_red))
-            else:
-                P, H0 = result.P * (stage / (target * fractions[k - 1])), result.H0
-            try:
-                result = solve(system, P, H0, Operating(curvature, kappa_u, load=stage), tolerance=tolerance,
-                               max_iterations=max_iterations)
-            except NewtonFailure as err:
-                raise ContactSolverError(f"steady EHL solve failed at {fraction:g} of the load: {err}",
-                                         inputs=inputs, state=err.state) from None
-            iterations += result.iterations
+        result, iterations = _steady_discrete(system, load, h_est, b, curvature, kappa_u, tolerance,
+                                              max_iterations)
+    except NewtonFailure as err:
+        raise ContactSolverError(f"steady EHL solve failed: {err}", inputs=inputs, state=err.state) from None
     return _build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)
 
 
@@ -547,13 +591,15 @@ class TransientLineContact:
                                      surfaces=self.surfaces)
         curvature = scales.radius / (2.0 * radius)
         if load_per_length is not None:
-            target = load / scales.load
-            P, H0 = _initial_guess(self.system, target, _film_estimate(load, radius, e_red, speed, lub,
-                                                                       self.rigid), curvature, b)
-            result = self._solve_or_raise(P, H0, Operating(curvature, scales.kappa_u(lub.eta0, speed),
-                                                           load=target),
-                                          inputs=dict(stage="initialise", radius=radius,
-                                                      entrainment_speed=speed, load_per_length=load))
+            h_est = _film_estimate(load, radius, e_red, speed, lub, self.rigid)
+            try:
+                result, _ = _steady_discrete(self.system, load, h_est, b, curvature,
+                                             scales.kappa_u(lub.eta0, speed), self.tolerance, 80,
+                                             workspace=self.workspace)
+            except NewtonFailure as err:
+                raise ContactSolverError(f"transient initialisation failed: {err}",
+                                         inputs=dict(stage="initialise", radius=radius, entrainment_speed=speed,
+                                                     load_per_length=load), state=err.state) from None
             mode_value = ("load", load)
         else:
             P = np.zeros(self.nodes)
@@ -572,14 +618,6 @@ class TransientLineContact:
     def _mass(self, result: NewtonResult) -> np.ndarray:
         rho, _, _, _ = self.system.properties(result.P)
         return rho * result.evaluation.film
-
-    def _solve_or_raise(self, P, H0, op, *, inputs):
-        try:
-            return solve(self.system, P, H0, op, tolerance=self.tolerance, max_iterations=80,
-                         workspace=self.workspace)
-        except NewtonFailure as err:
-            raise ContactSolverError(f"transient initialisation failed: {err}", inputs=inputs,
-                                     state=err.state) from None
 
     # ------------------------------------------------------------ history
     def snapshot(self) -> dict:

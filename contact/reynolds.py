@@ -55,7 +55,7 @@ from .rheology import Lubricant
 #: eta/eta0 <= exp(_LOG_VISCOSITY_CAP)); only reached by absurd Newton trial iterates.
 _LOG_VISCOSITY_CAP = 600.0
 #: Relative GMRES tolerance of the load-stiffness sensitivity solve.
-STIFFNESS_TOLERANCE = 1e-3
+STIFFNESS_TOLERANCE = 1e-2
 
 
 class NewtonFailure(Exception):
@@ -374,7 +374,8 @@ class Workspace:
     The transient solver keeps one per contact so that consecutive time steps
     reuse the LU factors: a Newton system is solved by GMRES preconditioned
     with the stored factors, and the factors are refreshed (one dense LU) only
-    when GMRES does not converge in ``max_krylov`` iterations.
+    when GMRES does not converge in ``max_krylov`` iterations or needed more
+    than ``refresh_after`` iterations in the previous solve.
 
     Attributes
     ----------
@@ -384,13 +385,37 @@ class Workspace:
         GMRES iterations done so far.
     """
 
-    def __init__(self, max_krylov: int = 12, krylov_tolerance: float = 1e-4):
+    def __init__(self, max_krylov: int | None = None, krylov_tolerance: float = 1e-4,
+                 refresh_after: int | None = None):
         self.lu = None
         self.size = None
-        self.max_krylov = int(max_krylov)
+        self.stale = False
+        self.scale = None
+        self.active = None
+        self._max_krylov = max_krylov
+        self._refresh_after = refresh_after
         self.krylov_tolerance = float(krylov_tolerance)
         self.factorisations = 0
         self.krylov_iterations = 0
+
+    def refresh_after(self, size: int) -> int:
+        """GMRES iterations above which the factors are refreshed for the next solve.
+
+        Cost model (deterministic, so runs are reproducible): a dense LU costs
+        ~7.5e-11 N^3 s and one preconditioned GMRES iteration ~4e-5 + 4e-10 N^2 s;
+        refresh once a solve spends a fifth of an LU in GMRES iterations.
+        """
+        if self._refresh_after is not None:
+            return self._refresh_after
+        lu_cost = 7.5e-11 * size**3
+        iteration_cost = 4e-5 + 4e-10 * size**2
+        return max(4, int(round(0.2 * lu_cost / iteration_cost)))
+
+    def max_krylov(self, size: int) -> int:
+        """GMRES iteration limit before a dense refactorisation."""
+        if self._max_krylov is not None:
+            return self._max_krylov
+        return max(30, 2 * self.refresh_after(size))
 
     def reset(self):
         """Forget the stored factors."""
@@ -399,8 +424,9 @@ class Workspace:
 
     def copy(self) -> Workspace:
         """A copy sharing the (read-only) factors."""
-        other = Workspace(self.max_krylov, self.krylov_tolerance)
-        other.lu, other.size = self.lu, self.size
+        other = Workspace(self._max_krylov, self.krylov_tolerance, self._refresh_after)
+        other.lu, other.size, other.stale = self.lu, self.size, self.stale
+        other.scale, other.active = self.scale, self.active
         other.factorisations, other.krylov_iterations = self.factorisations, self.krylov_iterations
         return other
 
@@ -556,14 +582,25 @@ def _jacobian_diagonal(system: ReynoldsSystem, ev: Evaluation) -> np.ndarray:
 def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, stats: dict,
                   tolerance: float | None = None) -> np.ndarray:
     """Solve the Newton system: GMRES preconditioned by the stored LU, refactoring when needed."""
-    if workspace.lu is not None and workspace.size == matrix.size:
+    if workspace.lu is not None and workspace.size == matrix.size and not workspace.stale:
         lu = workspace.lu
-        x, converged, its = gmres(matrix.matvec, lambda r: lapack.dgetrs(lu[0], lu[1], r)[0], rhs,
+        # Precondition with the old Jacobian under the current row scaling: the rows of
+        # the stored matrix were scaled by c_old, those of the current one by c_new.
+        ratio = np.ones(matrix.size)
+        both = ~(matrix.active | workspace.active)
+        ratio[: matrix.n][both] = workspace.scale[both] / matrix.scale_c[both]
+
+        def precondition(r):
+            return lapack.dgetrs(lu[0], lu[1], ratio * r)[0]
+
+        x, converged, its = gmres(matrix.matvec, precondition, rhs,
                                   workspace.krylov_tolerance if tolerance is None else tolerance,
-                                  workspace.max_krylov)
+                                  workspace.max_krylov(matrix.size))
         workspace.krylov_iterations += its
         stats["krylov"] = stats.get("krylov", 0) + its
         if converged and np.all(np.isfinite(x)):
+            # A slowly converging GMRES marks the factors stale: the next Newton system is factorised.
+            workspace.stale = its > workspace.refresh_after(matrix.size)
             return x
     A = matrix.dense()
     if not np.all(np.isfinite(A)):
@@ -571,7 +608,8 @@ def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, 
     lu = linalg.lu_factor(A, check_finite=False)
     if not np.all(np.isfinite(lu[0])) or np.any(np.diag(lu[0]) == 0.0):
         raise np.linalg.LinAlgError("singular Newton matrix")
-    workspace.lu, workspace.size = lu, matrix.size
+    workspace.lu, workspace.size, workspace.stale = lu, matrix.size, False
+    workspace.scale, workspace.active = matrix.scale_c.copy(), matrix.active.copy()
     workspace.factorisations += 1
     stats["factorisations"] = stats.get("factorisations", 0) + 1
     return linalg.lu_solve(lu, rhs, check_finite=False)
@@ -601,7 +639,7 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
         # Couette effect): first find the pressure for the guessed H0, then balance the load.
         fixed = Operating(op.curvature, op.kappa_u, op.time_coefficient, op.history, None)
         P = solve(system, P, H0, fixed, tolerance=1e-4, max_iterations=max_iterations,
-                  workspace=Workspace(workspace.max_krylov, workspace.krylov_tolerance)).P
+                  workspace=Workspace(krylov_tolerance=workspace.krylov_tolerance)).P
 
     def merit_parts(ev, P_, scale_c):
         phi = np.minimum(P_, -scale_c * ev.residual)

@@ -1,0 +1,103 @@
+"""Benchmark of the EHL line-contact solvers (prints figures; never a test).
+
+For N = 256, 512 and 1024 nodes it prints
+
+* the steady solve: wall time, Newton iterations, final residual and the
+  central film against Moes' formula (Barus, incompressible lubricant);
+* the transient step: mean wall time per step over a cam-like sequence (the
+  entrainment speed swept through zero and back, the load and the radius of
+  curvature varying), with the Newton, GMRES and LU counts;
+* the growth exponent of the step cost with N (least-squares slope of
+  log(time) against log(N)).
+
+Targets (issue 3): steady at N = 512 under 0.25 s; a transient step at N = 256
+under 2 ms; step cost growing no faster than N^1.3.
+
+Run: ``python benchmarks/ehl.py``.  BLAS is limited to one thread (set before
+numpy is imported) because the matrices are small and threads only add noise.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("MKL_NUM_THREADS", "1")
+
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from contact.ehl import TransientLineContact, moes_central_film, moes_parameters, solve_steady  # noqa: E402
+from contact.rheology import Lubricant  # noqa: E402
+
+REDUCED_MODULUS = 2.3e11  # [Pa] steel on steel
+RADIUS = 0.01  # [m]
+LOAD = 1.0e5  # [N/m]
+SPEED = 1.0  # [m/s]
+OIL = Lubricant(0.01, 1.5e-8, viscosity="barus", compressible=False)  # SAE 10W-30 near 90 C
+CAM_OIL = Lubricant(0.01, 1.5e-8)  # Roelands + Dowson-Higginson for the transient sequence
+NODES = (256, 512, 1024)
+STEPS = 200
+DT = 2.0e-5  # [s]
+
+
+def best_time(function, repeats=3):
+    """Minimum wall time of ``repeats`` calls [s] and the last result."""
+    best, result = np.inf, None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = function()
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def steady_figures(nodes):
+    elapsed, solution = best_time(lambda: solve_steady(LOAD, RADIUS, REDUCED_MODULUS, SPEED, OIL, nodes=nodes))
+    moes = moes_central_film(LOAD, RADIUS, REDUCED_MODULUS, SPEED, OIL.eta0, OIL.alpha)
+    return elapsed, solution, solution.h_central / moes - 1.0
+
+
+def transient_figures(nodes):
+    """Mean step time over a cam-like sequence: u from +1 to -0.5 m/s and back, load and R varying."""
+    contact = TransientLineContact(REDUCED_MODULUS, CAM_OIL, nodes=nodes)
+    contact.initialise(RADIUS, SPEED, load_per_length=LOAD)
+    phase = np.linspace(0.0, 2.0 * np.pi, STEPS)
+    speeds = 0.25 + 0.75 * np.cos(phase)
+    loads = LOAD * (1.0 + 0.3 * np.sin(phase))
+    radii = RADIUS * (1.0 + 0.2 * np.sin(0.5 * phase))
+    start_counts = (contact.workspace.factorisations, contact.workspace.krylov_iterations)
+    iterations = 0
+    start = time.perf_counter()
+    for u, w, r in zip(speeds, loads, radii):
+        solution = contact.step(DT, radius=r, entrainment_speed=u, load_per_length=w)
+        iterations += solution.iterations
+    elapsed = (time.perf_counter() - start) / STEPS
+    factorisations = contact.workspace.factorisations - start_counts[0]
+    krylov = contact.workspace.krylov_iterations - start_counts[1]
+    return elapsed, iterations / STEPS, krylov / STEPS, factorisations, solution
+
+
+def main():
+    m_value, l_value = moes_parameters(LOAD, RADIUS, REDUCED_MODULUS, SPEED, OIL.eta0, OIL.alpha)
+    print(f"Operating point: w = {LOAD:g} N/m, R = {RADIUS:g} m, E' = {REDUCED_MODULUS:g} Pa, u = {SPEED} m/s,"
+          f" eta0 = {OIL.eta0} Pa s, alpha = {OIL.alpha} 1/Pa  (M = {m_value:.1f}, L = {l_value:.2f})")
+    print()
+    print(f"{'N':>6} {'steady [s]':>11} {'iters':>6} {'residual':>10} {'h_c/Moes-1':>11}"
+          f" {'step [ms]':>10} {'newton/step':>12} {'gmres/step':>11} {'LUs':>5}")
+    step_times = []
+    for nodes in NODES:
+        steady_time, steady, moes_error = steady_figures(nodes)
+        step_time, newton, krylov, lus, last = transient_figures(nodes)
+        step_times.append(step_time)
+        print(f"{nodes:>6} {steady_time:>11.3f} {steady.iterations:>6d} {steady.residual:>10.2e}"
+              f" {moes_error:>+11.4f} {1e3 * step_time:>10.2f} {newton:>12.2f} {krylov:>11.1f} {lus:>5d}")
+    slope = np.polyfit(np.log(NODES), np.log(step_times), 1)[0]
+    print()
+    print(f"Transient step cost grows as N^{slope:.2f} over N = {NODES[0]}..{NODES[-1]}"
+          f" ({STEPS} steps of {DT:g} s per N, the LU refreshes included).")
+
+
+if __name__ == "__main__":
+    main()
