@@ -70,7 +70,7 @@ def transient_figures(nodes):
     start_counts = (contact.workspace.factorisations, contact.workspace.krylov_iterations)
     iterations = 0
     start = time.perf_counter()
-    for u, w, r in zip(speeds, loads, radii):
+    for u, w, r in zip(speeds, loads, radii, strict=True):
         solution = contact.step(DT, radius=r, entrainment_speed=u, load_per_length=w)
         iterations += solution.iterations
     elapsed = (time.perf_counter() - start) / STEPS
