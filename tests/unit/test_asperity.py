@@ -1,0 +1,57 @@
+"""Unit tests of contact.asperity: Greenwood-Tripp integrals against quadrature, derivatives."""
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+from contact import ParameterError
+from contact.asperity import (
+    Surfaces,
+    asperity_area_fraction,
+    asperity_pressure,
+    asperity_pressure_derivative,
+    gt_integral,
+)
+
+LAMBDAS = np.linspace(0.0, 6.0, 25)
+
+
+def _quadrature(n, lam):
+    value, _ = integrate.quad(lambda s: (s - lam) ** n * np.exp(-0.5 * s * s), lam, np.inf,
+                              epsabs=0.0, epsrel=1e-13, limit=200)
+    return value / np.sqrt(2 * np.pi)
+
+
+@pytest.mark.parametrize("n", [0.0, 1.0, 1.5, 2.0, 2.5])
+def test_gt_integral_matches_quadrature(n):
+    """Relative accuracy 1e-8 on lambda in [0, 6] (issue 3)."""
+    values = gt_integral(n, LAMBDAS)
+    reference = np.array([_quadrature(n, lam) for lam in LAMBDAS])
+    np.testing.assert_allclose(values, reference, rtol=1e-8, atol=0.0)
+
+
+def test_gt_integral_is_positive_decreasing_and_rejects_bad_order():
+    values = gt_integral(2.5, LAMBDAS)
+    assert np.all(values > 0.0) and np.all(np.diff(values) < 0.0)
+    with pytest.raises(ParameterError):
+        gt_integral(-1.0, 1.0)
+    with pytest.raises(ParameterError):
+        gt_integral(2.0, [1.0, np.nan])
+
+
+def test_asperity_pressure_derivative_matches_finite_difference():
+    surfaces = Surfaces(roughness=0.2e-6, asperity_density=1e10, asperity_radius=5e-6)
+    h = np.linspace(0.05e-6, 1.0e-6, 12)
+    step = 1e-12
+    numeric = (asperity_pressure(h + step, surfaces, 2.3e11) - asperity_pressure(h - step, surfaces, 2.3e11)) / (
+        2 * step)
+    np.testing.assert_allclose(asperity_pressure_derivative(h, surfaces, 2.3e11), numeric, rtol=1e-6)
+
+
+def test_asperity_contact_vanishes_for_thick_films():
+    surfaces = Surfaces()
+    assert asperity_pressure(10 * surfaces.roughness, surfaces, 2.3e11) < 1e-12 * 2.3e11
+    assert asperity_area_fraction(10 * surfaces.roughness, surfaces) < 1e-15
+    # lambda = 0: the area fraction is pi^2 (zeta beta sigma)^2 / 2 (F_2(0) = 1/2)
+    assert asperity_area_fraction(0.0, surfaces) == pytest.approx(
+        np.pi**2 * surfaces.roughness_parameter**2 / 2, rel=1e-12)
