@@ -21,6 +21,11 @@ case finished.  A sweep that was killed resumes by skipping every case that
 has a record (failed cases too, unless ``retry_failed=True``).  A case that
 raises records the exception and its traceback, and the sweep goes on.
 
+Workers write into the results folder themselves, so on several machines it must be on a shared file system;
+without one, ``run_sweep(..., shared_filesystem=False)`` makes the workers send each results file back to the
+client, which writes it.  Run one sweep per results folder at a time (two sweeps may share finished cases, but
+not run the same case concurrently).
+
 The key of a case is a stable hash (SHA-256 of canonical JSON) of scenario,
 speed, overrides, contact and settings, so the same case always lands in the
 same file, on any machine.
@@ -46,6 +51,7 @@ import math
 import numbers
 import os
 import socket
+import tempfile
 import time
 import traceback
 import uuid
@@ -447,7 +453,7 @@ def _failure_record(case: Case, error: BaseException, tb: str, elapsed: float | 
     }
 
 
-def run_case(case: Case, results_dir, simulate: Callable | None = None) -> dict:
+def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_files: bool = False) -> dict:
     """Run one case, write its results and record atomically, return the record (never raises for the case).
 
     Parameters
@@ -458,17 +464,26 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None) -> dict:
     simulate : callable, optional
         ``simulate(params, *, engine_speed_rpm, contact, **settings) -> Results`` (default ``vtmodel.simulate``);
         it must be picklable (a module-level function) to run on Dask workers.
+    ship_files : bool
+        For workers without access to ``results_dir``: write nothing there; run in a local temporary folder and
+        return the results file's bytes in the record under ``"payload"`` (the client writes both files).
 
     Returns
     -------
     dict
         The record written to ``cases/<key>.json``: ``status`` (``"ok"`` or ``"failed"``), ``summary`` (scalar
         metrics, see :func:`vtmodel.sweep_analysis.summarize_results`), ``results_file``, ``error``,
-        ``elapsed_s`` [s].
+        ``elapsed_s`` (wall) and, for a finished case, ``cpu_s`` (CPU time of the worker process) [s].
     """
+    if ship_files:
+        with tempfile.TemporaryDirectory(prefix="vtsweep_") as local:
+            record = run_case(case, local, simulate)
+            path = results_path(local, case.key)
+            record["payload"] = path.read_bytes() if record["status"] == STATUS_OK else None
+        return record
     from .sweep_analysis import summarize_results
 
-    started = time.perf_counter()
+    started, cpu_started = time.perf_counter(), time.process_time()
     cases_dir = _cases_dir(results_dir)
     cases_dir.mkdir(parents=True, exist_ok=True)
     final = results_path(results_dir, case.key)
@@ -483,8 +498,8 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None) -> dict:
         record = {
             "schema": SCHEMA_VERSION, "key": case.key, "case": case.to_dict(), "status": STATUS_OK,
             "summary": summary, "results_file": f"{CASES_DIR}/{final.name}", "error": None,
-            "elapsed_s": time.perf_counter() - started, "worker": f"{socket.gethostname()}:{os.getpid()}",
-            "finished_at": _now(),
+            "elapsed_s": time.perf_counter() - started, "cpu_s": time.process_time() - cpu_started,
+            "worker": f"{socket.gethostname()}:{os.getpid()}", "finished_at": _now(),
         }
     except Exception as error:  # noqa: BLE001 - a failed case is recorded, the sweep goes on
         record = _failure_record(case, error, traceback.format_exc(), time.perf_counter() - started, "worker")
@@ -544,6 +559,29 @@ def _write_index(results_dir, entries: dict, metadata: Mapping | None) -> None:
                        for status in (STATUS_OK, STATUS_FAILED, STATUS_PENDING)},
             "cases": entries}
     _atomic_write_json(Path(results_dir) / INDEX_NAME, data)
+
+
+def _store_shipped(results_dir, record: dict) -> None:
+    """Write a record returned with ``ship_files=True`` (and its results file) into ``results_dir``."""
+    payload = record.pop("payload", None)
+    if payload is not None:
+        final = results_path(results_dir, record["key"])
+        tmp = final.with_name(f".{final.name}.{uuid.uuid4().hex}.tmp")
+        try:
+            tmp.write_bytes(payload)
+            os.replace(tmp, final)
+        finally:
+            if tmp.exists():
+                tmp.unlink()
+    _atomic_write_json(record_path(results_dir, record["key"]), record)
+
+
+def _remove_stale_temporaries(results_dir, keys) -> None:
+    """Temporary files that a killed sweep left behind for the cases about to run."""
+    for key in keys:
+        for path in _cases_dir(results_dir).glob(f".{key}.*.tmp*"):
+            with contextlib.suppress(FileNotFoundError):
+                path.unlink()
 
 
 @dataclasses.dataclass
@@ -619,7 +657,7 @@ def worker_count(client) -> int:
 
 def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None = None, scheduler=None,
               n_workers: int | None = None, progress: bool = True, retry_failed: bool = False,
-              metadata: Mapping | None = None) -> SweepReport:
+              shared_filesystem: bool = True, metadata: Mapping | None = None) -> SweepReport:
     """Run ``cases``, skipping those already finished in ``results_dir``; each result goes to its own file.
 
     Parameters
@@ -637,6 +675,10 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
         Show a tqdm progress bar on stderr.
     retry_failed : bool
         Run cases again whose record says failed (default: keep the recorded error and skip them).
+    shared_filesystem : bool
+        True (default): workers write into ``results_dir`` themselves, which they must see at the same path (one
+        machine, or a shared file system).  False: workers send each results file back to this client, which
+        writes it (for a remote cluster without shared storage; the files then travel through Dask).
     metadata : mapping, optional
         JSON-safe description of the sweep, stored in the index.
 
@@ -667,6 +709,7 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
             (record["status"] == STATUS_OK and (results_dir / (record.get("results_file") or "")).is_file())
             or (record["status"] == STATUS_FAILED and not retry_failed))
         (skipped if finished else todo).append(key)
+    _remove_stale_temporaries(results_dir, todo)
     entries = {key: _index_entry(record) for key, record in existing.items()}
     for key in todo:
         entries[key] = {"case": unique[key].to_dict(), "status": STATUS_PENDING, "summary": None,
@@ -697,8 +740,9 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
                 from distributed import as_completed
 
                 client.run(_warm_worker)
-                futures = {client.submit(run_case, unique[key], str(results_dir), simulate, key=f"case-{key}",
-                                         pure=False): key for key in todo}
+                futures = {client.submit(run_case, unique[key], str(results_dir), simulate,
+                                         ship_files=not shared_filesystem, key=f"case-{key}", pure=False): key
+                           for key in todo}
                 try:
                     for future in as_completed(futures):
                         key = futures[future]
@@ -707,6 +751,8 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
                         except Exception as error:  # noqa: BLE001 - worker died (KilledWorker, ...)
                             record = _failure_record(unique[key], error, traceback.format_exc(), None, "client")
                             _atomic_write_json(record_path(results_dir, key), record)
+                        if not shared_filesystem:
+                            _store_shipped(results_dir, record)
                         finish(record)
                 finally:
                     client.cancel([f for f in futures if not f.done()])

@@ -280,7 +280,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
                      tolerance_rpm: float = 10.0, bracket_points: int | None = None,
                      kinds: Sequence[str] = FLOAT_KINDS, min_gap: float = FLOAT_MIN_GAP,
                      simulate: Callable | None = None, scheduler=None, n_workers: int | None = None,
-                     progress: bool = False) -> FloatOnset:
+                     progress: bool = False, shared_filesystem: bool = True) -> FloatOnset:
     """The valve jump / float onset speed by a bracketing scan and parallel bisection.
 
     Parameters
@@ -301,7 +301,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
         Event kinds that count as separation (default :data:`FLOAT_KINDS`).
     min_gap : float
         Smallest gap that counts as separation [m] (default :data:`FLOAT_MIN_GAP`; 0 counts every event).
-    simulate, scheduler, n_workers, progress
+    simulate, scheduler, n_workers, progress, shared_filesystem
         As in :func:`vtmodel.sweep.run_sweep`; one cluster serves every round.
 
     Returns
@@ -334,7 +334,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
         cases = [sweep.Case(scenario, s, overrides=overrides or (), contact=contact, settings=settings)
                  for s in speeds]
         report = sweep.run_sweep(cases, results_dir, simulate=simulate, scheduler=client if client is not None
-                                 else sweep.SYNCHRONOUS, progress=progress,
+                                 else sweep.SYNCHRONOUS, progress=progress, shared_filesystem=shared_filesystem,
                                  metadata={"analysis": "float onset", "scenario": scenario})
         for case in cases:
             record = report.records[case.key]

@@ -65,6 +65,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="existing Dask scheduler, e.g. tcp://host:8786 (default: a local cluster)")
     where.add_argument("--synchronous", action="store_true", help="no Dask: run the cases one by one here")
     parser.add_argument("--workers", type=int, default=None, help="local cluster workers (default: one per core)")
+    parser.add_argument("--no-shared-fs", action="store_true",
+                        help="workers cannot see OUT: they send each results file back to this client")
     parser.add_argument("--retry-failed", action="store_true", help="run failed cases again")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--no-plots", action="store_true", help="write no figures")
@@ -127,13 +129,14 @@ def _run(args) -> int:
         print(f"{len(cases)} cases ({len(designs)} designs x {len(speeds)} speeds) on {where}; results in {out}")
         target = client if client is not None else sweep.SYNCHRONOUS
         report = sweep.run_sweep(cases, out, simulate=simulate, scheduler=target,
-                                 progress=not args.no_progress, retry_failed=args.retry_failed, metadata=metadata)
+                                 progress=not args.no_progress, retry_failed=args.retry_failed,
+                                 shared_filesystem=not args.no_shared_fs, metadata=metadata)
         if args.float_onset:
             for design in designs:
                 onset = sweep_analysis.find_float_onset(
                     args.scenario, min(speeds), max(speeds), out, overrides=design, contact=args.contact,
                     settings=settings, tolerance_rpm=args.tolerance, kinds=kinds, simulate=simulate,
-                    scheduler=target, progress=not args.no_progress)
+                    scheduler=target, progress=not args.no_progress, shared_filesystem=not args.no_shared_fs)
                 onsets.append((design, onset))
     print(f"{len(report.computed)} run, {len(report.skipped)} skipped (finished before), {len(report.failed)} failed "
           f"in {report.elapsed_s:.1f} s")

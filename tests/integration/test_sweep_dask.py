@@ -126,6 +126,19 @@ def test_two_workers_share_the_cases(client, tmp_path):
             assert handle["valve_lift"].shape == (1441,)
 
 
+def test_workers_without_shared_storage_ship_results_to_the_client(client, tmp_path):
+    cases = sweep.make_cases("gx160_ohv", [3000.0, 6000.0], settings={"fail_at": [6000.0]})
+    report = sweep.run_sweep(cases, tmp_path, simulate=rigid_chain, scheduler=client, progress=False,
+                             shared_filesystem=False)
+    ok, failed = (report.records[c.key] for c in cases)
+    assert ok["status"] == "ok" and failed["status"] == "failed" and "payload" not in ok
+    with h5py.File(sweep.results_path(tmp_path, cases[0].key)) as handle:
+        assert np.array_equal(handle["cam_angle"][()], np.linspace(-math.pi, math.pi, 1441))
+    assert json.loads(sweep.record_path(tmp_path, cases[1].key).read_text())["error"]["type"] == "SimulationError"
+    assert sorted(p.name for p in (tmp_path / "cases").iterdir()) == sorted(
+        [f"{cases[0].key}.h5", f"{cases[0].key}.json", f"{cases[1].key}.json"])
+
+
 def test_failed_and_crashed_cases_are_recorded_and_the_sweep_goes_on(client, tmp_path):
     settings = {"fail_at": [3500.0], "crash_at": [5000.0]}
     cases = sweep.make_cases("gx160_ohv", [3000.0, 3500.0, 4000.0], settings=settings)
@@ -168,7 +181,11 @@ def test_hard_killed_sweep_resumes_without_recomputing(client, tmp_path):
     calls_before = read_log(log)
 
     cases = sweep.make_cases("gx160_ohv", sweep.parse_speeds(speeds), settings={"delay": 0.15, "log": str(log)})
+    pending = next(c.key for c in cases if c.key not in finished)
+    stale = out / "cases" / f".{pending}.0123abcd.tmp.h5"  # as a kill during Results.save leaves it
+    stale.write_bytes(b"partial")
     report = sweep.run_sweep(cases, out, simulate=rigid_chain, scheduler=client, progress=False)
+    assert not stale.exists()
     assert sorted(report.skipped) == sorted(finished)
     assert len(report.computed) == 11 - len(finished) and not report.failed
     finished_speeds = {finished[key]["case"]["engine_speed_rpm"] for key in finished}
