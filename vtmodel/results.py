@@ -43,12 +43,12 @@ class SeparationEvent:
     Attributes
     ----------
     kind : str
-        ``"cam_tappet_jump"`` (tappet off the cam), ``"valve_float"`` (valve off the rocker
-        or bucket while off its seat, starting where the cam decelerates the follower,
-        s'' < 0: the spring cannot hold the valve on the cam's path), ``"tip_bounce"``
-        (valve off the rocker or bucket while off its seat, starting where s'' >= 0: a
-        rebound of the lash take-up impact) or ``"seat_bounce"`` (valve off its seat again
-        after closing, while the cam does not lift it).
+        ``"cam_tappet_jump"`` (tappet off the cam), ``"valve_float"`` (the valve runs ahead
+        of its cam-given path r (s - lash) by more than the float threshold: the spring no
+        longer holds the train on the cam), ``"tip_bounce"`` (valve off the rocker or bucket
+        while off its seat, not floating: e.g. a rebound of the lash take-up impact) or
+        ``"seat_bounce"`` (valve off its seat again after closing, while the cam does not
+        lift it).  ``max_gap`` is the largest gap, or for a float the largest lead [m].
     start_angle, end_angle : float
         Cam angles [rad, unwrapped] where the separation starts and ends (interpolated
         between samples; ``end_angle`` is the last sample if it had not ended).
@@ -240,7 +240,7 @@ def _intervals(mask):
     return list(zip(edges[::2], edges[1::2], strict=True))
 
 
-def detect_events(time, angle, cam_gap, tip_gap, valve_lift, kinematic_valve_lift, cam_acceleration, threshold,
+def detect_events(time, angle, cam_gap, tip_gap, valve_lift, kinematic_valve_lift, threshold, float_threshold,
                   cam_engaged=None):
     """Separation events from sampled gaps.
 
@@ -251,8 +251,10 @@ def detect_events(time, angle, cam_gap, tip_gap, valve_lift, kinematic_valve_lif
     tip_gap : array  Valve tip away from the rocker/bucket (-closure of the tip contact, physical) [m].
     valve_lift : array  [m]
     kinematic_valve_lift : array  r (s - lash) [m]: > 0 where the cam lifts the valve.
-    cam_acceleration : array  s'' [m/rad^2] (sign separates float from tip bounce).
-    threshold : float  A separation counts where the gap exceeds it [m].
+    threshold : float  A separation counts where a gap exceeds it [m].
+    float_threshold : float
+        The valve floats where it runs ahead of its cam-given path, valve_lift - max(r (s - lash), 0),
+        by more than this [m].
     cam_engaged : array of bool, optional
         Where a cam-tappet gap counts as a jump (default everywhere; with the lash at the
         cam, only where the lift exceeds the lash).
@@ -263,35 +265,31 @@ def detect_events(time, angle, cam_gap, tip_gap, valve_lift, kinematic_valve_lif
     """
     events = []
 
-    def add(kind, mask, gap, alternative=None):
+    def add(kind, mask, gap, level):
         for start, stop in _intervals(mask):
-            if alternative is not None and cam_acceleration[start] >= 0.0:
-                kind_here = alternative
-            else:
-                kind_here = kind
-            t0, a0 = _crossing(time, angle, gap - threshold, start)
+            t0, a0 = _crossing(time, angle, gap - level, start)
             ended = bool(stop < mask.size)
             if ended:
-                t1, a1 = _crossing(time, angle, gap - threshold, stop)
+                t1, a1 = _crossing(time, angle, gap - level, stop)
             else:
                 t1, a1 = float(time[-1]), float(angle[-1])
-            events.append(SeparationEvent(kind_here, a0, a1, t0, t1, float(np.max(gap[start:stop])), ended))
+            events.append(SeparationEvent(kind, a0, a1, t0, t1, float(np.max(gap[start:stop])), ended))
 
     jump = cam_gap > threshold
     if cam_engaged is not None:
         jump &= np.asarray(cam_engaged, dtype=bool)
-    add("cam_tappet_jump", jump, cam_gap)
+    add("cam_tappet_jump", jump, cam_gap, threshold)
     off_seat = valve_lift > threshold
-    add("valve_float", (tip_gap > threshold) & off_seat, tip_gap, alternative="tip_bounce")
+    ahead = valve_lift - np.maximum(kinematic_valve_lift, 0.0)
+    floating = off_seat & (ahead > float_threshold)
+    add("valve_float", floating, ahead, float_threshold)
+    add("tip_bounce", (tip_gap > threshold) & off_seat & ~floating, tip_gap, threshold)
     driven = kinematic_valve_lift > 0.0
+    bounce = np.zeros_like(off_seat)
     for start, stop in _intervals(off_seat):
         if not np.any(driven[start:stop]):
-            t0, a0 = _crossing(time, angle, valve_lift - threshold, start)
-            ended = bool(stop < off_seat.size)
-            t1, a1 = (_crossing(time, angle, valve_lift - threshold, stop) if ended
-                      else (float(time[-1]), float(angle[-1])))
-            events.append(SeparationEvent("seat_bounce", a0, a1, t0, t1, float(np.max(valve_lift[start:stop])),
-                                          ended))
+            bounce[start:stop] = True
+    add("seat_bounce", bounce, valve_lift, threshold)
     events.sort(key=lambda event: (event.start_time, event.kind))
     return events
 

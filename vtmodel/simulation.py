@@ -2,20 +2,25 @@
 
 Integrators (``integrator=``)
 -----------------------------
-``"rk44"`` (default)
-    Exudyn's explicit classical Runge-Kutta, fixed step.  The step is tied to the
-    cam angle, h = step_angle / omega (default 0.02 deg of camshaft), and capped
-    by the stiffest mode of the closed chain, h <= 0.25 / omega_max, so the
-    contact switching is resolved to a fraction of the fastest period at every
-    speed.  Explicit, so no Newton iterations, no Jacobians and no
-    discontinuous iterations at contact switches: nothing to stall at a seat
-    impact (Exudyn's explicit solvers ignore constraints, which is why the lift
-    enters through the cam-contact user function).
-``"dopri5"``
-    Exudyn's adaptive Dormand-Prince 5(4), the same maximum step, tolerances
-    ``tolerance`` (relative and absolute, default 1e-6 scaled by the lift), and
-    ``minimumStepSize = 1e-12`` (the default 1e-8 makes it crawl after
-    "reached minStepSize" at seat impacts).
+``"dopri5"`` (default)
+    Exudyn's adaptive explicit Dormand-Prince 5(4) with relative tolerance
+    ``tolerance`` (default 1e-7; absolute 1e-7 x peak lift).  The largest step is
+    tied to the cam angle, h_max = step_angle / omega (default 0.02 deg of
+    camshaft), and capped at 2 / omega_max of the stiffest closed-chain mode
+    (inside DOPRI5's stability limit, 3.3 / omega_max); the error control cuts the
+    step only around contact switches and impacts (a few % more steps).
+    ``minimumStepSize = 1e-12``: with Exudyn's default 1e-8 the solver crawls on
+    after "reached minStepSize" at seat impacts.  Explicit: no Newton iterations,
+    no Jacobians and no discontinuous iterations at contact switches, so nothing
+    can stall at a seat impact.  Exudyn's explicit solvers ignore constraints,
+    which is why the lift enters through the cam-contact user function.
+    Against an independent DOP853 solution at rtol 1e-10 (tests/validation) it
+    agrees to 3e-4 of the peak valve velocity through the seat bounces.
+``"rk44"``
+    Exudyn's explicit classical Runge-Kutta with a fixed step
+    h = min(step_angle / omega, 0.15 / omega_max); about 1 % of the peak valve
+    velocity at seat bounces for twice the cost of "dopri5" (its fixed step
+    cannot refine at the kinks of the contact laws).
 ``"generalized_alpha"``
     Exudyn's implicit Generalized-alpha (spectral radius 0.9), fixed step as rk44,
     with ``minimumStepSize = 1e-12`` and ``discontinuous.iterationTolerance = 100``
@@ -43,16 +48,19 @@ from .chain import CamDrive, CamTable, add_chain_to_exudyn, build_chain_model
 from .contact_laws import ContactContext, make_contact_law
 from .results import Results, detect_events
 
-INTEGRATORS = ("rk44", "dopri5", "generalized_alpha")
+INTEGRATORS = ("dopri5", "rk44", "generalized_alpha")
 DEFAULT_STEP_ANGLE = math.radians(0.02)
 DEFAULT_OUTPUT_ANGLE = math.radians(0.1)
-STABILITY_FRACTION = 0.25
+STABILITY_FRACTION = 0.15
+STABILITY_FRACTION_ADAPTIVE = 2.0
 SEPARATION_THRESHOLD = 1.0e-6
+FLOAT_THRESHOLD = 0.15e-3
 
 
 def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=None, contact_options=None,
-             integrator="rk44", step_angle=None, output_angle=None, start_angle=-math.pi, tolerance=1e-6,
-             solution_file=None, separation_threshold=SEPARATION_THRESHOLD, initial_coordinates=None,
+             integrator="dopri5", step_angle=None, output_angle=None, start_angle=-math.pi, tolerance=1e-7,
+             solution_file=None, separation_threshold=SEPARATION_THRESHOLD, float_threshold=FLOAT_THRESHOLD,
+             initial_coordinates=None,
              initial_velocities=None, gravity=9.81, verbose=False) -> Results:
     """Simulate the valve train over whole or partial camshaft revolutions.
 
@@ -72,20 +80,24 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     contact_options : dict, optional
         Further keyword options for the contact-law factory.
     integrator : str
-        ``"rk44"`` (default), ``"dopri5"`` or ``"generalized_alpha"`` (module docstring).
+        ``"dopri5"`` (default), ``"rk44"`` or ``"generalized_alpha"`` (module docstring).
     step_angle : float, optional
-        Cam angle per time step [rad] (default 0.02 deg); the step is also capped by
-        0.25 / omega_max of the stiffest chain mode.
+        Cam angle per (largest) time step [rad] (default 0.02 deg); the step is also capped
+        by the stiffest chain mode (module docstring).
     output_angle : float, optional
         Cam angle between output samples [rad] (default 0.1 deg).
     start_angle : float
         Cam angle at t = 0 [rad from the nose] (default -pi: on the base circle).
     tolerance : float
-        Relative tolerance of ``"dopri5"`` [-].
+        Relative tolerance of ``"dopri5"`` [-] (default 1e-7).
     solution_file : str or Path, optional
         Write Exudyn's solution file there (for :mod:`vtmodel.replay`).
     separation_threshold : float
-        Gap that counts as a separation in the event detection [m].
+        Gap that counts as a separation in the event detection [m] (default 1 um).
+    float_threshold : float
+        Lead of the valve over its cam-given path r (s - lash) that counts as valve float [m]
+        (default 0.15 mm, 2.5 % of the default lift; smaller leads are impact rebounds of the
+        chain, reported as ``tip_bounce``).
     initial_coordinates, initial_velocities : array_like, optional
         Referred chain coordinates [m] / velocities [m/s] at t = 0 (default: at rest).
     gravity : float
@@ -110,6 +122,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     start_angle = check.finite("start_angle", start_angle, "rad")
     tolerance = check.in_range("tolerance", tolerance, "-", 1e-12, 1e-2)
     separation_threshold = check.positive("separation_threshold", separation_threshold, "m")
+    float_threshold = check.positive("float_threshold", float_threshold, "m")
     options = dict(contact_options or {})
     if nodes is not None:
         options["nodes"] = nodes
@@ -121,7 +134,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     drive = CamDrive(table, omega, start_angle, params.cam.base_radius)
     end_time = revolutions * 2.0 * math.pi / omega
     omega_max = model.highest_natural_frequency(law.stiffness_bound())
-    step = min(step_angle / omega, STABILITY_FRACTION / omega_max)
+    fraction = STABILITY_FRACTION_ADAPTIVE if integrator == "dopri5" else STABILITY_FRACTION
+    step = min(step_angle / omega, fraction / omega_max)
     steps = max(int(math.ceil(end_time / step - 1e-9)), 1)
     step = end_time / steps
     output_period = max(output_angle / omega, step)
@@ -177,6 +191,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                        "discontinuous_iteration_tolerance": settings.timeIntegration.discontinuous.iterationTolerance},
         "statistics": statistics,
         "separation_threshold": separation_threshold,
+        "float_threshold": float_threshold,
         "parameters": params.to_dict(),
         "chain": _chain_description(model),
         "geometry": _geometry(params, table),
@@ -185,7 +200,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         "git_revision": git_revision(),
         "units_note": "SI: m, s, kg, N, rad",
     }
-    return recorder.results(params, metadata, separation_threshold)
+    return recorder.results(params, metadata, separation_threshold, float_threshold)
 
 
 def _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file, lift, verbose):
@@ -277,7 +292,7 @@ class _Recorder:
                 return False
         return True
 
-    def results(self, params, metadata, threshold) -> Results:
+    def results(self, params, metadata, threshold, float_threshold) -> Results:
         model = self.model
         time = np.asarray(self.times)
         q = np.vstack(self.q)
@@ -332,12 +347,14 @@ class _Recorder:
                     raise ParameterError("contact law result channel", name, "", "a name not used by the chain")
                 channels[name] = extra[:, column]
                 units[name] = unit
-        events = detect_events(time, theta, -approach, tip_gap, channels["valve_lift"], kinematic, d2s,
-                               threshold, cam_engaged=s > model.cam_clearance if model.cam_clearance > 0 else None)
+        events = detect_events(time, theta, -approach, tip_gap, channels["valve_lift"], kinematic, threshold,
+                               float_threshold,
+                               cam_engaged=s > model.cam_clearance if model.cam_clearance > 0 else None)
         metadata = dict(metadata)
         metadata["events_note"] = (f"separations with gaps > {threshold:g} m; cam_tappet_jump: tappet above the "
-                                   "cam; valve_float / tip_bounce: valve off its driver while off the seat, "
-                                   "starting in the cam's deceleration (s'' < 0) / elsewhere; seat_bounce: "
+                                   f"cam; valve_float: valve ahead of r (s - lash) by > {float_threshold:g} m; "
+                                   "tip_bounce: valve off its driver while off the seat and not floating; "
+                                   "seat_bounce: "
                                    "valve off the seat while the cam does not lift it")
         return Results(channels, units, events, metadata)
 
