@@ -504,7 +504,7 @@ class TransientLineContact:
     """
 
     def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
-                 scheme="bdf2", tolerance=1e-7, max_iterations=40, max_substep_levels=4):
+                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4):
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
         self.lubricant = _check_lubricant(lubricant)
         self.rigid = bool(rigid)

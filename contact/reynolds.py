@@ -54,6 +54,8 @@ from .rheology import Lubricant
 #: Exponent cap for the viscosity evaluation (the pressure is capped so that
 #: eta/eta0 <= exp(_LOG_VISCOSITY_CAP)); only reached by absurd Newton trial iterates.
 _LOG_VISCOSITY_CAP = 600.0
+#: Film ratio above which the Greenwood-Tripp functions are not evaluated (negligible).
+ASPERITY_LAMBDA_CUTOFF = 8.0
 #: Relative GMRES tolerance of the load-stiffness sensitivity solve.
 STIFFNESS_TOLERANCE = 1e-2
 
@@ -246,14 +248,23 @@ class ReynoldsSystem:
         return rho, drho, inv_eta, -dln_eta * inv_eta
 
     def asperity(self, H: np.ndarray):
-        """Scaled asperity pressure and its H-derivative (zeros for smooth surfaces)."""
+        """Scaled asperity pressure and its H-derivative (zeros for smooth surfaces).
+
+        Evaluated only where lambda = h/sigma < 8: beyond, F_5/2 and F_3/2 are below
+        1e-15 of their lambda = 0 values (an exact zero there changes nothing).
+        """
+        n = self.nodes
+        pa = np.zeros(n)
+        dpa = np.zeros(n)
         if self.surfaces is None:
-            zero = np.zeros(self.nodes)
-            return zero, zero
+            return pa, dpa
         h = np.maximum(H, 0.0) * self.scales.film
-        e_red = self.scales.reduced_modulus
-        pa = asperity_pressure(h, self.surfaces, e_red) / self.scales.pressure
-        dpa = asperity_pressure_derivative(h, self.surfaces, e_red) * self.scales.film / self.scales.pressure
+        near = h < ASPERITY_LAMBDA_CUTOFF * self.surfaces.roughness
+        if near.any():
+            e_red = self.scales.reduced_modulus
+            pa[near] = asperity_pressure(h[near], self.surfaces, e_red) / self.scales.pressure
+            dpa[near] = (asperity_pressure_derivative(h[near], self.surfaces, e_red)
+                         * self.scales.film / self.scales.pressure)
         return pa, dpa
 
     # ------------------------------------------------------------------ system
