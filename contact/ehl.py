@@ -476,6 +476,11 @@ class TransientLineContact:
     event on both sides (the inlet swaps ends when u changes sign) and
     ``nodes`` to resolve the narrowest; :attr:`LineContactSolution.nodes_per_half_width`
     and ``boundary_pressure_ratio`` report whether a given state is resolved.
+    About 15 or more nodes per Hertz semi-width are needed at the heaviest
+    state: on coarser grids the outlet constriction is under-resolved, the
+    minimum film is underestimated and a step may end in ContactSolverError.
+    :meth:`regrid` moves the state to another grid when the event requires it
+    (the design choice is a grid fixed in metres, re-gridded on request).
 
     Parameters
     ----------
@@ -618,6 +623,53 @@ class TransientLineContact:
     def _mass(self, result: NewtonResult) -> np.ndarray:
         rho, _, _, _ = self.system.properties(result.P)
         return rho * result.evaluation.film
+
+    # ------------------------------------------------------------ re-gridding
+    def regrid(self, *, domain=None, nodes=None) -> LineContactSolution:
+        """Move the committed state to a new uniform grid (other extent and/or node count).
+
+        The pressure is interpolated linearly (zero outside the old domain); the
+        film and the nodal mass are rebuilt on the new grid from that pressure,
+        the rigid separation h0 and the current radius, so the new history is
+        consistent with the new discretisation.  The scales and the deflection
+        datum are kept, so h0 keeps its meaning.  The next step uses backward
+        Euler (the older BDF2 level is not carried over).
+
+        Parameters
+        ----------
+        domain : (float, float), optional
+            New (x_start, x_end) [m]; default the current one.
+        nodes : int, optional
+            New node count; default the current one.
+
+        Returns
+        -------
+        LineContactSolution
+            The committed state on the new grid (its load is recomputed there).
+        """
+        self._require_initialised()
+        old = self.system
+        domain = _check_domain(domain) or (float(old.x[0]), float(old.x[-1]))
+        nodes = _check_nodes(nodes, old.nodes)
+        state = self._state
+        system = ReynoldsSystem(_grid(domain, nodes), old.scales, old.lubricant, rigid=old.rigid,
+                                surfaces=old.surfaces)
+        P = np.interp(system.x, old.x, state["P"], left=0.0, right=0.0)
+        P[0] = P[-1] = 0.0
+        curvature = old.scales.radius / (2.0 * state["radius"])
+        ev = system.evaluate(P, state["H0"], Operating(curvature, 0.0), jacobian=False)
+        result = NewtonResult(P, state["H0"], ev, 0, state["solution"].residual,
+                              active=np.zeros(nodes, bool), stiffness=0.0)
+        self.system = system
+        self.workspace = Workspace()
+        solution = _build_solution(system, result, radius=state["radius"], speed=state["speed"],
+                                   sliding=state["solution"].sliding_speed, time=state["time"])
+        solution.load_stiffness = state["solution"].load_stiffness
+        w_film, w_asp = system.load(P, ev.asperity)
+        state.update(q=self._mass(result), q_old=None, dt_old=None, P=P, P_old=None, H0_old=None,
+                     H=ev.film.copy(), load=(w_film + w_asp) * old.scales.load, solution=solution)
+        self._domain_override = domain
+        return solution
 
     # ------------------------------------------------------------ history
     def snapshot(self) -> dict:

@@ -191,3 +191,37 @@ def test_reynolds_jacobian_matches_finite_differences():
                 numeric[:, j] = (system.evaluate(P + d, 0.3, op, jacobian=False).residual
                                  - system.evaluate(P - d, 0.3, op, jacobian=False).residual) / 2e-7
             assert np.abs(J - numeric).max() < 1e-8 * np.abs(J).max()
+
+
+def test_regrid_keeps_the_film_and_the_load():
+    contact = TransientLineContact(E_RED, OIL, nodes=128)
+    start = contact.initialise(RADIUS, 1.0, load_per_length=LOAD)
+    wider = (1.2 * contact.x[0], 1.2 * contact.x[-1])
+    moved = contact.regrid(domain=wider, nodes=257)
+    assert contact.x.size == 257 and contact.x[0] == pytest.approx(wider[0])
+    assert moved.load_per_length == pytest.approx(LOAD, rel=0.02)  # interpolation of p only
+    assert moved.h0 == start.h0
+    after = contact.step(1e-5, radius=RADIUS, entrainment_speed=1.0, load_per_length=LOAD)
+    assert after.load_per_length == pytest.approx(LOAD, rel=1e-6)
+    assert after.h_central == pytest.approx(start.h_central, rel=0.05)
+
+
+def test_cam_like_event_with_rough_surfaces_and_friction():
+    """Radius, speed (through two reversals) and load all vary each step; rough surfaces share the load."""
+    surfaces = Surfaces(roughness=0.2e-6)
+    contact = TransientLineContact(E_RED, OIL, nodes=192, surfaces=surfaces, domain=(-7e-4, 7e-4))
+    phase = np.linspace(-1.0, 1.0, 120)
+    radii = 0.002 + 0.038 * phase**2
+    speeds = 5.0 * (1.6 * phase**2 - 0.6)
+    loads = 2e4 + 2.8e5 * np.cos(0.5 * np.pi * phase) ** 2
+    contact.initialise(radii[0], speeds[0], load_per_length=loads[0])
+    friction = []
+    for r, u, w in zip(radii, speeds, loads, strict=True):
+        solution = contact.step(4e-5, radius=r, entrainment_speed=u, load_per_length=w, sliding_speed=-1.0)
+        assert _all_finite(solution)
+        assert solution.load_per_length == pytest.approx(w, rel=1e-5)
+        assert solution.film_load_per_length + solution.asperity_load_per_length == pytest.approx(
+            solution.load_per_length)
+        friction.append(solution.friction_coefficient)
+    assert np.all(np.array(friction) < 0.0)  # friction opposes the (negative) sliding speed
+    assert contact.time == pytest.approx(120 * 4e-5)
