@@ -61,7 +61,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
              integrator="dopri5", step_angle=None, output_angle=None, start_angle=-math.pi, tolerance=1e-7,
              solution_file=None, separation_threshold=SEPARATION_THRESHOLD, float_threshold=FLOAT_THRESHOLD,
              initial_coordinates=None,
-             initial_velocities=None, gravity=9.81, verbose=False) -> Results:
+             initial_velocities=None, gravity=9.81, exudyn_settings=None, verbose=False) -> Results:
     """Simulate the valve train over whole or partial camshaft revolutions.
 
     Parameters
@@ -103,6 +103,10 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     gravity : float
         Gravitational acceleration [m/s^2] on the chain masses (orientation: see
         :func:`vtmodel.chain.build_chain_model`); 0 neglects the weights.
+    exudyn_settings : dict, optional
+        Overrides of Exudyn's ``SimulationSettings.timeIntegration`` by dotted name, e.g.
+        ``{"minimumStepSize": 1e-8, "discontinuous.iterationTolerance": 1.0}`` (to reproduce
+        Exudyn's defaults); unknown names raise ParameterError.
     verbose : bool
         Let Exudyn print its progress.
 
@@ -149,6 +153,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
 
     settings = _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file,
                          params.cam.law.max_lift, verbose)
+    _apply_overrides(settings.timeIntegration, exudyn_settings or {})
     solver_type = {"rk44": exu.DynamicSolverType.RK44, "dopri5": exu.DynamicSolverType.DOPRI5,
                    "generalized_alpha": exu.DynamicSolverType.GeneralizedAlpha}[integrator]
     law.setup(ContactContext(params=params, cam_speed=omega, start_time=0.0, end_time=end_time,
@@ -231,6 +236,17 @@ def _settings(exu, integrator, end_time, steps, output_period, tolerance, soluti
         settings.solution.file.binary = True
     settings.show.computationTime = False
     return settings
+
+
+def _apply_overrides(time_integration, overrides):
+    for name, value in overrides.items():
+        target = time_integration
+        parts = str(name).split(".")
+        for part in parts[:-1]:
+            target = getattr(target, part, None)
+        if target is None or not hasattr(target, parts[-1]):
+            raise ParameterError("exudyn_settings", name, "", "a dotted name of SimulationSettings.timeIntegration")
+        setattr(target, parts[-1], value)
 
 
 class _Recorder:
