@@ -1,0 +1,362 @@
+"""Coupled tribo-dynamics: the transient mixed-EHL cam-tappet contact as a chain contact law.
+
+``simulate(params, engine_speed_rpm=..., contact="ehl")`` uses :class:`EhlContact`
+(importing :mod:`vtmodel` registers it).  The chain's cam-tappet user function
+calls :meth:`EhlContact.evaluate` at every integrator stage and
+:meth:`EhlContact.accept_step` once per accepted step (see
+:mod:`vtmodel.contact_laws`).
+
+Scheme: load-driven transient EHL, one solve per EHL step, committed on accepted steps
+-------------------------------------------------------------------------------------
+The chain resolves its stiffest mode with steps of about 1e-6 s; the film
+varies on the scale of the contact transit and of the cam kinematics, 10-100x
+slower.  So the transient EHL (:class:`contact.ehl.TransientLineContact`) is
+advanced with its own step, ``ehl_step_angle`` of cam angle (default 0.2 deg),
+and earlier whenever the contact force has changed by more than
+``max_force_change`` since the last solve (lash take-up, impacts).  It is
+called only from ``accept_step``: trial evaluations at integrator stages never
+touch the film history, and every EHL step costs one transient solve.
+
+The EHL is driven by the load: at each EHL step it receives the contact force
+of the accepted chain state, F = B (W_film + W_asperity), and returns h0, the
+film, the pressure and the friction, with the full film history (squeeze film
+through the reversals, the migrating spike and the cave).  The chain's normal
+force comes from the approach of cam and tappet through the dry line-contact
+law (:class:`~vtmodel.contact_laws.HertzContact`: Palmgren compliance in series
+with the local body stiffness, with damping), so at every EHL solve the film
+carries exactly the force the tappet feels.  The friction force fed back to
+the chain (tappet bore, camshaft torque) is the EHL's coefficient of friction
+at its last solve times the current normal force.
+
+Why not drive the EHL by the gap.  Driving the solver with h0 taken from the
+chain's approach and linearising the film force between solves (with the
+solver's dW/dh0) was tried first: the film stiffness of the implicit step
+contains the squeeze term ~ 1/dt and changes from one solve to the next, which
+pumped the tappet-on-film mode (about 15 kHz) parametrically at EHL steps of
+2e-5 s, and the lash take-up at the start of the event drove h0 through
+regimes where the h0-driven Newton failed.  The load-driven scheme is robust
+through both; what it leaves out is the film's own compliance and squeeze
+damping in the chain (the film changes the approach by well under 1 um
+against tappet deflections of tens of um), which the dry law's damping stands
+in for.
+
+EHL window.  On the base circle the cam-tappet load is only the weight of the
+tappet side of the chain (a fraction of a newton) and the film is tens of
+micrometres thick: the lubrication is not of interest there (paper, Fig. 7
+discussion) and no fixed grid can hold both that film and the nose contact.  The
+EHL therefore runs over the loaded part of the cam event, where a quasi-static
+estimate of the load (spring and inertia forces along the chain) exceeds
+``window_load_fraction`` of its maximum.  Outside the window the film channels
+report Moes' central film for the current load and kinematics (``ehl_active``
+= 0 flags those samples) and no friction.  If the chain separates cam and
+tappet inside the window (load below 0.1 % of the estimated peak), the film is
+dropped and started again from the steady film when they touch
+(``ehl_active`` = 1, film channels then hold ``separation_gap``).
+
+Grid.  The transient solver keeps a fixed grid in metres through the window:
+the domain is +-``domain_factor`` Hertz semi-widths of the largest estimated
+load over the window (the flanks, where Rc is largest).  This resolves the
+nose with about 8-10 nodes per semi-width at N = 256 and gives the flank
+contacts a shorter inlet than fully flooded (their film is then a little
+thinner than fully flooded; the flanks carry thick hydrodynamic films anyway).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from contact import validation as check
+from contact.ehl import TransientLineContact, moes_central_film
+from contact.errors import ContactSolverError, ParameterError
+from contact.film_diagnostics import squeeze_cave
+
+from .contact_laws import CamContactLaw, HertzContact, register_contact_law
+
+DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
+
+CHANNELS = {
+    "ehl_active": "1",
+    "film_thickness_min": "m",
+    "film_thickness_central": "m",
+    "film_min_position": "m",
+    "pressure_max": "Pa",
+    "lambda_min": "1",
+    "asperity_load_share": "1",
+    "friction_force": "N",
+    "viscous_friction": "N",
+    "boundary_friction": "N",
+    "friction_coefficient": "1",
+    "friction_power": "W",
+    "squeeze_velocity_central": "m/s",
+    "cave_depth": "m",
+    "cave_position": "m",
+    "entrainment_speed": "m/s",
+    "sliding_speed": "m/s",
+    "radius_of_curvature": "m",
+    "ehl_load": "N",
+    "rigid_separation": "m",
+}
+
+
+class EhlContact(CamContactLaw):
+    """Transient mixed-EHL cam-tappet contact with Greenwood-Tripp asperities and friction.
+
+    Parameters
+    ----------
+    params : EngineParameters
+        Lubricant, surfaces, materials, cam width and the dry contact data.
+    nodes : int, optional
+        EHL grid size (default 256).
+    ehl_step_angle : float
+        Cam angle between EHL solves [rad] (default 0.2 deg).
+    field_every : int
+        Store p(x), h(x), tau(x) every ``field_every`` EHL steps (0: never).
+    window_load_fraction : float
+        The EHL window is where the quasi-static load estimate exceeds this
+        fraction of its maximum [-].
+    domain_factor : float
+        Half-length of the EHL domain in Hertz semi-widths of the largest
+        estimated load over the window [-].
+    separation_gap : float
+        Film value reported while cam and tappet are apart [m] (default 5 um).
+    scheme : str
+        Time discretisation of the EHL: ``"bdf2"`` (default) or ``"euler"``.
+    max_force_change : float
+        Relative change of the contact force that triggers an early EHL solve [-].
+    """
+
+    name = "ehl"
+    needs_step_hook = True
+
+    def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, field_every=5,
+                 window_load_fraction=0.05, domain_factor=5.0, separation_gap=5e-6, scheme="bdf2",
+                 max_force_change=0.2):
+        self.params = params
+        self.nodes = 256 if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
+        self.ehl_step_angle = check.in_range("ehl_step_angle", ehl_step_angle, "rad", 1e-6, math.radians(2.0))
+        self.field_every = int(check.in_range("field_every", field_every, "-", 0, 10**6))
+        self.window_load_fraction = check.in_range("window_load_fraction", window_load_fraction, "-", 1e-4, 0.5)
+        self.domain_factor = check.in_range("domain_factor", domain_factor, "-", 2.0, 50.0)
+        self.separation_gap = check.positive("separation_gap", separation_gap, "m")
+        self.scheme = check.choice("scheme", scheme, ("euler", "bdf2"))
+        self.max_force_change = check.in_range("max_force_change", max_force_change, "-", 1e-3, 10.0)
+        self._force_floor = 1.0
+        self.dry = HertzContact.from_parameters(params)
+        self.reduced_modulus = params.reduced_modulus
+        self.width = params.cam.width
+        self.local_stiffness = params.cam_contact.local_stiffness
+        self.damping = params.cam_contact.damping
+        self.lubricant = params.lubricant
+        self.surfaces = params.surfaces
+        self._solver = None
+        self._reset_run_state()
+
+    # ---------------------------------------------------------------- life cycle
+    def _reset_run_state(self):
+        self.error = None
+        self.solves = 0
+        self.accepted_steps = 0
+        self.fields = {"time": [], "cam_angle": [], "pressure": [], "film": [], "p_asperity": [],
+                       "tau_viscous": [], "tau_boundary": []}
+        self.field_x = None
+        self._film = None  # "film" | "separated" | None (outside the window)
+        self._mu = 0.0
+        self._last_solve = 0.0
+        self._last_force = 0.0
+        self._last_sample = self._quiet_sample(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
+        self._ehl_steps = 0
+
+    def setup(self, context):
+        self._reset_run_state()
+        self.cam_speed = context.cam_speed
+        self._window, self._domain = self._plan_window(context.params, context.cam_speed)
+        self._solver = TransientLineContact(self.reduced_modulus, self.lubricant, nodes=self.nodes,
+                                            domain=self._domain, surfaces=self.surfaces, scheme=self.scheme)
+
+    def finish(self):
+        if self.error is not None:
+            raise self.error
+
+    def describe(self) -> dict:
+        return {"name": self.name, "type": type(self).__name__, "nodes": self.nodes,
+                "ehl_step_angle": self.ehl_step_angle, "field_every": self.field_every,
+                "window_load_fraction": self.window_load_fraction, "domain_factor": self.domain_factor,
+                "separation_gap": self.separation_gap, "dry_law": self.dry.describe(),
+                "window": list(getattr(self, "_window", (None, None))),
+                "domain": list(getattr(self, "_domain", (None, None))),
+                "ehl_solves": self.solves, "accepted_steps": self.accepted_steps,
+                "scheme": f"load-driven transient EHL ({self.scheme}), one solve per EHL step on accepted states"}
+
+    def stiffness_bound(self) -> float:
+        # the film is in series with the local body stiffness, so the total never exceeds it
+        return max(self.local_stiffness, self.dry.stiffness_bound())
+
+    # ---------------------------------------------------------------- window and grid
+    def _plan_window(self, params, omega):
+        """Cam-angle window [rad, rad] of the EHL and the fixed grid domain [m, m]."""
+        theta = np.linspace(params.cam.law.theta_open, params.cam.law.theta_close, 2001)
+        s, _, d2s = params.cam.law.derivatives(theta)
+        r = params.rocker_ratio
+        lash = params.valve.lash
+        valve_lift = np.maximum(r * s - lash, 0.0)
+        spring = np.where(valve_lift > 0.0, params.spring.preload + params.spring.stiffness * valve_lift, 0.0)
+        moving = params.tappet.mass + (params.pushrod.mass if params.pushrod is not None else 0.0)
+        if params.rocker is not None:
+            moving += params.rocker.equivalent_mass_pushrod_side
+        valve_side = params.valve.mass + params.spring.mass / 3.0
+        inertia = (moving + np.where(valve_lift > 0.0, r * r * valve_side, 0.0)) * omega**2 * d2s
+        load = np.maximum(r * spring + inertia, 0.0)
+        peak = float(load.max())
+        if peak <= 0.0:
+            raise ParameterError("EHL window", peak, "N", "> 0 (no load estimate over the cam event)")
+        inside = np.flatnonzero(load >= self.window_load_fraction * peak)
+        window = (float(theta[inside[0]]), float(theta[inside[-1]]))
+        radius = params.cam.base_radius + s + d2s
+        b = np.sqrt(8.0 * np.maximum(load, 1e-9) / self.width * np.maximum(radius, 1e-6)
+                    / (math.pi * self.reduced_modulus))
+        half = self.domain_factor * float(b[inside].max())
+        self._force_floor = 0.05 * peak
+        self._load_floor = 1e-3 * peak / self.width
+        return window, (-half, half)
+
+    def _in_window(self, cam_angle):
+        wrapped = (cam_angle + math.pi) % (2.0 * math.pi) - math.pi
+        return self._window[0] <= wrapped <= self._window[1]
+
+    # ---------------------------------------------------------------- forces
+    def _dry_force(self, approach, rate):
+        return self.dry.evaluate(0.0, 0.0, approach, rate, 0.0, 0.0, 0.0, self.width)[0]
+
+    def evaluate(self, time, cam_angle, approach, approach_rate, radius_of_curvature,
+                 entrainment_speed, sliding_speed, width):
+        force = self._dry_force(approach, approach_rate)
+        return force, self._mu * force
+
+    # ---------------------------------------------------------------- accepted steps
+    def accept_step(self, time, cam_angle, approach, approach_rate, radius_of_curvature,
+                    entrainment_speed, sliding_speed, width):
+        self.accepted_steps += 1
+        if self.error is not None:
+            return math.nan, math.nan
+        force = self._dry_force(approach, approach_rate)
+        try:
+            self._advance(time, cam_angle, force, radius_of_curvature, entrainment_speed, sliding_speed)
+        except ContactSolverError as error:
+            error.inputs.setdefault("cam_angle", cam_angle)
+            error.inputs.setdefault("chain_time", time)
+            error.inputs.setdefault("normal_force", force)
+            self.error = error
+            return math.nan, math.nan
+        return force, self._mu * force
+
+    def _advance(self, time, theta, force, radius, u, us):
+        if not self._in_window(theta):
+            self._film = None
+            self._quiet_update(force, radius, u, us)
+            return
+        load = force / self.width
+        if load < self._load_floor:
+            # the bodies separate (or nearly): no film load to balance; the film restarts on contact
+            self._film = "separated" if self._film is not None else None
+            self._quiet_update(force, radius, u, us, active=1.0)
+            return
+        if self._film != "film":
+            solution = self._solver.initialise(radius, u if u != 0.0 else 1e-9, load_per_length=load,
+                                               sliding_speed=us)
+            self._film = "film"
+            self._commit(time, theta, solution, us)
+            return
+        elapsed = time - self._last_solve
+        due = elapsed >= self.ehl_step_angle / self.cam_speed * (1.0 - 1e-9)
+        strays = abs(force - self._last_force) > self.max_force_change * max(self._last_force, self._force_floor)
+        if not (due or strays):
+            return
+        solution = self._solver.step(elapsed, radius=radius, entrainment_speed=u, sliding_speed=us,
+                                     load_per_length=load)
+        self._commit(time, theta, solution, us)
+
+    def _commit(self, time, theta, solution, us):
+        self.solves += 1
+        self._ehl_steps += 1
+        self._last_solve = time
+        self._last_force = solution.load_per_length * self.width
+        self._mu = solution.friction_coefficient
+        depth, position = squeeze_cave(solution.x, solution.h, solution.p)
+        friction = solution.friction_force * self.width
+        self._last_sample = {
+            "ehl_active": 1.0,
+            "film_thickness_min": solution.h_min,
+            "film_thickness_central": solution.h_central,
+            "film_min_position": solution.h_min_position,
+            "pressure_max": solution.p_max,
+            "lambda_min": solution.h_min / self.surfaces.roughness,
+            "asperity_load_share": solution.asperity_load_fraction,
+            "friction_force": friction,
+            "viscous_friction": solution.viscous_friction * self.width,
+            "boundary_friction": solution.boundary_friction * self.width,
+            "friction_coefficient": solution.friction_coefficient,
+            "friction_power": abs(friction * us),
+            "squeeze_velocity_central": solution.squeeze_velocity_central,
+            "cave_depth": depth,
+            "cave_position": position,
+            "entrainment_speed": solution.entrainment_speed,
+            "sliding_speed": us,
+            "radius_of_curvature": solution.radius,
+            "ehl_load": self._last_force,
+            "rigid_separation": solution.h0,
+        }
+        if self.field_every and (self._ehl_steps - 1) % self.field_every == 0:
+            if self.field_x is None:
+                self.field_x = np.array(solution.x)
+            self.fields["time"].append(time)
+            self.fields["cam_angle"].append(theta)
+            self.fields["pressure"].append(np.array(solution.p))
+            self.fields["film"].append(np.array(solution.h))
+            self.fields["p_asperity"].append(np.array(solution.p_asperity))
+            self.fields["tau_viscous"].append(np.array(solution.tau_viscous))
+            self.fields["tau_boundary"].append(np.array(solution.tau_boundary))
+
+    # ---------------------------------------------------------------- outside the window
+    def _quiet_sample(self, h_min, h_central, radius, u, us, force, active=0.0):
+        return {"ehl_active": active, "film_thickness_min": h_min, "film_thickness_central": h_central,
+                "film_min_position": 0.0, "pressure_max": 0.0, "lambda_min": h_min / self.surfaces.roughness,
+                "asperity_load_share": 0.0, "friction_force": 0.0, "viscous_friction": 0.0,
+                "boundary_friction": 0.0, "friction_coefficient": 0.0, "friction_power": 0.0,
+                "squeeze_velocity_central": 0.0, "cave_depth": 0.0, "cave_position": 0.0,
+                "entrainment_speed": u, "sliding_speed": us, "radius_of_curvature": radius,
+                "ehl_load": force, "rigid_separation": 0.0}
+
+    def _quiet_update(self, force, radius, u, us, active=0.0):
+        load = force / self.width
+        if load > 0.0 and u > 0.0:
+            lub = self.lubricant
+            h = moes_central_film(load, radius, self.reduced_modulus, u, lub.eta0, lub.alpha)
+        else:
+            h = self.separation_gap
+        self._mu = 0.0
+        self._last_sample = self._quiet_sample(h, h, radius, u, us, force, active=active)
+
+    # ---------------------------------------------------------------- outputs
+    def result_channels(self) -> dict:
+        return dict(CHANNELS)
+
+    def sample(self) -> tuple:
+        return tuple(float(self._last_sample[name]) for name in CHANNELS)
+
+    def stored_fields(self) -> dict:
+        """The stored EHL fields: ``x`` [m] and per stored step ``time, cam_angle, pressure, film, ...``."""
+        if self.field_x is None:
+            return {}
+        out = {"x": np.asarray(self.field_x)}
+        for key, values in self.fields.items():
+            out[key] = np.asarray(values)
+        return out
+
+
+def _factory(params, **options):
+    return EhlContact(params, **options)
+
+
+register_contact_law("ehl", _factory, replace=True)
