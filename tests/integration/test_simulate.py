@@ -64,6 +64,10 @@ def test_save_and_load_give_an_equal_results(rated_run, tmp_path):
 
 
 def test_contact_ehl_without_coupling_names_the_provider():
+    from vtmodel.contact_laws import available_contact_laws
+
+    if "ehl" in available_contact_laws():
+        pytest.skip("vtmodel.coupling has registered the EHL law")
     with pytest.raises(vtmodel.ParameterError, match="vtmodel.coupling"):
         vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, contact="ehl")
 
