@@ -20,6 +20,34 @@ import time
 from vtmodel import sweep
 
 
+def _cpu_jiffies():
+    """(busy, total) jiffies of the whole machine from /proc/stat (None where it does not exist)."""
+    try:
+        with open("/proc/stat") as handle:
+            values = [int(v) for v in handle.readline().split()[1:9]]
+    except OSError:
+        return None
+    idle = values[3] + values[4]
+    return sum(values) - idle, sum(values)
+
+
+def _busy_fraction(before, after) -> float:
+    if before is None or after is None or after[1] == before[1]:
+        return float("nan")
+    return (after[0] - before[0]) / (after[1] - before[1])
+
+
+def _wait_for_idle(limit_s: float) -> float:
+    """Wait (at most ``limit_s``) until the machine was >= 90 % idle over 2 s; returns the last busy fraction."""
+    deadline = time.monotonic() + limit_s
+    while True:
+        before = _cpu_jiffies()
+        time.sleep(2.0)
+        busy = _busy_fraction(before, _cpu_jiffies())
+        if not busy > 0.1 or time.monotonic() > deadline:
+            return busy
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="gx160_ohv")
@@ -27,7 +55,9 @@ def main(argv=None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--revolutions", type=float, default=1.0)
     parser.add_argument("--step-angle-deg", type=float, default=0.02, help="cam angle per time step [deg]")
-    parser.add_argument("--repeat", type=int, default=2, help="repetitions; the best times are reported")
+    parser.add_argument("--repeat", type=int, default=2, help="repetitions; the best pair is reported")
+    parser.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS",
+                        help="before each run wait up to this long for the machine to be idle")
     args = parser.parse_args(argv)
 
     settings = {"revolutions": args.revolutions, "step_angle": math.radians(args.step_angle_deg)}
@@ -36,39 +66,49 @@ def main(argv=None) -> int:
           f"{args.step_angle_deg:g} deg; {os.cpu_count()} cores")
     sweep._warm_worker()  # import Exudyn here too, as on the workers
 
-    serial_times, parallel_times, startups, cpu = [], [], [], []
+    cores = os.cpu_count() or 1
+    runs = []
     for repeat in range(args.repeat):
+        idle_wait = _wait_for_idle(args.wait_idle) if args.wait_idle > 0 else float("nan")
         with tempfile.TemporaryDirectory(prefix="sweep_bench_") as folder:
-            load_before = os.getloadavg()[0]
+            before = _cpu_jiffies()
             start = time.perf_counter()
             serial = sweep.run_sweep(cases, os.path.join(folder, "serial"), scheduler=sweep.SYNCHRONOUS,
                                      progress=False)
-            serial_times.append(time.perf_counter() - start)
-            cpu.append(sum(r.get("cpu_s") or 0.0 for r in serial.records.values()))
+            serial_time = time.perf_counter() - start
+            serial_busy = _busy_fraction(before, _cpu_jiffies())
+            serial_cpu = sum(r.get("cpu_s") or 0.0 for r in serial.records.values())
 
             start = time.perf_counter()
             with sweep.open_client(None, n_workers=args.workers) as client:
                 client.run(sweep._warm_worker)
-                startups.append(time.perf_counter() - start)
+                startup = time.perf_counter() - start
+                before = _cpu_jiffies()
                 start = time.perf_counter()
                 parallel = sweep.run_sweep(cases, os.path.join(folder, "parallel"), scheduler=client,
                                            progress=False)
-                parallel_times.append(time.perf_counter() - start)
-            workers_cpu = sum(r.get("cpu_s") or 0.0 for r in parallel.records.values())
+                parallel_time = time.perf_counter() - start
+                parallel_busy = _busy_fraction(before, _cpu_jiffies())
+            parallel_cpu = sum(r.get("cpu_s") or 0.0 for r in parallel.records.values())
+        # CPU of other processes = machine busy time - the cases' own CPU time (a rough figure)
+        others_serial = serial_busy - serial_cpu / (serial_time * cores)
+        others_parallel = parallel_busy - parallel_cpu / (parallel_time * cores)
         failed = len(serial.failed) + len(parallel.failed)
-        print(f"run {repeat + 1}: serial {serial_times[-1]:6.2f} s (case CPU {cpu[-1]:6.2f} s), {args.workers} workers "
-              f"{parallel_times[-1]:6.2f} s (case CPU {workers_cpu:6.2f} s), speed-up "
-              f"{serial_times[-1] / parallel_times[-1]:.2f} x; 1-min load before {load_before:.2f}"
+        runs.append((serial_time, parallel_time, startup, others_serial, others_parallel))
+        print(f"run {repeat + 1}: serial {serial_time:6.2f} s (case CPU {serial_cpu:6.2f} s), {args.workers} workers "
+              f"{parallel_time:6.2f} s (case CPU {parallel_cpu:6.2f} s): {serial_time / parallel_time:.2f} x; "
+              f"other processes used ~{max(others_serial, 0.0):.0%} / ~{max(others_parallel, 0.0):.0%} of the "
+              f"machine" + (f" (busy {idle_wait:.0%} before)" if idle_wait == idle_wait else "")
               + (f"; {failed} case(s) FAILED" if failed else ""))
 
-    best_serial, best_parallel = min(serial_times), min(parallel_times)
-    print(f"serial      : {best_serial:7.2f} s  best of {args.repeat} ({best_serial / len(cases):.2f} s per case)")
-    print(f"{args.workers} workers   : {best_parallel:7.2f} s  best of {args.repeat} "
-          f"(+ {min(startups):.2f} s cluster start-up and worker imports)")
-    print(f"speed-up    : {best_serial / best_parallel:7.2f} x  (sweep only; target >= 1.8 x on 2 cores)")
-    print(f"speed-up    : {best_serial / (best_parallel + min(startups)):7.2f} x  (including cluster start-up)")
-    print(f"efficiency  : {best_serial / best_parallel / args.workers:7.1%}")
-    print("note: other processes on the machine (1-min load above ~0.3 before a run) lower the parallel figure")
+    # the run least disturbed by other processes
+    serial_time, parallel_time, startup, others_serial, others_parallel = min(runs, key=lambda r: max(r[3], r[4]))
+    print(f"least disturbed run (others ~{max(others_serial, 0.0):.0%} / ~{max(others_parallel, 0.0):.0%}):")
+    print(f"serial      : {serial_time:7.2f} s  ({serial_time / len(cases):.2f} s per case)")
+    print(f"{args.workers} workers   : {parallel_time:7.2f} s  (+ {startup:.2f} s cluster start-up and worker imports)")
+    print(f"speed-up    : {serial_time / parallel_time:7.2f} x  (sweep only; target >= 1.8 x on 2 cores)")
+    print(f"speed-up    : {serial_time / (parallel_time + startup):7.2f} x  (including cluster start-up)")
+    print(f"efficiency  : {serial_time / parallel_time / args.workers:7.1%}")
     return 0
 
 

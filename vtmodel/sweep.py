@@ -69,6 +69,8 @@ STATUS_OK = "ok"
 STATUS_FAILED = "failed"
 STATUS_PENDING = "pending"
 SYNCHRONOUS = "synchronous"
+#: Modules that register a contact law with ``vtmodel.contact_laws`` when imported (imported on the worker).
+CONTACT_PROVIDERS = {"ehl": "vtmodel.coupling"}
 #: Parameter paths that a design change may not set (the sweep owns the engine speed).
 RESERVED_PATHS = ("operating_point.cam_speed",)
 
@@ -490,6 +492,8 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_
     tmp = final.with_name(f".{case.key}.{uuid.uuid4().hex}.tmp.h5")
     try:
         params = case.parameters()
+        if case.contact in CONTACT_PROVIDERS:
+            importlib.import_module(CONTACT_PROVIDERS[case.contact])
         results = _resolve_simulate(simulate)(params, engine_speed_rpm=case.engine_speed_rpm, contact=case.contact,
                                              **dict(case.settings))
         summary = summarize_results(results, params=params, engine_speed_rpm=case.engine_speed_rpm)

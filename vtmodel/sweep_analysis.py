@@ -36,8 +36,9 @@ TWO_PI = 2.0 * math.pi
 FLOAT_KINDS = ("cam_tappet_jump", "valve_float")
 #: Smallest gap [m] of a separation that counts as jump / float in the onset search.  Contact chatter at the
 #: lash take-up and the seat, which the penalty contacts produce at every speed, opens gaps of the order of the
-#: lash (0.15-0.3 mm in the gx160_ohv chain up to 6000 rpm, 1 revolution); a jump of the tappet off the cam opens
-#: millimetres (4 mm at 7000 rpm).  0.5 mm, about 8 % of the gx160_ohv lift, separates the two.
+#: lash (tip bounces up to 0.25 mm and cam gaps up to 0.14 mm in the gx160_ohv chain up to 6000 rpm, 1 revolution);
+#: a jump of the tappet off the cam opens millimetres (4 mm at 7000 rpm).  0.5 mm, about 8 % of the gx160_ohv lift,
+#: separates the two.
 FLOAT_MIN_GAP = 0.5e-3
 REQUIRED_ARRAYS = ("time", "cam_angle", "valve_lift", "valve_velocity", "seat_force", "cam_contact_force")
 
@@ -78,9 +79,9 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     results : Results
         Output of ``vtmodel.simulate``: 1-D arrays ``time`` [s], ``cam_angle`` [rad], ``valve_lift`` [m],
         ``valve_velocity`` [m/s], ``seat_force`` [N], ``cam_contact_force`` [N], optionally ``tappet_lift`` [m],
-        ``friction_force`` or ``cam_friction_force`` [N], ``film_thickness_min``, ``film_thickness_central`` [m],
-        ``pressure_max`` [Pa], and the list ``events`` (``kind``, ``start_angle``, ``end_angle`` [rad],
-        ``max_gap`` [m]).
+        ``friction_force`` or ``cam_friction_force`` [N], ``friction_power`` [W], ``film_thickness_min``,
+        ``film_thickness_central`` [m], ``pressure_max`` [Pa], ``lambda_min`` [-],
+        and the list ``events`` (``kind``, ``start_angle``, ``end_angle`` [rad], ``max_gap`` [m]).
     params : EngineParameters
         The parameters of the run (cam law and base radius give the sliding speed).
     engine_speed_rpm : float
@@ -96,12 +97,14 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
         ``Results.seating_velocities``) and ``seating_velocity_max`` [m/s]; ``events`` (kind, start/end angle
         [rad], max_gap [m]), ``event_counts``, ``separation_angle`` (total per kind [rad]) and
         ``separation_max_gap`` (per kind [m]).  With a non-zero friction force (``friction_force``, else
-        ``cam_friction_force``): ``friction_energy_per_revolution`` [J] (the integral of ``|F_f u_s|`` over time,
-        u_s = omega (rb + s) the sliding speed of a flat follower), ``mean_friction_torque`` [N m] (that energy
-        over 2 pi, the mean friction part of the camshaft torque), ``friction_force_max`` [N] and
-        ``friction_channel``.  With EHL: ``film_thickness_min`` [m] and its ``film_thickness_min_angle`` [rad],
-        ``film_thickness_central_min`` [m], ``pressure_max`` [Pa].  ``unavailable`` maps each missing metric to
-        the reason.
+        ``cam_friction_force``): ``friction_energy_per_revolution`` [J] (the time integral of ``|friction_power|``
+        if the contact law gives it, else of ``|F_f u_s|`` with u_s = omega (rb + s) the sliding speed of a flat
+        follower; ``friction_power_source`` says which), ``mean_friction_torque`` [N m] (that energy over 2 pi,
+        the mean friction part of the camshaft torque), ``friction_force_max`` [N] and ``friction_channel``.
+        With EHL: ``film_thickness_min`` [m] and its ``film_thickness_min_angle`` [rad],
+        ``film_thickness_central_min`` [m] and ``lambda_min`` [-] (film over roughness), all over the samples
+        where ``ehl_active`` is 1 if the results have that channel; ``pressure_max`` [Pa].
+        ``unavailable`` maps each missing metric to the reason.
 
     Raises
     ------
@@ -113,8 +116,8 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     speed = check.in_range("engine_speed_rpm", engine_speed_rpm, "rpm", 0.0, 30000.0, low_inclusive=False)
     cam_speed = speed * math.pi / 60.0
     arrays = {name: _array(results, name, True) for name in REQUIRED_ARRAYS}
-    for name in ("tappet_lift", "friction_force", "cam_friction_force", "film_thickness_min",
-                 "film_thickness_central", "pressure_max"):
+    for name in ("tappet_lift", "friction_force", "cam_friction_force", "friction_power", "film_thickness_min",
+                 "film_thickness_central", "pressure_max", "lambda_min", "ehl_active"):
         arrays[name] = _array(results, name, False)
     time, angle = arrays["time"], arrays["cam_angle"]
     if time.size < 3 or any(a is not None and a.size != time.size for a in arrays.values()):
@@ -174,11 +177,14 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
             unavailable[name] = f"{friction_channel} is zero throughout: the contact law is frictionless"
     else:
         summary["friction_channel"] = friction_channel
-        sliding = getattr(results, "sliding_speed", None)
-        if sliding is None:
+        if arrays["friction_power"] is not None:
+            power = np.abs(arrays["friction_power"])
+            summary["friction_power_source"] = "friction_power"
+        else:
             sliding = flat_follower_kinematics(params.cam.law, angle, params.cam.base_radius, cam_speed,
                                                check_undercut=False).sliding_speed
-        power = np.abs(friction * np.asarray(sliding, dtype=float))
+            power = np.abs(friction * sliding)
+            summary["friction_power_source"] = f"|{friction_channel}| x omega (rb + s)"
         t, p = time[window], power[window]
         energy = float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(t)))
         energy_per_revolution = energy / revolutions
@@ -187,16 +193,25 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
         summary["friction_force_max"] = float(np.abs(friction[window]).max())
 
     film = arrays["film_thickness_min"]
+    film_names = ("film_thickness_min", "film_thickness_min_angle", "film_thickness_central_min", "lambda_min")
+    lubricated = window.copy()
+    if arrays["ehl_active"] is not None:  # film channels mean nothing where the EHL solver is idle (0 there)
+        lubricated &= arrays["ehl_active"] > 0.5
     if film is None:
-        reason = "results have no film thickness (contact='hertz' is dry)"
-        for name in ("film_thickness_min", "film_thickness_min_angle", "film_thickness_central_min"):
-            unavailable[name] = reason
+        for name in film_names:
+            unavailable[name] = "results have no film thickness (contact='hertz' is dry)"
+    elif not lubricated.any():
+        for name in film_names:
+            unavailable[name] = "the EHL solver is never active in the analysed window (ehl_active = 0)"
     else:
-        index = int(np.argmin(np.where(window, film, np.inf)))
+        index = int(np.argmin(np.where(lubricated, film, np.inf)))
         summary["film_thickness_min"] = float(film[index])
         summary["film_thickness_min_angle"] = float(angle[index])
-        if arrays["film_thickness_central"] is not None:
-            summary["film_thickness_central_min"] = float(arrays["film_thickness_central"][window].min())
+        for name, source in (("film_thickness_central_min", "film_thickness_central"), ("lambda_min", "lambda_min")):
+            if arrays[source] is not None:
+                summary[name] = float(arrays[source][lubricated].min())
+            else:
+                unavailable[name] = f"results have no {source}"
     if arrays["pressure_max"] is not None:
         summary["pressure_max"] = float(arrays["pressure_max"][window].max())
     else:

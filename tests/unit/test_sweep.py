@@ -172,6 +172,12 @@ def test_friction_energy_per_revolution_against_quadrature():
     expected = 2.5 * (2.0 * math.pi * params.cam.base_radius + lift_integral)
     assert summary["friction_energy_per_revolution"] == pytest.approx(expected, rel=1e-6)
     assert summary["mean_friction_torque"] == pytest.approx(expected / (2.0 * math.pi), rel=1e-6)
+    assert summary["friction_channel"] == "friction_force"
+    # a contact law's own friction power takes precedence: constant 3 W over one revolution of 0.04 s
+    results.friction_power = np.full(results.time.size, 3.0)
+    summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
+    assert summary["friction_energy_per_revolution"] == pytest.approx(3.0 * 0.04, rel=1e-12)
+    assert summary["friction_power_source"] == "friction_power"
 
 
 def test_summary_rejects_non_finite_and_counts_events():
@@ -273,3 +279,23 @@ def test_curves_table_and_plots(tmp_path):
     files = sweep_analysis.plot_sweep(tmp_path, tmp_path / "plots")
     assert sorted(p.name for p in files) == ["seating_velocity.png", "separation.png"]  # no friction, no film
     assert all(p.stat().st_size > 1000 for p in files)
+
+
+def test_film_minimum_only_where_the_ehl_solver_is_active():
+    params = engines.get()
+    results = tiny_simulate(params, engine_speed_rpm=3000.0)
+    n = results.time.size
+    results.ehl_active = np.where(np.abs(results.cam_angle) < 1.0, 1.0, 0.0)
+    results.film_thickness_min = np.where(results.ehl_active > 0, 0.2e-6 + 0.1e-6 * np.cos(results.cam_angle), 0.0)
+    results.film_thickness_central = 2.0 * results.film_thickness_min
+    results.lambda_min = results.film_thickness_min / 0.2e-6
+    results.pressure_max = np.full(n, 0.5e9)
+    summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
+    edge = 0.2e-6 + 0.1e-6 * np.cos(results.cam_angle[np.abs(results.cam_angle) < 1.0]).min()
+    assert summary["film_thickness_min"] == pytest.approx(edge, rel=1e-12) and edge > 0.2e-6
+    assert abs(summary["film_thickness_min_angle"]) == pytest.approx(1.0, abs=2 * math.pi / 720)
+    assert summary["film_thickness_central_min"] == pytest.approx(2.0 * edge, rel=1e-12)
+    assert summary["lambda_min"] == pytest.approx(edge / 0.2e-6, rel=1e-12) and summary["pressure_max"] == 0.5e9
+    results.ehl_active = np.zeros(n)
+    summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
+    assert "never active" in summary["unavailable"]["film_thickness_min"] and "film_thickness_min" not in summary
