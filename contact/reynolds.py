@@ -49,6 +49,7 @@ from scipy.linalg import lapack
 from . import rheology
 from .asperity import Surfaces, asperity_pressure, asperity_pressure_derivative
 from .elasticity import InfluenceMatrix
+from .precondition import GridTransfer, TwoGridPreconditioner
 from .rheology import Lubricant
 
 #: Exponent cap for the viscosity evaluation (the pressure is capped so that
@@ -56,6 +57,12 @@ from .rheology import Lubricant
 _LOG_VISCOSITY_CAP = 600.0
 #: Film ratio above which the Greenwood-Tripp functions are not evaluated (negligible).
 ASPERITY_LAMBDA_CUTOFF = 8.0
+#: Elastic grids with at least this many nodes use the two-grid preconditioner.
+TWO_GRID_MIN_NODES = 384
+#: GMRES iterations allowed with the two-grid preconditioner before the dense fallback.
+TWO_GRID_MAX_KRYLOV = 40
+#: The two-grid cycle of an older Newton matrix is rebuilt when GMRES needs more iterations.
+TWO_GRID_REFRESH_AFTER = 6
 #: Relative GMRES tolerance of the load-stiffness sensitivity solve.
 STIFFNESS_TOLERANCE = 1e-2
 
@@ -182,6 +189,7 @@ class ReynoldsSystem:
         self._couette_bands = {1: self._upwind_bands(+1), -1: self._upwind_bands(-1)}
         # Work buffer and its (5, N) sliding view for band products: window[k, i] = v[i + k - 2].
         self._pad = np.zeros(self.nodes + 4)
+        self._transfer = None
         self._window = sliding_window_view(self._pad, self.nodes)
 
     # ------------------------------------------------------------------ pieces
@@ -361,9 +369,20 @@ class ReynoldsSystem:
                 J[lo:hi] += ev.jac_h[o + 2, lo:hi, None] * K[lo + o:hi + o]
         return J
 
+    def transfer(self) -> GridTransfer:
+        """Grid transfer for the two-grid preconditioner (built once, on demand)."""
+        if self._transfer is None:
+            self._transfer = GridTransfer(self.nodes, self.kernel.dense)
+        return self._transfer
+
     def load(self, P: np.ndarray, pa: np.ndarray) -> tuple[float, float]:
         """Dimensionless film and asperity loads (element sums times dX)."""
         return float(P.sum() * self.dX), float(pa.sum() * self.dX)
+
+
+def system_uses_two_grid(system: ReynoldsSystem) -> bool:
+    """True for elastic systems fine enough for the two-grid preconditioner."""
+    return system.kernel is not None and system.nodes >= TWO_GRID_MIN_NODES
 
 
 @dataclass
@@ -408,6 +427,10 @@ class Workspace:
         self.krylov_tolerance = float(krylov_tolerance)
         self.factorisations = 0
         self.krylov_iterations = 0
+        self.two_grid = True
+        self.cycle = None
+        self.cycle_stale = False
+        self.cycles_built = 0
 
     def refresh_after(self, size: int) -> int:
         """GMRES iterations above which the factors are refreshed for the next solve.
@@ -432,12 +455,14 @@ class Workspace:
         """Forget the stored factors."""
         self.lu = None
         self.size = None
+        self.cycle = None
 
     def copy(self) -> Workspace:
         """A copy sharing the (read-only) factors."""
         other = Workspace(self._max_krylov, self.krylov_tolerance, self._refresh_after)
         other.lu, other.size, other.stale = self.lu, self.size, self.stale
         other.scale, other.active = self.scale, self.active
+        other.cycle, other.cycle_stale = self.cycle, self.cycle_stale
         other.factorisations, other.krylov_iterations = self.factorisations, self.krylov_iterations
         return other
 
@@ -592,7 +617,33 @@ def _jacobian_diagonal(system: ReynoldsSystem, ev: Evaluation) -> np.ndarray:
 
 def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, stats: dict,
                   tolerance: float | None = None) -> np.ndarray:
-    """Solve the Newton system: GMRES preconditioned by the stored LU, refactoring when needed."""
+    """Solve the Newton system.
+
+    On fine elastic grids (N >= TWO_GRID_MIN_NODES) GMRES is preconditioned by a
+    fresh two-grid cycle (:mod:`contact.precondition`); otherwise, or if that
+    fails, by the stored LU factors of a recent Newton matrix, refactored when
+    GMRES is slow or fails.
+    """
+    if system_uses_two_grid(matrix.system) and workspace.two_grid:
+        try:
+            preconditioner = workspace.cycle
+            if preconditioner is None or workspace.cycle_stale or preconditioner.matrix.size != matrix.size:
+                preconditioner = TwoGridPreconditioner(matrix, matrix.system.transfer(),
+                                                       matrix.system.kernel.column)
+                workspace.cycle, workspace.cycle_stale = preconditioner, False
+                workspace.cycles_built += 1
+            x, converged, its = gmres(matrix.matvec, preconditioner, rhs,
+                                      workspace.krylov_tolerance if tolerance is None else tolerance,
+                                      TWO_GRID_MAX_KRYLOV)
+            workspace.krylov_iterations += its
+            stats["krylov"] = stats.get("krylov", 0) + its
+            # Like the LU factors, the cycle of an older matrix is reused until GMRES slows down.
+            workspace.cycle_stale = its > TWO_GRID_REFRESH_AFTER
+            if converged and np.all(np.isfinite(x)):
+                return x
+            workspace.cycle_stale = True
+        except np.linalg.LinAlgError:
+            workspace.cycle_stale = True
     if workspace.lu is not None and workspace.size == matrix.size and not workspace.stale:
         lu = workspace.lu
         # Precondition with the old Jacobian under the current row scaling: the rows of
