@@ -31,20 +31,25 @@ Teodorescu, M. et al. (2007) Proc. IMechE K 221, 349-361, eqs (3)-(17).
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import validation as check
-from .asperity import Surfaces, asperity_area_fraction
+from .asperity import Surfaces
+from .ehl_formulas import (  # noqa: F401  (re-exported: part of the contact.ehl namespace)
+    MARTIN_COEFFICIENT,
+    martin_load,
+    moes_central_film,
+    moes_dimensionless_film,
+    moes_parameters,
+    rigid_squeeze_load,
+)
+from .ehl_solution import LineContactSolution, build_solution
 from .elasticity import hertz_half_width
 from .errors import ContactSolverError, ParameterError
-from .friction import shear_stresses
 from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
 from .rheology import Lubricant
 
-#: Martin's rigid isoviscous load coefficient with the Reynolds outlet condition.
-MARTIN_COEFFICIENT = 4.8947
 #: Default inlet / outlet lengths of the automatic steady domain, in Hertz semi-widths.
 STEADY_INLET, STEADY_OUTLET = 4.5, 1.5
 #: Default half-length of the symmetric transient domain, in Hertz semi-widths.
@@ -54,154 +59,6 @@ TRANSIENT_HALF_LENGTH = 4.5
 #: costs ~0.3 % of the load) and as minimum lengths for elastic ones.
 RIGID_INLET, RIGID_OUTLET = 30.0, 3.0
 ELASTIC_MIN_INLET, ELASTIC_MIN_OUTLET = 12.0, 3.0
-
-
-# ---------------------------------------------------------------------- closed forms
-def moes_central_film(load_per_length, radius, reduced_modulus, entrainment_speed, eta0, alpha) -> float:
-    """Central film thickness of a line contact by Moes' formula [m].
-
-    H_c = [(H_RI^(7/3) + H_EI^(7/3))^(3s/7) + (H_RP^(-7/2) + H_EP^(-7/2))^(-2s/7)]^(1/s),
-    H_RI = 3/M, H_EI = 2.621 M^(-1/5), H_RP = 1.287 L^(2/3), H_EP = 1.311 M^(-1/8) L^(3/4),
-    s = (7 + 8 exp(-2 H_EI / H_RI)) / 5,
-    M = W (2U)^(-1/2), L = G (2U)^(1/4), W = w/(E'R), U = eta0 u/(E'R), G = alpha E',
-    H = (h/R) (2U)^(-1/2); u is the mean entrainment speed.  For L = 0 the
-    piezoviscous term vanishes.
-
-    Parameters
-    ----------
-    load_per_length : float
-        w [N/m].
-    radius : float
-        R [m].
-    reduced_modulus : float
-        E' [Pa].
-    entrainment_speed : float
-        |u| [m/s] (the sign is irrelevant).
-    eta0 : float
-        [Pa s].
-    alpha : float
-        Barus pressure-viscosity coefficient [1/Pa].
-    """
-    M, L = moes_parameters(load_per_length, radius, reduced_modulus, entrainment_speed, eta0, alpha)
-    two_u = 2.0 * eta0 * abs(entrainment_speed) / (reduced_modulus * radius)
-    return moes_dimensionless_film(M, L) * radius * np.sqrt(two_u)
-
-
-def moes_parameters(load_per_length, radius, reduced_modulus, entrainment_speed, eta0, alpha):
-    """Moes' load and material parameters (M, L) [-]."""
-    two_u = 2.0 * eta0 * abs(entrainment_speed) / (reduced_modulus * radius)
-    W = load_per_length / (reduced_modulus * radius)
-    return W / np.sqrt(two_u), alpha * reduced_modulus * two_u**0.25
-
-
-def moes_dimensionless_film(M, L) -> float:
-    """Moes' H_c(M, L) [-] (see :func:`moes_central_film`)."""
-    h_ri = 3.0 / M
-    h_ei = 2.621 * M ** (-0.2)
-    s = (7.0 + 8.0 * np.exp(-2.0 * h_ei / h_ri)) / 5.0
-    isoviscous = (h_ri ** (7.0 / 3.0) + h_ei ** (7.0 / 3.0)) ** (3.0 * s / 7.0)
-    if L <= 0.0:
-        return float(isoviscous ** (1.0 / s))
-    h_rp = 1.287 * L ** (2.0 / 3.0)
-    h_ep = 1.311 * M ** (-0.125) * L**0.75
-    piezo = (h_rp ** (-3.5) + h_ep ** (-3.5)) ** (-2.0 * s / 7.0)
-    return float((isoviscous + piezo) ** (1.0 / s))
-
-
-def martin_load(h0, radius, entrainment_speed, eta0) -> float:
-    """Rigid isoviscous load per unit length w = 4.8947 eta0 u R / h0 [N/m] (Martin 1916, Reynolds outlet)."""
-    return MARTIN_COEFFICIENT * eta0 * abs(entrainment_speed) * radius / h0
-
-
-def rigid_squeeze_load(h0, approach_speed, radius, eta0) -> float:
-    """Rigid isoviscous squeeze load w = 3 sqrt(2) pi eta V R^1.5 h0^-1.5 [N/m], V = -dh0/dt."""
-    return 3.0 * np.sqrt(2.0) * np.pi * eta0 * approach_speed * radius**1.5 * h0**-1.5
-
-
-# ---------------------------------------------------------------------- solution
-@dataclass
-class LineContactSolution:
-    """Solution of the line contact at one instant (SI units).
-
-    Attributes
-    ----------
-    x : ndarray
-        Node positions from the contact centre [m].
-    p : ndarray
-        Film (hydrodynamic) pressure [Pa].
-    h : ndarray
-        Film thickness [m].
-    p_asperity : ndarray
-        Greenwood-Tripp asperity pressure on the nominal area [Pa].
-    tau_viscous, tau_boundary : ndarray
-        Viscous and boundary shear stress on the nominal area [Pa].
-    film_rate : ndarray
-        dh/dt at the nodes [m/s] (zeros for a steady solution).
-    h_central, h_min, h_min_position : float
-        Film at x = 0 [m], minimum film [m] and its position [m].
-    p_max : float
-        Maximum film pressure [Pa].
-    h0 : float
-        Rigid separation [m] (deflection datum: ``deflection_datum``).
-    load_per_length : float
-        Total load per unit length, film + asperities [N/m].
-    film_load_per_length, asperity_load_per_length : float
-        The two shares [N/m]; ``asperity_load_fraction`` = asperity / total [-].
-    friction_force, viscous_friction, boundary_friction : float
-        Friction force per unit length [N/m] (signed with the sliding speed).
-    friction_coefficient : float
-        friction_force / load_per_length [-] (0 when the load is 0).
-    load_stiffness : float
-        -dW/dh0 [N/m per m]; for a transient step the derivative of the implicit
-        step with the history fixed (it contains the squeeze term ~ 1/dt).
-    squeeze_velocity_central : float
-        dh/dt at x = 0 [m/s].
-    iterations : int
-        Newton iterations (summed over substeps).
-    residual : float
-        Final scaled residual (max |min(P, -c R)| / max P and load balance) [-].
-    substeps : int
-        Number of substeps the step needed (1 = none).
-    boundary_pressure_ratio : float
-        max(p at the second and last-but-one node) / p_max [-]: should be ~0;
-        a large value means the domain is too short.
-    nodes_per_half_width : float
-        Hertz semi-width of the current load over the node spacing [-].
-    """
-
-    x: np.ndarray
-    p: np.ndarray
-    h: np.ndarray
-    p_asperity: np.ndarray
-    tau_viscous: np.ndarray
-    tau_boundary: np.ndarray
-    film_rate: np.ndarray
-    h_central: float
-    h_min: float
-    h_min_position: float
-    p_max: float
-    h0: float
-    load_per_length: float
-    film_load_per_length: float
-    asperity_load_per_length: float
-    asperity_load_fraction: float
-    friction_force: float
-    viscous_friction: float
-    boundary_friction: float
-    friction_coefficient: float
-    load_stiffness: float
-    squeeze_velocity_central: float
-    iterations: int
-    residual: float
-    radius: float
-    entrainment_speed: float
-    sliding_speed: float
-    time: float = 0.0
-    substeps: int = 1
-    boundary_pressure_ratio: float = 0.0
-    nodes_per_half_width: float = float("inf")
-    deflection_datum: float = 0.0
-    extra: dict = field(default_factory=dict)
 
 
 # ---------------------------------------------------------------------- input checks
@@ -249,53 +106,6 @@ def _film_estimate(load, radius, e_red, speed, lubricant, rigid):
         return martin_load(1.0, radius, speed, lubricant.eta0) / load
     alpha = 0.0 if lubricant.viscosity == "isoviscous" else lubricant.alpha
     return moes_central_film(load, radius, e_red, speed, lubricant.eta0, alpha)
-
-
-# ---------------------------------------------------------------------- results
-def _build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, speed, sliding, time=0.0,
-                    film_rate=None, substeps=1, iterations=None) -> LineContactSolution:
-    sc = system.scales
-    ev = result.evaluation
-    x = system.x
-    p = result.P * sc.pressure
-    h = ev.film * sc.film
-    pa = ev.asperity * sc.pressure
-    lub = system.lubricant
-    eta = lub.viscosity_at(np.minimum(result.P, system._pressure_cap) * sc.pressure)
-    surfaces = system.surfaces
-    if surfaces is None:
-        area = np.zeros_like(h)
-        tau0, mcoef = 0.0, 0.0
-    else:
-        area = asperity_area_fraction(np.maximum(h, 0.0), surfaces)
-        tau0, mcoef = surfaces.boundary_shear_strength, surfaces.boundary_pressure_coefficient
-    tau_v, tau_b = shear_stresses(p, h, eta, pa, area, sliding, lub, tau0, mcoef)
-    dx = x[1] - x[0]
-    w_film = float(p.sum() * dx)
-    w_asp = float(pa.sum() * dx)
-    w_total = w_film + w_asp
-    f_visc = float(tau_v.sum() * dx)
-    f_bound = float(tau_b.sum() * dx)
-    f_total = f_visc + f_bound
-    i_min = int(np.argmin(h))
-    rate = np.zeros_like(h) if film_rate is None else film_rate
-    p_max = float(p.max())
-    edge = max(p[1], p[-2]) / p_max if p_max > 0 else 0.0
-    b_now = hertz_half_width(max(w_total, 0.0), radius, sc.reduced_modulus)
-    return LineContactSolution(
-        x=x.copy(), p=p, h=h, p_asperity=pa, tau_viscous=tau_v, tau_boundary=tau_b, film_rate=rate,
-        h_central=float(np.interp(0.0, x, h)), h_min=float(h[i_min]), h_min_position=float(x[i_min]),
-        p_max=p_max, h0=float(result.H0 * sc.film), load_per_length=w_total, film_load_per_length=w_film,
-        asperity_load_per_length=w_asp, asperity_load_fraction=w_asp / w_total if w_total > 0 else 0.0,
-        friction_force=f_total, viscous_friction=f_visc, boundary_friction=f_bound,
-        friction_coefficient=f_total / w_total if w_total > 0 else 0.0,
-        load_stiffness=float(result.stiffness * sc.load / sc.film),
-        squeeze_velocity_central=float(np.interp(0.0, x, rate)),
-        iterations=int(result.iterations if iterations is None else iterations),
-        residual=float(result.residual), radius=float(radius), entrainment_speed=float(speed),
-        sliding_speed=float(sliding), time=float(time), substeps=int(substeps),
-        boundary_pressure_ratio=float(edge), nodes_per_half_width=float(b_now / dx),
-        deflection_datum=float(sc.length))
 
 
 # ---------------------------------------------------------------------- steady
@@ -460,7 +270,7 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
                                               max_iterations)
     except NewtonFailure as err:
         raise ContactSolverError(f"steady EHL solve failed: {err}", inputs=inputs, state=err.state) from None
-    return _build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)
+    return build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)
 
 
 # ---------------------------------------------------------------------- transient
@@ -613,7 +423,7 @@ class TransientLineContact:
             result = NewtonResult(P, H0, ev, 0, 0.0, active=np.ones(self.nodes, bool), stiffness=0.0)
             mode_value = ("h0", gap)
         q = self._mass(result)
-        solution = _build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding)
+        solution = build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding)
         self._state = {"time": 0.0, "q": q, "q_old": None, "dt_old": None, "P": result.P.copy(),
                        "H0": float(result.H0), "H": result.evaluation.film.copy(), "radius": radius,
                        "speed": speed, "load": solution.load_per_length, "h0": solution.h0,
@@ -662,7 +472,7 @@ class TransientLineContact:
                               active=np.zeros(nodes, bool), stiffness=0.0)
         self.system = system
         self.workspace = Workspace()
-        solution = _build_solution(system, result, radius=state["radius"], speed=state["speed"],
+        solution = build_solution(system, result, radius=state["radius"], speed=state["speed"],
                                    sliding=state["solution"].sliding_speed, time=state["time"])
         solution.load_stiffness = state["solution"].load_stiffness
         w_film, w_asp = system.load(P, ev.asperity)
@@ -756,7 +566,7 @@ class TransientLineContact:
                 state=last_error.state)
         H_old = state["H"]
         rate = (result.evaluation.film - H_old) * self.system.scales.film / dt
-        solution = _build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding,
+        solution = build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding,
                                    time=state["time"] + dt, film_rate=rate, substeps=count,
                                    iterations=total_iterations)
         if commit:

@@ -31,7 +31,7 @@ Saad, Y. (2003) Iterative Methods for Sparse Linear Systems, 2nd ed. SIAM, ch. 1
 from __future__ import annotations
 
 import numpy as np
-from scipy import sparse
+from scipy import linalg, sparse
 from scipy.linalg import lapack
 
 #: Off-diagonals of the influence matrix kept in the smoother.
@@ -172,3 +172,132 @@ class TwoGridPreconditioner:
         residual = r - matrix.matvec(x)
         x[:n] += self._smooth(residual[:n])
         return x
+
+
+class Workspace:
+    """Reusable factorisation of a recent Newton matrix (the preconditioner).
+
+    The transient solver keeps one per contact so that consecutive time steps
+    reuse the LU factors: a Newton system is solved by GMRES preconditioned
+    with the stored factors, and the factors are refreshed (one dense LU) only
+    when GMRES does not converge in ``max_krylov`` iterations or needed more
+    than ``refresh_after`` iterations in the previous solve.
+
+    Attributes
+    ----------
+    factorisations : int
+        Dense LU factorisations done so far.
+    krylov_iterations : int
+        GMRES iterations done so far.
+    """
+
+    def __init__(self, max_krylov: int | None = None, krylov_tolerance: float = 1e-4,
+                 refresh_after: int | None = None):
+        self.lu = None
+        self.size = None
+        self.stale = False
+        self.scale = None
+        self.active = None
+        self._max_krylov = max_krylov
+        self._refresh_after = refresh_after
+        self.krylov_tolerance = float(krylov_tolerance)
+        self.factorisations = 0
+        self.krylov_iterations = 0
+        self.two_grid = True
+        self.cycle = None
+        self.cycle_stale = False
+        self.cycles_built = 0
+
+    def refresh_after(self, size: int) -> int:
+        """GMRES iterations above which the factors are refreshed for the next solve.
+
+        Cost model (deterministic, so runs are reproducible): a dense LU costs
+        ~7.5e-11 N^3 s and one preconditioned GMRES iteration ~4e-5 + 4e-10 N^2 s;
+        refresh once a solve spends a fifth of an LU in GMRES iterations.
+        """
+        if self._refresh_after is not None:
+            return self._refresh_after
+        lu_cost = 7.5e-11 * size**3
+        iteration_cost = 4e-5 + 4e-10 * size**2
+        return max(4, int(round(0.2 * lu_cost / iteration_cost)))
+
+    def max_krylov(self, size: int) -> int:
+        """GMRES iteration limit before a dense refactorisation."""
+        if self._max_krylov is not None:
+            return self._max_krylov
+        return max(30, 2 * self.refresh_after(size))
+
+    def reset(self):
+        """Forget the stored factors."""
+        self.lu = None
+        self.size = None
+        self.cycle = None
+
+    def copy(self) -> Workspace:
+        """A copy sharing the (read-only) factors."""
+        other = Workspace(self._max_krylov, self.krylov_tolerance, self._refresh_after)
+        other.lu, other.size, other.stale = self.lu, self.size, self.stale
+        other.scale, other.active = self.scale, self.active
+        other.cycle, other.cycle_stale = self.cycle, self.cycle_stale
+        other.factorisations, other.krylov_iterations = self.factorisations, self.krylov_iterations
+        return other
+
+
+def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iterations: int):
+    """Right-preconditioned GMRES from x = 0 (classical Gram-Schmidt twice, Givens rotations).
+
+    Returns
+    -------
+    x : ndarray
+        Approximate solution.
+    converged : bool
+        ||rhs - A x|| <= tolerance ||rhs|| (estimated by the rotated residual).
+    iterations : int
+    """
+    n = rhs.size
+    beta = float(np.sqrt(rhs @ rhs))
+    if beta == 0.0:
+        return np.zeros(n), True, 0
+    m = max_iterations
+    basis = np.empty((m + 1, n))
+    directions = np.empty((m, n))
+    r = np.zeros((m + 1, m))
+    cs = np.zeros(m)
+    sn = np.zeros(m)
+    g = np.zeros(m + 1)
+    g[0] = beta
+    basis[0] = rhs / beta
+    converged = False
+    j = 0
+    for j in range(m):
+        directions[j] = precondition(basis[j])
+        w = matvec(directions[j])
+        h = basis[: j + 1] @ w
+        w -= h @ basis[: j + 1]
+        h2 = basis[: j + 1] @ w
+        w -= h2 @ basis[: j + 1]
+        h += h2
+        norm_w = float(np.sqrt(w @ w))
+        column = np.empty(j + 2)
+        column[: j + 1] = h
+        column[j + 1] = norm_w
+        for i in range(j):  # previous rotations
+            a, b = column[i], column[i + 1]
+            column[i] = cs[i] * a + sn[i] * b
+            column[i + 1] = -sn[i] * a + cs[i] * b
+        a, b = column[j], column[j + 1]
+        radius = float(np.hypot(a, b))
+        if radius == 0.0 or not np.isfinite(radius):
+            return np.zeros(n), False, j + 1
+        cs[j], sn[j] = a / radius, b / radius
+        column[j], column[j + 1] = radius, 0.0
+        g[j + 1] = -sn[j] * g[j]
+        g[j] = cs[j] * g[j]
+        r[: j + 1, j] = column[: j + 1]
+        if abs(g[j + 1]) <= tolerance * beta or norm_w <= 1e-14 * beta:
+            converged = True
+            break
+        basis[j + 1] = w / norm_w
+    k = j + 1
+    y = linalg.solve_triangular(r[:k, :k], g[:k], check_finite=False)
+    return y @ directions[:k], converged, k
