@@ -456,3 +456,77 @@ def reversal_angles(cam: Cam, base_radius, samples=8001):
     for i in np.flatnonzero(value == 0.0):
         roots.append(float(theta[i]))
     return np.array(sorted(set(roots)))
+
+
+class RampedCam(Cam):
+    """A main lift event with constant-velocity opening and closing ramps added smoothly.
+
+    Real cams take up the valve lash on a ramp of small constant velocity so the
+    chain closes gently.  Here the ramp is added to the velocity of a main event
+    (any :class:`Cam` whose lift vanishes outside [theta_main_open,
+    theta_main_close]):
+
+        s'(theta) = v_r R(theta) + s_main'(theta)
+
+    with R rising from 0 to 1 over ``rise_length`` before the main event,
+    staying 1 over the ramp, and falling back to 0 over ``decay_length`` inside
+    the main event (where the main lift's acceleration dominates), mirrored with
+    the opposite sign on the closing side.  The transitions are quintic
+    smoothsteps, so s, s', s'' and s''' stay continuous.  The ramp adds a
+    constant height v_r (ramp_length - rise_length/2 + decay_length/2) through
+    the nose.
+
+    Parameters
+    ----------
+    main : Cam
+        The main event.
+    ramp_velocity : float
+        v_r [m/rad].
+    ramp_length : float
+        Angle from the start of the ramp to the start of the main event [rad].
+    rise_length : float
+        Angle over which the ramp velocity builds up [rad] (< ramp_length).
+    decay_length : float
+        Angle inside the main event over which the ramp velocity fades [rad].
+    """
+
+    def __init__(self, main: Cam, ramp_velocity, ramp_length, rise_length, decay_length):
+        if not isinstance(main, Cam):
+            raise ParameterError("main", main, "", "a Cam")
+        self.main = main
+        self.ramp_velocity = check.positive("ramp_velocity", ramp_velocity, "m/rad")
+        self.ramp_length = check.positive("ramp_length", ramp_length, "rad")
+        self.rise_length = check.in_range("rise_length", rise_length, "rad", 0.0, self.ramp_length,
+                                          low_inclusive=False, high_inclusive=False)
+        half_main = min(-main.theta_open, main.theta_close)
+        self.decay_length = check.in_range("decay_length", decay_length, "rad", 0.0, half_main,
+                                           low_inclusive=False, high_inclusive=False)
+        opening = main.theta_open - self.ramp_length
+        closing = main.theta_close + self.ramp_length
+        self.theta_open, self.theta_close = _check_event(opening, closing)
+        up, flat, down = [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        # piecewise: 0->1 (rise), 1 (ramp), 1->0 (decay), 0 (main), 0->-1, -1, -1->0 (closing side)
+        breaks = [opening, opening + self.rise_length, main.theta_open, main.theta_open + self.decay_length,
+                  main.theta_close - self.decay_length, main.theta_close, closing - self.rise_length, closing]
+        values = [up, flat, flat, down, down, [-1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], up]
+        if np.any(np.diff(breaks) <= 0.0):
+            raise ParameterError("decay_length", decay_length, "rad", "short enough that the ramps do not overlap")
+        self._velocity = BPoly.from_derivatives(breaks, values)
+        self._lift = self._velocity.antiderivative()
+        self._offset = float(self._lift(opening))
+
+    @property
+    def ramp_height(self) -> float:
+        """Lift added by the opening ramp, through the nose [m]."""
+        return self.ramp_velocity * float(self._lift(self.main.theta_close) - self._offset)
+
+    def _event(self, theta):
+        s_main, ds_main, d2s_main = self.main.derivatives(theta)
+        v = self.ramp_velocity
+        return (s_main + v * (self._lift(theta) - self._offset), ds_main + v * self._velocity(theta),
+                d2s_main + v * self._velocity(theta, 1))
+
+    def __repr__(self):
+        return (f"RampedCam(main={self.main!r}, ramp_velocity={self.ramp_velocity:g}, "
+                f"ramp_length={self.ramp_length:.4f}, rise_length={self.rise_length:.4f}, "
+                f"decay_length={self.decay_length:.4f})")

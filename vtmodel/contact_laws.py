@@ -294,6 +294,10 @@ def make_contact_law(contact, params, **options) -> CamContactLaw:
                                  "none when a CamContactLaw object is given (configure the object itself)")
         return contact
     if isinstance(contact, str):
+        if contact not in _REGISTRY and contact in _PROVIDERS:
+            import importlib
+
+            importlib.import_module(_PROVIDERS[contact])  # registers the law on import
         if contact in _REGISTRY:
             law = _REGISTRY[contact](params, **options)
             if not isinstance(law, CamContactLaw):

@@ -22,7 +22,7 @@ needs f(70 deg) <= 0.65 (rb + L), i.e. a lift L >= 0.54 rb, and then an event of
 about +-90 deg of camshaft (360 crank deg) or tappet accelerations several times
 those of real cams.  Read as crank degrees, +-70 deg is +-35 deg of camshaft,
 which a representative cam gives naturally.  The default cam therefore puts the
-reversals at +-36.7 deg of camshaft angle = +-73 deg of crank angle, and reports
+reversals at +-36.2 deg of camshaft angle = +-72.4 deg of crank angle, and reports
 show both angles.
 """
 
@@ -34,7 +34,7 @@ from contact.asperity import Surfaces
 from contact.errors import ParameterError
 from contact.rheology import Lubricant
 
-from .cam import symmetric_polynomial_cam
+from .cam import RampedCam, symmetric_polynomial_cam
 from .parameters import (
     CamContactParameters,
     CamParameters,
@@ -70,15 +70,22 @@ def _paper_surfaces() -> Surfaces:
 
 
 def gx160_cam():
-    """The default engine's lobe law: symmetric degree-10 polynomial, lift 6.0 mm over +-65 deg.
+    """The default engine's lobe law: a degree-10 polynomial main event with lash-take-up ramps.
 
-    s = L (1 - x^2)^3 (1 + 1.35 x^2 + 1.4 x^4), x = theta / 65 deg, like the
-    paper's polynomial fitted to measured lift.  With rb = 12 mm: reversals at
-    +-36.66 deg of camshaft, minimum Rc 2.6 mm at the nose, peak flank
-    acceleration 38 mm/rad^2 and nose deceleration -15 mm/rad^2 (0.012 and
-    -0.0047 mm/deg^2, usual for a small flat-tappet cam).
+    Main event: s = L (1 - x^2)^3 (1 + 1.35 x^2 + 1.4 x^4), x = theta / 65 deg,
+    L = 5.75 mm, like the paper's polynomial fitted to measured lift.  Ramps
+    (:class:`~vtmodel.cam.RampedCam`): 1.0 mm/rad (0.017 mm/deg) over 14 deg
+    before and after the main event, built up over 4 deg and faded over 20 deg
+    inside it, adding 0.21 mm: the 0.15 mm lash (0.135 mm at the tappet) is taken
+    up on the ramp at -69.8 deg with a tappet velocity of 1 mm/rad, which keeps
+    the seating velocity near 0.2 m/s at rated speed (without ramps the take-up
+    happens at 3.9 mm/rad and the chain bounces through the flank).  With
+    rb = 12 mm: event +-79 deg, peak lift 6.13 mm, reversals +-36.23 deg of
+    camshaft, minimum Rc 3.39 mm at the nose, peak flank acceleration 32 mm/rad^2
+    and nose deceleration -15 mm/rad^2.
     """
-    return symmetric_polynomial_cam(6.0e-3, math.radians(65.0), (1.35, 1.4))
+    main = symmetric_polynomial_cam(5.75e-3, math.radians(65.0), (1.35, 1.4))
+    return RampedCam(main, 1.0e-3, math.radians(14.0), math.radians(4.0), math.radians(20.0))
 
 
 def gx160_ohv() -> EngineParameters:
@@ -86,8 +93,8 @@ def gx160_ohv() -> EngineParameters:
     steel = Material(name="hardened steel", **STEEL)
     cast_iron = Material(youngs_modulus=170e9, poisson_ratio=0.26, density=7200.0, name="chilled cast iron")
     sources = (
-        ("cam.law", "degree-10 polynomial, see gx160_cam(); event +-65 deg cam (260 crank deg incl. lash "
-                    "take-up), lift 6.0 mm"),
+        ("cam.law", "degree-10 polynomial main event over +-65 deg cam with 1 mm/rad lash ramps, see "
+                    "gx160_cam(); event +-79 deg cam, valve open about +-70 deg cam (280 crank deg), lift 6.13 mm"),
         ("cam.base_radius", "12 mm: base circle diameter 24 mm, typical of small single-cylinder camshafts"),
         ("cam.width", "8 mm lobe width, representative of GX160-class camshafts"),
         ("cam.material", "chilled cast iron lobe, E = 170 GPa, nu = 0.26"),

@@ -1,16 +1,27 @@
 """The scenario runner behind ``scenarios/<engine>.py`` and ``valvetrain run``.
 
-A scenario is an engine variant and a set of engine speeds.  Running it writes
-the figures and results into an output folder and prints a short summary.
+A scenario is an engine variant and a set of engine speeds.  Running it
+simulates the valve train coupled with the transient mixed-EHL cam-tappet
+contact at each speed, writes one results file per speed and the paper's
+figures (SPEC section 7) into an output folder, and prints a short summary.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
+from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from . import engines
+from .cam import reversal_angles
 from .kinematics_report import kinematics_summary, plot_kinematics
+
+#: Settings of a full run and of the quick mode the tests use.
+FULL = {"nodes": None, "ehl_step_angle": math.radians(0.2), "revolutions": 1.0}
+QUICK = {"nodes": 128, "ehl_step_angle": math.radians(0.5), "revolutions": 1.0}
 
 
 def scenario_speeds(engine: str) -> tuple:
@@ -24,32 +35,132 @@ def scenario_speeds(engine: str) -> tuple:
     return (rpm,)
 
 
+@dataclass(frozen=True)
+class RunSummary:
+    """Key scalars of one coupled run (SI; angles in rad from the nose)."""
+
+    engine_speed_rpm: float
+    film_min: float
+    film_min_angle: float
+    pressure_max: float
+    friction_coefficient_max: float
+    friction_energy_per_revolution: float
+    mean_friction_torque: float
+    valve_seating_velocity: float
+    separations: tuple
+
+    def lines(self) -> list[str]:
+        seps = ", ".join(f"{kind} at {math.degrees(angle):+.1f} deg" for kind, angle in self.separations) or "none"
+        return [
+            f"--- {self.engine_speed_rpm:.0f} rpm",
+            f"minimum film                {self.film_min * 1e9:.1f} nm at "
+            f"{math.degrees(self.film_min_angle):+.2f} deg cam",
+            f"peak pressure               {self.pressure_max / 1e9:.3f} GPa",
+            f"maximum friction coeff.     {self.friction_coefficient_max:.4f}",
+            f"friction energy / rev       {self.friction_energy_per_revolution * 1e3:.3f} mJ "
+            f"(mean friction torque {self.mean_friction_torque * 1e3:.2f} N mm)",
+            f"valve seating velocity      {self.valve_seating_velocity:+.3f} m/s",
+            f"separations                 {seps}",
+        ]
+
+
+def wrapped_angle(angle):
+    """Cam angle [rad] wrapped to [-pi, pi) around the nose."""
+    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def summarise(results) -> RunSummary:
+    """Summary scalars of a coupled run (over the whole run; friction energy per revolution)."""
+    active = np.asarray(results.ehl_active) > 0
+    film = np.where(active, results.film_thickness_min, np.inf)
+    i_min = int(np.argmin(film))
+    time = np.asarray(results.time)
+    revolutions = (results.cam_angle[-1] - results.cam_angle[0]) / (2.0 * math.pi)
+    energy = float(np.trapezoid(results.friction_power, time)) / max(revolutions, 1e-12)
+    arm = results.cam_lift + results.metadata["geometry"]["base_radius"]
+    torque_friction = np.asarray(results.friction_force) * arm
+    mean_torque = float(np.trapezoid(torque_friction, time) / (time[-1] - time[0]))
+    seating = results.valve_seating_velocity
+    seps = tuple((e.kind, float(wrapped_angle(e.start_angle))) for e in results.events)
+    return RunSummary(
+        engine_speed_rpm=float(results.metadata["engine_speed_rpm"]),
+        film_min=float(results.film_thickness_min[i_min]),
+        film_min_angle=float(wrapped_angle(results.cam_angle[i_min])),
+        pressure_max=float(np.max(results.pressure_max)),
+        friction_coefficient_max=float(np.max(results.friction_coefficient)),
+        friction_energy_per_revolution=energy, mean_friction_torque=mean_torque,
+        valve_seating_velocity=float(seating) if math.isfinite(seating) else 0.0,
+        separations=seps)
+
+
 def build_parser(engine: str) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=f"scenarios/{engine}.py", description=f"Run the {engine} scenario.")
-    parser.add_argument("--quick", action="store_true", help="short run (used by the tests)")
+    parser.add_argument("--quick", action="store_true", help="short, coarse run (used by the tests)")
     parser.add_argument("--out", default=None, help=f"output folder (default output/{engine})")
+    parser.add_argument("--nodes", type=int, default=None, help="EHL grid nodes (default 256; quick 128)")
+    parser.add_argument("--speeds", default=None, help="comma-separated engine speeds [rpm]")
     return parser
 
 
-def run_scenario(engine: str, speeds_rpm, *, quick: bool = False, out_dir=None) -> dict:
-    """Run the scenario; returns a dict with the summary lines and written files."""
+def run_scenario(engine: str, speeds_rpm, *, quick: bool = False, out_dir=None, nodes=None,
+                 progress: bool = True) -> dict:
+    """Run the coupled scenario; returns ``{"lines", "files", "results", "summaries", "out_dir"}``."""
+    from .plots import (
+        film_over_cycle_figure,
+        friction_coefficient_figure,
+        reversal_sequence_figure,
+        squeeze_cave_figure,
+        tappet_velocity_figure,
+        valve_motion_figure,
+    )
+    from .simulation import simulate
+
+    settings = dict(QUICK if quick else FULL)
+    if nodes is not None:
+        settings["nodes"] = nodes
     params = engines.get(engine)
     out_dir = Path(out_dir or Path("output") / engine)
     out_dir.mkdir(parents=True, exist_ok=True)
-    lines = []
-    for rpm in speeds_rpm:
-        summary = kinematics_summary(params.with_engine_speed(rpm))
-        lines.extend(summary.lines() if rpm == speeds_rpm[-1] else [])
-    files = plot_kinematics(params, out_dir, list(speeds_rpm))
-    return {"lines": lines, "files": [str(f) for f in files], "out_dir": str(out_dir)}
+    lines = kinematics_summary(params.with_engine_speed(speeds_rpm[-1])).lines()
+    files = [str(f) for f in plot_kinematics(params, out_dir, list(speeds_rpm))]
+    all_results, summaries = [], []
+    iterator = speeds_rpm
+    if progress and len(speeds_rpm) > 1:
+        from tqdm import tqdm
+
+        iterator = tqdm(speeds_rpm, desc=f"{engine}", unit="speed")
+    for rpm in iterator:
+        results = simulate(params, engine_speed_rpm=rpm, revolutions=settings["revolutions"], contact="ehl",
+                           nodes=settings["nodes"], contact_options={"ehl_step_angle": settings["ehl_step_angle"]},
+                           solution_file=out_dir / f"{engine}_{rpm:.0f}rpm.sol")
+        path = out_dir / f"{engine}_{rpm:.0f}rpm.h5"
+        results.save(path)
+        files.append(str(path))
+        all_results.append(results)
+        summary = summarise(results)
+        summaries.append(summary)
+        lines.extend(summary.lines())
+    files.append(str(tappet_velocity_figure(all_results, out_dir / "tappet_velocity.png")))
+    main = all_results[-1]
+    files.append(str(valve_motion_figure(main, out_dir / "valve_motion.png")))
+    files.append(str(film_over_cycle_figure(main, out_dir / "film_and_pressure.png")))
+    files.append(str(friction_coefficient_figure(main, out_dir / "friction_coefficient.png")))
+    wind_up = float(reversal_angles(params.cam.law, params.cam.base_radius)[0])
+    if getattr(main, "fields", None):
+        files.append(str(reversal_sequence_figure(main, out_dir / "reversal_sequence.png", wind_up)))
+    files.append(str(squeeze_cave_figure(main, out_dir / "squeeze_cave.png", wind_up)))
+    return {"lines": lines, "files": files, "results": all_results, "summaries": summaries,
+            "out_dir": str(out_dir)}
 
 
 def scenario_main(engine: str, speeds_rpm, argv=None) -> int:
     args = build_parser(engine).parse_args(argv)
     speeds = tuple(speeds_rpm)
-    if args.quick:
+    if args.speeds:
+        speeds = tuple(float(v) for v in args.speeds.split(","))
+    elif args.quick:
         speeds = speeds[-1:]
-    result = run_scenario(engine, speeds, quick=args.quick, out_dir=args.out)
+    result = run_scenario(engine, speeds, quick=args.quick, out_dir=args.out, nodes=args.nodes)
     print("\n".join(result["lines"]))
     print(f"figures and results in {result['out_dir']}")
     return 0

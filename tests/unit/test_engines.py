@@ -27,8 +27,11 @@ def test_get_returns_fresh_equal_parameter_sets(name):
     assert first is not second and first.cam.law is not second.cam.law
     assert first.to_dict() == second.to_dict()
     # Mutating one copy's (mutable) cam coefficients must not leak into the next get().
-    first.cam.law.coefficients[0] += 1.0
-    np.testing.assert_array_equal(engines.get(name).cam.law.coefficients, second.cam.law.coefficients)
+    law, law_second = first.cam.law, second.cam.law
+    law, law_second = getattr(law, "main", law), getattr(law_second, "main", law_second)
+    law.coefficients[0] += 1.0
+    fresh = engines.get(name).cam.law
+    np.testing.assert_array_equal(getattr(fresh, "main", fresh).coefficients, law_second.coefficients)
 
 
 def test_get_without_name_is_the_default():
@@ -61,33 +64,35 @@ def _kinematics(engine, points=26001):
 
 
 def test_default_engine_reversal_angles_are_the_documented_ones():
-    """Module docstring: reversals at +-36.7 deg camshaft = +-73 deg crank (paper: 'around +-70 deg').
+    """Module docstring: reversals at +-36.2 deg camshaft = +-72.4 deg crank (paper: 'around +-70 deg').
 
-    Band +-(30..45) deg camshaft; documented value 36.66 deg to 0.01 deg; crank angle 2x to 0.5 deg.
+    Band +-(30..45) deg camshaft; documented value 36.23 deg to 0.01 deg; crank angle 2x to 0.5 deg.
     """
     engine = engines.get()
     roots = np.degrees(reversal_angles(engine.cam.law, engine.cam.base_radius))
     assert roots.size == 2
     low, high = roots
     assert -45.0 <= low <= -30.0 and 30.0 <= high <= 45.0
-    assert high == pytest.approx(36.66, abs=0.01) and low == pytest.approx(-36.66, abs=0.01)
-    assert 2 * high == pytest.approx(73.0, abs=0.5)
+    assert high == pytest.approx(36.23, abs=0.01) and low == pytest.approx(-36.23, abs=0.01)
+    assert 2 * high == pytest.approx(72.4, abs=0.5)
 
 
 def test_default_cam_documented_shape():
-    """gx160_cam docstring: lift 6.0 mm over +-65 deg, rb = 12 mm, minimum Rc 2.6 mm at the nose, peak flank
-    acceleration 38 mm/rad^2 and nose deceleration -15 mm/rad^2 (tolerances: last quoted digit, +-0.5)."""
+    """gx160_cam docstring: main event 5.75 mm over +-65 deg with ramps to +-79 deg, peak lift 6.13 mm, rb = 12 mm,
+    minimum Rc 3.39 mm at the nose, peak flank acceleration 32 mm/rad^2 and nose deceleration -15 mm/rad^2
+    (tolerances: last quoted digit, +-0.5)."""
     engine = engines.get()
     assert engine.cam.base_radius == 12.0e-3
-    assert engine.cam.law.event_angles() == pytest.approx((-math.radians(65.0), math.radians(65.0)), rel=1e-15)
-    assert engine.cam.law.max_lift == pytest.approx(6.0e-3, rel=1e-12)
+    assert engine.cam.law.event_angles() == pytest.approx((-math.radians(79.0), math.radians(79.0)), rel=1e-12)
+    assert engine.cam.law.main.event_angles() == pytest.approx((-math.radians(65.0), math.radians(65.0)), rel=1e-15)
+    assert engine.cam.law.max_lift == pytest.approx(6.13e-3, abs=0.005e-3)
     theta, kin = _kinematics(engine)
     radius = kin.radius_of_curvature
     assert radius.min() > 0.0
-    assert radius.min() * 1e3 == pytest.approx(2.6, abs=0.05)
+    assert radius.min() * 1e3 == pytest.approx(3.39, abs=0.005)
     assert abs(theta[np.argmin(radius)]) < math.radians(0.1)  # at the nose
     d2s = engine.cam.law.derivatives(theta)[2] * 1e3  # [mm/rad^2]
-    assert d2s.max() == pytest.approx(38.0, abs=0.5)
+    assert d2s.max() == pytest.approx(32.0, abs=0.5)
     assert d2s.min() == pytest.approx(-15.0, abs=0.5)
     assert engine.operating_point.engine_speed_rpm == pytest.approx(3600.0)
 
