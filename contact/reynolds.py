@@ -43,7 +43,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
-from scipy import linalg
 from scipy.linalg import lapack
 
 from . import rheology
@@ -528,14 +527,15 @@ def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, 
     A = matrix.dense()
     if not np.all(np.isfinite(A)):
         raise np.linalg.LinAlgError("non-finite Newton matrix")
-    lu = linalg.lu_factor(A, check_finite=False)
-    if not np.all(np.isfinite(lu[0])) or np.any(np.diag(lu[0]) == 0.0):
-        raise np.linalg.LinAlgError("singular Newton matrix")
+    factors, pivots, info = lapack.dgetrf(A, overwrite_a=True)
+    if info != 0 or not np.all(np.isfinite(np.diag(factors))):
+        raise np.linalg.LinAlgError(f"singular Newton matrix (dgetrf info {info})")
+    lu = (factors, pivots)
     workspace.lu, workspace.size, workspace.stale = lu, matrix.size, False
     workspace.scale, workspace.active = matrix.scale_c.copy(), matrix.active.copy()
     workspace.factorisations += 1
     stats["factorisations"] = stats.get("factorisations", 0) + 1
-    return linalg.lu_solve(lu, rhs, check_finite=False)
+    return lapack.dgetrs(factors, pivots, rhs)[0]
 
 
 def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, tolerance: float = 1e-8,
