@@ -12,11 +12,14 @@ M = W (2U)^-1/2, L = G (2U)^1/4, H = (h/R)(2U)^-1/2, W = w/(E'R), U = eta0 u/(E'
 G = alpha E' (Barus viscosity, incompressible lubricant, as in Moes' fit).
 
 Tolerances: 5 % over 5 <= M <= 100, 0 <= L <= 10; 6 % over the rest of the
-requested range (M = 200 or L = 15).  Justification: the solutions are
-grid-converged to better than 1 % (dx <= b/170, checked by the mesh study of
-test_ehl_convergence.py); the remaining differences, +5.3 % at M = 5-10, L = 15
-and -4.5 % (grid-extrapolated) at M = 200, L = 0, are the accuracy of the fit
-itself at the corners of its range (Moes quotes a few per cent).
+requested range (M = 200 or L = 15).  Measured (1024 nodes for M <= 50, 2048
+above): worst -4.3 % (M = 100, L = 0) inside the 5 % range, +5.2 % (M = 5,
+L = 15) and -5.2 % (M = 200, L = 0) outside it.  Justification: the films are
+grid-converged to about 1 % (second-order mesh convergence, test_ehl_convergence.py;
+grid extrapolation moves M = 200, L = 0 to -4.5 %), the rigid isoviscous limit
+agrees with Martin to 0.3 % (test_ehl_rigid.py), so the remaining differences
+at the corners of the range are the accuracy of the fit itself (Moes quotes a
+few per cent).
 """
 
 import numpy as np
