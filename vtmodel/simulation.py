@@ -390,10 +390,11 @@ def _chain_description(model) -> dict:
 
 def _geometry(params, table) -> dict:
     """What the replay needs to draw the train without the parameter objects."""
-    theta = np.linspace(-math.pi, math.pi, 721)
-    lift = params.cam.law.derivatives(theta)[0]
+    theta = np.linspace(-math.pi, math.pi, 720, endpoint=False)
+    lift, slope, _ = params.cam.law.derivatives(theta)
     return {"base_radius": params.cam.base_radius, "cam_width": params.cam.width,
-            "profile_angle": theta.tolist(), "profile_lift": lift.tolist(), "rocker_ratio": params.rocker_ratio,
+            "profile_angle": theta.tolist(), "profile_lift": lift.tolist(), "profile_slope": slope.tolist(),
+            "rocker_ratio": params.rocker_ratio,
             "lash": params.valve.lash, "lash_location": params.lash_location, "layout": params.layout,
             "pushrod_arm": params.rocker.pushrod_arm if params.rocker is not None else None,
             "valve_arm": params.rocker.valve_arm if params.rocker is not None else None}
