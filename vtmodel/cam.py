@@ -518,7 +518,8 @@ class RampedCam(Cam):
     @property
     def ramp_height(self) -> float:
         """Lift added by the opening ramp, through the nose [m]."""
-        return self.ramp_velocity * float(self._lift(self.main.theta_close) - self._offset)
+        middle = 0.5 * (self.main.theta_open + self.main.theta_close)
+        return self.ramp_velocity * float(self._lift(middle) - self._offset)
 
     def _event(self, theta):
         s_main, ds_main, d2s_main = self.main.derivatives(theta)

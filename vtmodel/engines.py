@@ -76,7 +76,7 @@ def gx160_cam():
     L = 5.75 mm, like the paper's polynomial fitted to measured lift.  Ramps
     (:class:`~vtmodel.cam.RampedCam`): 1.0 mm/rad (0.017 mm/deg) over 14 deg
     before and after the main event, built up over 4 deg and faded over 20 deg
-    inside it, adding 0.21 mm: the 0.15 mm lash (0.135 mm at the tappet) is taken
+    inside it, adding 0.38 mm: the 0.15 mm lash (0.135 mm at the tappet) is taken
     up on the ramp at -69.8 deg with a tappet velocity of 1 mm/rad, which keeps
     the seating velocity near 0.2 m/s at rated speed (without ramps the take-up
     happens at 3.9 mm/rad and the chain bounces through the flank).  With

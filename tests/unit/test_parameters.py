@@ -235,8 +235,11 @@ def test_to_dict_is_json_serialisable(name):
     assert data["operating_point"]["cam_speed"] == engine.operating_point.cam_speed
     assert data["lubricant"]["eta0"] == engine.lubricant.eta0
     assert data["surfaces"]["roughness"] == engine.surfaces.roughness
-    assert data["cam"]["law"]["__type__"] == "PolynomialCam"
-    np.testing.assert_array_equal(data["cam"]["law"]["coefficients"], engine.cam.law.coefficients)
+    law, law_data = engine.cam.law, data["cam"]["law"]
+    if law_data["__type__"] == "RampedCam":  # the polynomial main event sits inside the ramped law
+        law, law_data = law.main, law_data["main"]
+    assert law_data["__type__"] == "PolynomialCam"
+    np.testing.assert_array_equal(law_data["coefficients"], law.coefficients)
     assert [list(pair) for pair in engine.sources] == data["sources"]
 
 

@@ -169,7 +169,7 @@ def test_base_circle_kinematics():
     engine = engines.get()
     cam, rb = engine.cam.law, engine.cam.base_radius
     w = engine.operating_point.cam_speed
-    theta = np.linspace(math.radians(70.0), math.radians(290.0), 50)  # the lobe spans +-65 deg
+    theta = np.linspace(math.radians(80.0), math.radians(280.0), 50)  # the lobe with its ramps spans +-79 deg
     kin = flat_follower_kinematics(cam, theta, rb, w)
     np.testing.assert_array_equal(kin.lift, 0.0)
     np.testing.assert_array_equal(kin.eccentricity, 0.0)
@@ -232,23 +232,29 @@ def _independent_reversals(indicator, low, high, points=20001):
 
 
 def _closed_form_default_cam(theta):
-    """The default cam from its documented formula s = L (1 - x^2)^3 (1 + 1.35 x^2 + 1.4 x^4), x = theta/65 deg.
+    """The default cam from its documented formula s = L (1 - x^2)^3 (1 + 1.35 x^2 + 1.4 x^4) + H, x = theta/65 deg.
+
+    L = 5.75 mm; within +-45 deg the ramps (1 mm/rad over 14 deg, built over 4 deg, faded over 20 deg inside the
+    main event) add only their constant height H = v_r (14 - 4/2 + 20/2) deg = 0.38397 mm, so s'' is the main
+    event's there (engines.gx160_cam docstring).
 
     s'' by the product rule with g = (1 - x^2)^3, q = 1 + a x^2 + b x^4 (hand-derived):
     g' = -6 x (1 - x^2)^2, g'' = -6 (1 - x^2)^2 + 24 x^2 (1 - x^2), q' = 2 a x + 4 b x^3, q'' = 2 a + 12 b x^2.
     """
-    lift, beta, a, b = 6.0e-3, math.radians(65.0), 1.35, 1.4
+    lift, beta, a, b = 5.75e-3, math.radians(65.0), 1.35, 1.4
+    ramp_height = 1.0e-3 * math.radians(14.0 - 2.0 + 10.0)
     x = theta / beta
     g, g1, g2 = (1 - x**2) ** 3, -6 * x * (1 - x**2) ** 2, -6 * (1 - x**2) ** 2 + 24 * x**2 * (1 - x**2)
     q, q1, q2 = 1 + a * x**2 + b * x**4, 2 * a * x + 4 * b * x**3, 2 * a + 12 * b * x**2
-    return lift * g * q, lift * (g1 * q + g * q1) / beta, lift * (g2 * q + 2 * g1 * q1 + g * q2) / beta**2
+    return (lift * g * q + ramp_height, lift * (g1 * q + g * q1) / beta,
+            lift * (g2 * q + 2 * g1 * q1 + g * q2) / beta**2)
 
 
 def test_default_engine_reversal_angles_against_independent_root_finder():
     """Roots of rb + s + 2 s'' (SPEC section 3) of the documented default cam; tolerance 1e-9 rad."""
     engine = engines.get()
     rb = engine.cam.base_radius
-    beta = math.radians(65.0)
+    beta = math.radians(45.0)  # the closed form holds within +-45 deg, where the reversals lie
 
     def indicator(t):
         s, _, d2s = _closed_form_default_cam(t)
