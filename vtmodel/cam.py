@@ -472,7 +472,9 @@ class RampedCam(Cam):
     staying 1 over the ramp, and falling back to 0 over ``decay_length`` inside
     the main event (where the main lift's acceleration dominates), mirrored with
     the opposite sign on the closing side.  The transitions are quintic
-    smoothsteps, so s, s', s'' and s''' stay continuous.  The ramp adds a
+    smoothsteps (R, R', R'' continuous), so the ramps keep the lift as smooth
+    as the main event is (a :func:`symmetric_polynomial_cam` main event is C2
+    at its ends: s, s', s'' continuous).  The ramp adds a
     constant height v_r (ramp_length - rise_length/2 + decay_length/2) through
     the nose.
 

@@ -33,7 +33,9 @@ def test_lift_velocity_acceleration_are_continuous_and_consistent():
     step = theta[1] - theta[0]
     # finite differences of s and s' reproduce s' and s'' everywhere (no jumps at the joints): 1e-6 of the peaks
     np.testing.assert_allclose(np.gradient(s, step)[2:-2], ds[2:-2], atol=1e-6 * np.abs(ds).max())
-    np.testing.assert_allclose(np.gradient(ds, step)[2:-2], d2s[2:-2], atol=1e-5 * np.abs(d2s).max())
+    # s'' to 1e-4 of its peak: the polynomial main event is C2 at its ends (its third derivative steps there,
+    # costing the central difference ~|step| dtheta / 4 ~ 1e-6 m/rad^2); a step of s'' would show as half of it
+    np.testing.assert_allclose(np.gradient(ds, step)[2:-2], d2s[2:-2], atol=1e-4 * np.abs(d2s).max())
     assert s.min() >= -1e-15
     np.testing.assert_allclose(s, s[::-1], atol=1e-12)  # symmetric
 
