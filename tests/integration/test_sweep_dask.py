@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from contact.errors import SimulationError
-from vtmodel import engines, sweep, sweep_analysis, sweep_cli
+from vtmodel import cli, engines, sweep, sweep_analysis, sweep_cli
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -257,6 +257,8 @@ def test_cli_sweep_with_design_grid_and_float_onset(tmp_path, capsys):
     assert "0 run, 8 skipped" in capsys.readouterr().out and len(read_log(log)) == calls
     assert sweep_cli.main(["gx160_ohv", "--speeds", "1000:2000", "--synchronous"]) == 2
     assert "speeds" in capsys.readouterr().err
+    assert cli.main(["sweep", "gx160_ohv", "--speeds", "2000:1000:100", "--synchronous"]) == 2  # console wiring
+    assert "stop >= start" in capsys.readouterr().err
     assert sweep_cli.main(["gx160_ohv", "--speeds", "3000", "--set", "spring.prelaod=3", "--synchronous"]) == 2
     assert "best matches: spring.preload" in capsys.readouterr().err
 
@@ -277,3 +279,23 @@ def test_real_hertz_sweep_on_two_workers(client, tmp_path):
     loaded = vtmodel.load_results(tmp_path / report.records[cases[0].key]["results_file"])
     assert abs(loaded.seating_velocities[0]) == pytest.approx(slow["seating_velocity"], rel=1e-12)
     assert slow["event_counts"] == {k: len(loaded.events_of(k)) for k in slow["event_counts"]}
+
+
+@pytest.mark.slow
+def test_real_hertz_float_onset_against_scan(client, tmp_path):
+    """The gx160_ohv chain (hertz, 1 revolution, coarse steps): bisection to 100 rpm vs a 100 rpm scan of 6000-7200.
+
+    Tolerance: the bracket (<= 100 rpm) must overlap the scan's bracket (b - 100, b].
+    """
+    settings = {"revolutions": 1, "step_angle": math.radians(0.05), "output_angle": math.radians(0.5)}
+    scan = sweep.make_cases("gx160_ohv", np.arange(6000.0, 7201.0, 100.0), settings=settings)
+    report = sweep.run_sweep(scan, tmp_path / "scan", scheduler=client, progress=False)
+    assert not report.failed
+    floats = [sweep_analysis.separates(report.records[c.key]["summary"], min_gap=sweep_analysis.FLOAT_MIN_GAP)
+              for c in scan]
+    assert not floats[0] and floats[-1], floats
+    brute = scan[floats.index(True)].engine_speed_rpm
+    onset = sweep_analysis.find_float_onset("gx160_ohv", 5000.0, 8000.0, tmp_path / "bisect", settings=settings,
+                                            tolerance_rpm=100.0, scheduler=client)
+    assert onset.status == "bracketed" and onset.upper_rpm - onset.lower_rpm <= 100.0
+    assert onset.lower_rpm < brute and onset.upper_rpm > brute - 100.0, (onset, brute)
