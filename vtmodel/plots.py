@@ -53,6 +53,13 @@ def _engine_rpm(results) -> float:
     return float(rpm)
 
 
+def _ehl_active(results):
+    """Samples where the transient EHL ran (film channels outside are quasi-steady estimates)."""
+    if "ehl_active" in getattr(results, "channel_names", ()):
+        return np.asarray(results.ehl_active) > 0
+    return np.ones(np.shape(results.time), dtype=bool)
+
+
 def tappet_velocity_figure(results_list, path, window_deg=90.0) -> Path:
     """Tappet velocity against cam angle at several engine speeds (paper Fig. 5)."""
     plt = _pyplot()
@@ -99,8 +106,11 @@ def film_over_cycle_figure(results, path, window_deg=75.0) -> Path:
     deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
     order = np.argsort(deg)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.2), sharex=True)
-    ax1.plot(deg[order], np.asarray(results.film_thickness_central)[mask][order] * 1e6, label="central")
-    ax1.plot(deg[order], np.asarray(results.film_thickness_min)[mask][order] * 1e6, label="minimum")
+    active = _ehl_active(results)[mask][order]
+    central = np.where(active, np.asarray(results.film_thickness_central)[mask][order], np.nan)
+    minimum = np.where(active, np.asarray(results.film_thickness_min)[mask][order], np.nan)
+    ax1.plot(deg[order], central * 1e6, label="central")
+    ax1.plot(deg[order], minimum * 1e6, label="minimum")
     ax1.set(ylabel="film [um]", title=f"Film and pressure, {_engine_rpm(results):.0f} rpm")
     ax1.legend()
     ax1.grid(True, alpha=0.3)
