@@ -667,7 +667,8 @@ def worker_count(client) -> int:
 
 def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None = None, scheduler=None,
               n_workers: int | None = None, progress: bool = True, retry_failed: bool = False,
-              shared_filesystem: bool = True, metadata: Mapping | None = None) -> SweepReport:
+              shared_filesystem: bool = True, metadata: Mapping | None = None,
+              progress_label: str = "sweep") -> SweepReport:
     """Run ``cases``, skipping those already finished in ``results_dir``; each result goes to its own file.
 
     Parameters
@@ -690,7 +691,9 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
         machine, or a shared file system).  False: workers send each results file back to this client, which
         writes it (for a remote cluster without shared storage; the files then travel through Dask).
     metadata : mapping, optional
-        JSON-safe description of the sweep, stored in the index.
+        JSON-safe description of the sweep, stored in the index (the latest sweep's replaces an earlier one).
+    progress_label : str
+        Text in front of the progress bar.
 
     Returns
     -------
@@ -739,8 +742,8 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
             _write_index(results_dir, entries, metadata)
             last_write = time.monotonic()
 
-    bar = tqdm(total=len(todo), desc=f"sweep ({len(skipped)} done before)", unit="case", disable=not progress,
-               dynamic_ncols=True)
+    bar = tqdm(total=len(todo), desc=f"{progress_label} ({len(skipped)} done before)", unit="case",
+               disable=not progress, dynamic_ncols=True)
     try:
         with open_client(scheduler, n_workers=n_workers) as client:
             if client is None:

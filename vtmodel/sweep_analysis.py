@@ -342,7 +342,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
     sweep.make_cases(scenario, [low], [dict(overrides or {})], contact=contact, settings=settings)  # validate
     seen = {}
 
-    def evaluate(speeds, client):
+    def evaluate(speeds, client, label):
         speeds = [round(float(s), 6) for s in speeds if round(float(s), 6) not in seen]
         if not speeds:
             return
@@ -350,7 +350,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
                  for s in speeds]
         report = sweep.run_sweep(cases, results_dir, simulate=simulate, scheduler=client if client is not None
                                  else sweep.SYNCHRONOUS, progress=progress, shared_filesystem=shared_filesystem,
-                                 metadata={"analysis": "float onset", "scenario": scenario})
+                                 metadata={"analysis": "float onset", "scenario": scenario}, progress_label=label)
         for case in cases:
             record = report.records[case.key]
             if record["status"] != sweep.STATUS_OK:
@@ -363,7 +363,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
         workers = sweep.worker_count(client)
         points = bracket_points if bracket_points is not None else max(5, 2 * workers + 1)
         points = int(check.in_range("bracket_points", points, "-", 2, 10000))
-        evaluate(np.linspace(low, high, points), client)
+        evaluate(np.linspace(low, high, points), client, "float onset: bracketing")
         rounds = 1
         grid = sorted(seen)
         flags = [seen[s] for s in grid]
@@ -377,8 +377,8 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
         lower, upper = grid[first - 1], grid[first]
         while upper - lower > tolerance:
             interior = list(np.linspace(lower, upper, workers + 2)[1:-1])
-            evaluate(interior, client)
             rounds += 1
+            evaluate(interior, client, f"float onset: round {rounds}")
             inside = sorted(s for s in seen if lower <= s <= upper)
             for speed in inside:
                 if seen[speed]:
@@ -421,10 +421,26 @@ class SpeedCurve:
         speeds, values = zip(*pairs, strict=True)
         return np.asarray(speeds, dtype=float), np.asarray(values, dtype=float)
 
-    def separation_angle(self, kinds: Sequence[str] = FLOAT_KINDS):
-        """``(speeds_rpm, angle)``: total separation angle of ``kinds`` per case [rpm, rad]."""
-        angles = [sum((m.get("separation_angle") or {}).get(k, 0.0) for k in kinds) for m in self.summaries]
+    def separation_angle(self, kinds: Sequence[str] = FLOAT_KINDS, min_gap: float = 0.0):
+        """``(speeds_rpm, angle)``: total cam angle of the events of ``kinds`` whose gap reaches ``min_gap`` [m],
+        per case [rpm, rad] (overlapping events of different kinds count once each)."""
+        min_gap = check.non_negative("min_gap", min_gap, "m")
+        angles = []
+        for summary in self.summaries:
+            total = 0.0
+            for event in summary.get("events") or ():
+                gap = event.get("max_gap")
+                if (event["kind"] in kinds and event["start_angle"] is not None and event["end_angle"] is not None
+                        and (gap is None and min_gap == 0.0 or gap is not None and gap >= min_gap)):
+                    total += abs(event["end_angle"] - event["start_angle"])
+            angles.append(total)
         return np.asarray(self.speeds_rpm, dtype=float), np.asarray(angles, dtype=float)
+
+    def max_gap(self, kinds: Sequence[str] = FLOAT_KINDS):
+        """``(speeds_rpm, gap)``: largest separation gap of ``kinds`` per case, 0 without one [rpm, m]."""
+        gaps = [max([(m.get("separation_max_gap") or {}).get(k, 0.0) for k in kinds] + [0.0])
+                for m in self.summaries]
+        return np.asarray(self.speeds_rpm, dtype=float), np.asarray(gaps, dtype=float)
 
 
 def _records_of(source) -> list:
@@ -521,7 +537,8 @@ def _mark_onset(ax, onset: FloatOnset | None):
         ax.axvline(onset.speed_rpm, color="tab:red", lw=1, ls="--", label=f"float onset {onset.speed_rpm:.0f} rpm")
 
 
-def plot_sweep(source, out_dir, *, onset: FloatOnset | None = None, kinds: Sequence[str] = FLOAT_KINDS) -> list:
+def plot_sweep(source, out_dir, *, onset: FloatOnset | None = None, kinds: Sequence[str] = FLOAT_KINDS,
+               min_gap: float = FLOAT_MIN_GAP) -> list:
     """Write the sweep figures as PNG files; a figure whose metric no case has is skipped.
 
     Parameters
@@ -534,6 +551,8 @@ def plot_sweep(source, out_dir, *, onset: FloatOnset | None = None, kinds: Seque
         Drawn as a band on the separation and seating plots.
     kinds : sequence of str
         Event kinds counted as separation.
+    min_gap : float
+        Smallest gap that counts as separation in the separation-angle plot [m].
 
     Returns
     -------
@@ -570,15 +589,21 @@ def plot_sweep(source, out_dir, *, onset: FloatOnset | None = None, kinds: Seque
         ax.set_title("Minimum cam-tappet film thickness vs engine speed")
         save(figure, "film_thickness.png", ax)
 
-    figure, (ax,) = _figure()
+    figure, (top, bottom) = _figure(2)
     if curves:
         for curve in curves:
-            speeds, angles = curve.separation_angle(kinds)
-            ax.plot(speeds, np.degrees(angles), marker="o", ms=3, label=curve.label)
-        _mark_onset(ax, onset)
-        ax.set_xlabel("engine speed [rpm]")
-        ax.set_ylabel(f"separation ({', '.join(kinds)}) [cam deg]")
-        ax.grid(True, alpha=0.3)
-        ax.set_title("Valve jump / float vs engine speed")
-        save(figure, "separation.png", ax)
+            speeds, angles = curve.separation_angle(kinds, min_gap)
+            top.plot(speeds, np.degrees(angles), marker="o", ms=3, label=curve.label)
+            speeds, gaps = curve.max_gap(kinds)
+            bottom.plot(speeds, gaps * 1e3, marker="o", ms=3, label=curve.label)
+        bottom.axhline(min_gap * 1e3, color="0.4", lw=1, ls=":", label=f"float threshold {min_gap * 1e3:g} mm")
+        for ax in (top, bottom):
+            _mark_onset(ax, onset)
+            ax.set_xlabel("engine speed [rpm]")
+            ax.grid(True, alpha=0.3)
+        top.set_ylabel("separation [cam deg]")
+        bottom.set_ylabel("largest gap [mm]")
+        top.set_title(f"Valve jump / float ({', '.join(kinds)}) vs engine speed")
+        bottom.legend(fontsize=7)
+        save(figure, "separation.png", top)
     return written

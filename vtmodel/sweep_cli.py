@@ -75,6 +75,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--tolerance", type=float, default=10.0, help="float-onset bracket width [rpm]")
     parser.add_argument("--kinds", default=",".join(sweep_analysis.FLOAT_KINDS),
                         help="event kinds that count as separation, comma separated")
+    parser.add_argument("--min-gap", type=float, default=sweep_analysis.FLOAT_MIN_GAP,
+                        help="smallest separation gap that counts as jump / float [m]")
     return parser
 
 
@@ -135,8 +137,9 @@ def _run(args) -> int:
             for design in designs:
                 onset = sweep_analysis.find_float_onset(
                     args.scenario, min(speeds), max(speeds), out, overrides=design, contact=args.contact,
-                    settings=settings, tolerance_rpm=args.tolerance, kinds=kinds, simulate=simulate,
-                    scheduler=target, progress=not args.no_progress, shared_filesystem=not args.no_shared_fs)
+                    settings=settings, tolerance_rpm=args.tolerance, kinds=kinds, min_gap=args.min_gap,
+                    simulate=simulate, scheduler=target, progress=not args.no_progress,
+                    shared_filesystem=not args.no_shared_fs)
                 onsets.append((design, onset))
     print(f"{len(report.computed)} run, {len(report.skipped)} skipped (finished before), {len(report.failed)} failed "
           f"in {report.elapsed_s:.1f} s")
@@ -144,13 +147,13 @@ def _run(args) -> int:
         error = report.records[key]["error"] or {}
         case = sweep.Case.from_dict(report.records[key]["case"])
         print(f"  FAILED {case.label}: {error.get('type')}: {error.get('message')}")
-    print(sweep_analysis.summary_table(sweep_analysis.speed_curves(report), kinds))
+    print(sweep_analysis.summary_table(sweep_analysis.speed_curves(report), kinds, args.min_gap))
     for design, onset in onsets:
         label = ", ".join(f"{k}={v}" for k, v in design.items()) or "baseline"
         print(f"{label}: {onset}")
     if not args.no_plots:
         onset = onsets[0][1] if len(onsets) == 1 else None
-        files = sweep_analysis.plot_sweep(report, out / "plots", onset=onset, kinds=kinds)
+        files = sweep_analysis.plot_sweep(report, out / "plots", onset=onset, kinds=kinds, min_gap=args.min_gap)
         for path in files:
             print(f"figure {path}")
     return 1 if report.failed else 0
