@@ -422,17 +422,22 @@ class SpeedCurve:
         return np.asarray(speeds, dtype=float), np.asarray(values, dtype=float)
 
     def separation_angle(self, kinds: Sequence[str] = FLOAT_KINDS, min_gap: float = 0.0):
-        """``(speeds_rpm, angle)``: total cam angle of the events of ``kinds`` whose gap reaches ``min_gap`` [m],
-        per case [rpm, rad] (overlapping events of different kinds count once each)."""
+        """``(speeds_rpm, angle)``: cam angle covered by events of ``kinds`` whose gap reaches ``min_gap`` [m], per
+        case [rpm, rad]; overlapping events (a jump and the float it causes) count once."""
         min_gap = check.non_negative("min_gap", min_gap, "m")
         angles = []
         for summary in self.summaries:
-            total = 0.0
-            for event in summary.get("events") or ():
-                gap = event.get("max_gap")
-                if (event["kind"] in kinds and event["start_angle"] is not None and event["end_angle"] is not None
-                        and (gap is None and min_gap == 0.0 or gap is not None and gap >= min_gap)):
-                    total += abs(event["end_angle"] - event["start_angle"])
+            intervals = sorted(
+                (min(e["start_angle"], e["end_angle"]), max(e["start_angle"], e["end_angle"]))
+                for e in summary.get("events") or ()
+                if e["kind"] in kinds and e["start_angle"] is not None and e["end_angle"] is not None
+                and (e.get("max_gap") is None and min_gap == 0.0
+                     or e.get("max_gap") is not None and e["max_gap"] >= min_gap))
+            total, reach = 0.0, -math.inf
+            for start, end in intervals:  # length of the union of the intervals
+                if end > reach:
+                    total += end - max(start, reach)
+                    reach = end
             angles.append(total)
         return np.asarray(self.speeds_rpm, dtype=float), np.asarray(angles, dtype=float)
 

@@ -299,3 +299,16 @@ def test_film_minimum_only_where_the_ehl_solver_is_active():
     results.ehl_active = np.zeros(n)
     summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
     assert "never active" in summary["unavailable"]["film_thickness_min"] and "film_thickness_min" not in summary
+
+
+def test_separation_angle_is_the_union_of_large_events():
+    summary = {"engine_speed_rpm": 5000.0, "events": [
+        {"kind": "cam_tappet_jump", "start_angle": 0.0, "end_angle": 1.0, "max_gap": 2e-3},
+        {"kind": "valve_float", "start_angle": 0.5, "end_angle": 1.5, "max_gap": 3e-3},  # overlaps the jump
+        {"kind": "valve_float", "start_angle": 2.0, "end_angle": 2.1, "max_gap": 1e-4},  # chatter: below min_gap
+        {"kind": "seat_bounce", "start_angle": 3.0, "end_angle": 4.0, "max_gap": 5e-3}],  # not a float kind
+        "separation_max_gap": {"cam_tappet_jump": 2e-3, "valve_float": 3e-3, "seat_bounce": 5e-3}}
+    curve = sweep_analysis.SpeedCurve("k", "label", np.array([5000.0]), (summary,))
+    assert curve.separation_angle(min_gap=5e-4)[1][0] == pytest.approx(1.5)
+    assert curve.separation_angle()[1][0] == pytest.approx(1.6)
+    assert curve.max_gap()[1][0] == 3e-3
