@@ -252,3 +252,17 @@ def test_two_grid_preconditioner_is_mesh_independent(nodes):
     assert converged and iterations <= 15
     np.testing.assert_allclose(x, np.linalg.solve(matrix.dense(), rhs), rtol=1e-5,
                                atol=1e-6 * np.abs(x).max())
+
+
+def test_transient_load_stiffness_matches_finite_difference():
+    """-dW/dh0 of one implicit step (history fixed), load mode, against h0-driven trial steps (1 %)."""
+    contact = TransientLineContact(E_RED, OIL, nodes=128, tolerance=1e-10)
+    contact.initialise(RADIUS, 1.0, load_per_length=LOAD)
+    contact.step(2e-5, radius=RADIUS, entrainment_speed=0.9, load_per_length=LOAD)
+    base = contact.step(2e-5, radius=RADIUS, entrainment_speed=0.8, load_per_length=LOAD, commit=False)
+    dh = 1e-4 * base.h_central
+    up = contact.step(2e-5, radius=RADIUS, entrainment_speed=0.8, h0=base.h0 + dh, commit=False)
+    down = contact.step(2e-5, radius=RADIUS, entrainment_speed=0.8, h0=base.h0 - dh, commit=False)
+    finite_difference = -(up.load_per_length - down.load_per_length) / (2 * dh)
+    assert base.load_stiffness == pytest.approx(finite_difference, rel=1e-2)
+    assert up.load_stiffness == pytest.approx(finite_difference, rel=2e-2)  # h0 mode reports it too
