@@ -520,6 +520,25 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_
     return record
 
 
+def _check_settings(simulate, cases) -> None:
+    """Fail before running anything if a setting is not a keyword of ``simulate`` (best matches named)."""
+    import inspect
+
+    try:
+        signature = inspect.signature(_resolve_simulate(simulate))
+    except (TypeError, ValueError):  # pragma: no cover - builtins without a signature
+        return
+    parameters = signature.parameters.values()
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters):
+        return
+    known = [p.name for p in parameters if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    for name in sorted({name for case in cases for name, _ in case.settings}):
+        if name not in known:
+            close = difflib.get_close_matches(name, known, n=3)
+            raise ParameterError("Case.settings", name, "", "a keyword argument of the simulate function",
+                                 f"best matches: {', '.join(close)}" if close else f"known: {', '.join(known)}")
+
+
 def _warm_worker() -> bool:
     """Import the simulation stack on a worker before the first case (keeps start-up out of case timings)."""
     importlib.import_module("vtmodel.sweep_analysis")
@@ -714,6 +733,7 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
         if not isinstance(case, Case):
             raise ParameterError("cases", case, "", "vtmodel.sweep.Case objects")
         unique.setdefault(case.key, case)
+    _check_settings(simulate, unique.values())
     existing = read_records(results_dir)
     todo, skipped = [], []
     for key in unique:

@@ -255,6 +255,16 @@ def test_retry_failed_runs_only_failed_cases(tmp_path):
     assert len(report.computed) == 1 and read_log(log) == [1000.0, 2000.0, 2000.0]
 
 
+def test_unknown_setting_fails_before_anything_runs(tmp_path):
+    cases = sweep.make_cases("gx160_ohv", [1000.0], settings={"sample": 100})
+    with pytest.raises(ParameterError, match="best matches: samples"):
+        sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert not sweep.read_records(tmp_path)
+    with pytest.raises(ParameterError, match="best matches: revolutions"):  # the real simulate's signature
+        sweep.run_sweep(sweep.make_cases("gx160_ohv", [1000.0], settings={"revolution": 1}), tmp_path,
+                        scheduler="synchronous", progress=False)
+
+
 def test_missing_results_file_is_recomputed(tmp_path):
     cases = sweep.make_cases("gx160_ohv", [1000.0])
     sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
