@@ -17,7 +17,7 @@ import os
 import tempfile
 import time
 
-from vtmodel import sweep
+from vtmodel import sweep, sweep_cli
 
 
 def _cpu_jiffies():
@@ -61,7 +61,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
 
     settings = {"revolutions": args.revolutions, "step_angle": math.radians(args.step_angle_deg)}
-    cases = sweep.make_cases(args.scenario, sweep.parse_speeds(args.speeds), settings=settings)
+    cases = sweep.make_cases(args.scenario, sweep_cli.parse_speeds(args.speeds), settings=settings)
     print(f"{len(cases)} cases of {args.scenario}, {args.revolutions:g} cam revolution(s), step "
           f"{args.step_angle_deg:g} deg; {os.cpu_count()} cores")
     sweep._warm_worker()  # import Exudyn here too, as on the workers

@@ -47,7 +47,6 @@ import hashlib
 import importlib
 import itertools
 import json
-import math
 import numbers
 import os
 import socket
@@ -69,7 +68,6 @@ STATUS_OK = "ok"
 STATUS_FAILED = "failed"
 STATUS_PENDING = "pending"
 SYNCHRONOUS = "synchronous"
-MAX_SPEEDS = 100_000
 #: Modules that register a contact law with ``vtmodel.contact_laws`` when imported (imported on the worker).
 CONTACT_PROVIDERS = {"ehl": "vtmodel.coupling"}
 #: Parameter paths that a design change may not set (the sweep owns the engine speed).
@@ -382,29 +380,6 @@ def make_cases(scenario: str, speeds_rpm: Sequence[float], designs: Sequence[Map
                 seen.add(case.key)
                 cases.append(case)
     return cases
-
-
-def parse_speeds(text: str) -> list:
-    """Engine speeds from ``"1000:4000:250"`` (start:stop:step, stop included), ``"1000,1500"`` or ``"3000"`` [rpm]."""
-    text = str(text).strip()
-    generic = ParameterError("speeds", text, "rpm", "'start:stop:step', 'a,b,c' or one number")
-    try:
-        parts = [float(p) for p in text.split(":" if ":" in text else ",") if p.strip()]
-    except ValueError:
-        raise generic from None
-    if ":" not in text:
-        if not parts:
-            raise generic
-        return parts
-    if len(parts) != 3:
-        raise generic
-    start, stop, step = parts
-    if not (step > 0 and stop >= start and math.isfinite(stop) and math.isfinite(start)):
-        raise ParameterError("speeds", text, "rpm", "start:stop:step with step > 0 and stop >= start")
-    count = int(math.floor((stop - start) / step + 1e-9)) + 1
-    if count > MAX_SPEEDS:
-        raise ParameterError("speeds", text, "rpm", f"at most {MAX_SPEEDS} speeds", f"this gives {count}")
-    return [start + i * step for i in range(count)]
 
 
 # --- one case on a worker ------------------------------------------------------------------------------------

@@ -19,12 +19,38 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import math
 import sys
 from pathlib import Path
 
 from contact.errors import ParameterError, SimulationError
 
 from . import sweep, sweep_analysis
+
+MAX_SPEEDS = 100_000
+
+
+def parse_speeds(text: str) -> list:
+    """Engine speeds from ``"1000:4000:250"`` (start:stop:step, stop included), ``"1000,1500"`` or ``"3000"`` [rpm]."""
+    text = str(text).strip()
+    generic = ParameterError("speeds", text, "rpm", "'start:stop:step', 'a,b,c' or one number")
+    try:
+        parts = [float(p) for p in text.split(":" if ":" in text else ",") if p.strip()]
+    except ValueError:
+        raise generic from None
+    if ":" not in text:
+        if not parts:
+            raise generic
+        return parts
+    if len(parts) != 3:
+        raise generic
+    start, stop, step = parts
+    if not (step > 0 and stop >= start and math.isfinite(stop) and math.isfinite(start)):
+        raise ParameterError("speeds", text, "rpm", "start:stop:step with step > 0 and stop >= start")
+    count = int(math.floor((stop - start) / step + 1e-9)) + 1
+    if count > MAX_SPEEDS:
+        raise ParameterError("speeds", text, "rpm", f"at most {MAX_SPEEDS} speeds", f"this gives {count}")
+    return [start + i * step for i in range(count)]
 
 
 def _value(text: str):
@@ -108,7 +134,7 @@ def _simulate_function(text):
 
 def _run(args) -> int:
     simulate = _simulate_function(args.simulate)
-    speeds = sweep.parse_speeds(args.speeds)
+    speeds = parse_speeds(args.speeds)
     base = dict(_assignment(text, "--set") for text in args.overrides)
     base = {name: _value(value) for name, value in base.items()}
     axes = {}

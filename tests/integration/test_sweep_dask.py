@@ -180,7 +180,7 @@ def test_hard_killed_sweep_resumes_without_recomputing(client, tmp_path):
     stamps = {key: sweep.record_path(out, key).stat().st_mtime_ns for key in finished}
     calls_before = read_log(log)
 
-    cases = sweep.make_cases("gx160_ohv", sweep.parse_speeds(speeds), settings={"delay": 0.15, "log": str(log)})
+    cases = sweep.make_cases("gx160_ohv", sweep_cli.parse_speeds(speeds), settings={"delay": 0.15, "log": str(log)})
     pending = next(c.key for c in cases if c.key not in finished)
     stale = out / "cases" / f".{pending}.0123abcd.tmp.h5"  # as a kill during Results.save leaves it
     stale.write_bytes(b"partial")
@@ -190,7 +190,7 @@ def test_hard_killed_sweep_resumes_without_recomputing(client, tmp_path):
     assert len(report.computed) == 11 - len(finished) and not report.failed
     finished_speeds = {finished[key]["case"]["engine_speed_rpm"] for key in finished}
     recomputed = read_log(log)[len(calls_before):]
-    assert sorted(recomputed) == sorted(set(sweep.parse_speeds(speeds)) - finished_speeds)
+    assert sorted(recomputed) == sorted(set(sweep_cli.parse_speeds(speeds)) - finished_speeds)
     assert all(sweep.record_path(out, key).stat().st_mtime_ns == stamp for key, stamp in stamps.items())
     assert sweep.read_index(out)["counts"] == {"ok": 11, "failed": 0, "pending": 0}
 

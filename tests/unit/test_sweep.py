@@ -11,7 +11,7 @@ from scipy.integrate import quad
 from scipy.optimize import brentq
 
 from contact.errors import ParameterError, SimulationError
-from vtmodel import engines, sweep, sweep_analysis
+from vtmodel import engines, sweep, sweep_analysis, sweep_cli
 
 # --- a tiny synthetic simulate: deterministic, cheap, counts its calls through a log file ---------------------
 
@@ -116,9 +116,9 @@ def test_apply_overrides_out_of_range_names_field_unit_range():
 def test_make_cases_grid_parse_speeds():
     designs = sweep.design_grid({"spring.preload": [50, 60], "valve.mass": [0.02, 0.03, 0.04]})
     assert len(designs) == 6 and designs[1] == {"spring.preload": 50, "valve.mass": 0.03}
-    speeds = sweep.parse_speeds("1000:4000:250")
+    speeds = sweep_cli.parse_speeds("1000:4000:250")
     assert speeds[0] == 1000.0 and speeds[-1] == 4000.0 and len(speeds) == 13
-    assert sweep.parse_speeds("1000, 1500") == [1000.0, 1500.0]
+    assert sweep_cli.parse_speeds("1000, 1500") == [1000.0, 1500.0]
     cases = sweep.make_cases("gx160_ohv", speeds + [1000.0], designs)
     assert len(cases) == 6 * 13 and len({c.key for c in cases}) == len(cases)
     with pytest.raises(ParameterError, match="best matches: spring.preload"):
@@ -127,7 +127,7 @@ def test_make_cases_grid_parse_speeds():
         sweep.make_cases("gx160_oh", [1000.0])
     for bad in ("1000:500:10", "1000:2000", "a:b:c", "1000:2000:0"):
         with pytest.raises(ParameterError):
-            sweep.parse_speeds(bad)
+            sweep_cli.parse_speeds(bad)
 
 
 # --- summary metrics --------------------------------------------------------------------------------------------
