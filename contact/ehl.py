@@ -431,8 +431,7 @@ class TransientLineContact:
         return solution
 
     def _mass(self, result: NewtonResult) -> np.ndarray:
-        rho, _, _, _ = self.system.properties(result.P)
-        return rho * result.evaluation.film
+        return self.system.mass(result.P, result.evaluation.film)
 
     # ------------------------------------------------------------ re-gridding
     def regrid(self, *, domain=None, nodes=None) -> LineContactSolution:

@@ -112,9 +112,11 @@ def build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, spee
         area = np.zeros_like(h)
         tau0, mcoef = 0.0, 0.0
     else:
-        area = asperity_area_fraction(np.maximum(h, 0.0), surfaces)
+        area = np.minimum(asperity_area_fraction(h, surfaces), 1.0)  # a fraction: at most the whole area
         tau0, mcoef = surfaces.boundary_shear_strength, surfaces.boundary_pressure_coefficient
-    tau_v, tau_b = shear_stresses(p, h, eta, pa, area, sliding, lub, tau0, mcoef)
+    # the viscous shear acts across the lubricant film (the regularised flow film, rough surfaces)
+    h_shear = system.flow_film(ev.film)[0] * sc.film
+    tau_v, tau_b = shear_stresses(p, h_shear, eta, pa, area, sliding, lub, tau0, mcoef)
     dx = x[1] - x[0]
     w_film = float(p.sum() * dx)
     w_asp = float(pa.sum() * dx)

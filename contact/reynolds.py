@@ -54,6 +54,11 @@ from .rheology import Lubricant
 #: Exponent cap for the viscosity evaluation (the pressure is capped so that
 #: eta/eta0 <= exp(_LOG_VISCOSITY_CAP)); only reached by absurd Newton trial iterates.
 _LOG_VISCOSITY_CAP = 600.0
+#: Rough surfaces: lowest admissible film (mean-plane separation), in units of the
+#: composite roughness sigma.
+FILM_LIMIT = 4.0
+#: Sharpness k of the regularised flow film sigma ln(1 + exp(k h / sigma)) / k (rough surfaces).
+FLOW_FILM_SHARPNESS = 10.0
 #: Film ratio above which the Greenwood-Tripp functions are not evaluated (negligible).
 ASPERITY_LAMBDA_CUTOFF = 8.0
 #: Elastic grids with at least this many nodes use the two-grid preconditioner.
@@ -189,6 +194,15 @@ class ReynoldsSystem:
         # Work buffer and its (5, N) sliding view for band products: window[k, i] = v[i + k - 2].
         self._pad = np.zeros(self.nodes + 4)
         self._transfer = None
+        # Smooth surfaces: the film must stay positive (h <= 0 is a failure).  Rough surfaces:
+        # the asperities carry the load where the film collapses and h (the mean-plane
+        # separation) may go down to -FILM_LIMIT sigma; see :meth:`flow_film`.
+        if surfaces is None:
+            self.film_limit = 0.0
+            self._sigma = None
+        else:
+            self._sigma = surfaces.roughness / scales.film
+            self.film_limit = -FILM_LIMIT * self._sigma
         self._window = sliding_window_view(self._pad, self.nodes)
 
     # ------------------------------------------------------------------ pieces
@@ -265,7 +279,10 @@ class ReynoldsSystem:
         dpa = np.zeros(n)
         if self.surfaces is None:
             return pa, dpa
-        h = np.maximum(H, 0.0) * self.scales.film
+        # h may be negative (asperity contact beyond the mean planes); iterates below
+        # -2 FILM_LIMIT sigma are inadmissible anyway and are evaluated at that bound
+        # (the parabolic-cylinder form overflows for lambda < ~-50).
+        h = np.maximum(H * self.scales.film, -2.0 * FILM_LIMIT * self.surfaces.roughness)
         near = h < ASPERITY_LAMBDA_CUTOFF * self.surfaces.roughness
         if near.any():
             e_red = self.scales.reduced_modulus
@@ -281,11 +298,11 @@ class ReynoldsSystem:
         inv_dx2 = 1.0 / self.dX**2
         H = self.film(P, H0, op.curvature)
         rho, drho, inv_eta, dinv_eta = self.properties(P)
-        Hc = np.maximum(H, 0.0)
+        Hc, dHc = self.flow_film(H)
         H2 = Hc * Hc
         rho_inv_eta = rho * inv_eta
         eps = rho_inv_eta * H2 * Hc
-        q = rho * H
+        q = rho * Hc
         face = 0.5 * (eps[:-1] + eps[1:])
         dP = np.diff(P)
         flux = face * dP
@@ -302,7 +319,7 @@ class ReynoldsSystem:
         residual[0] = P[0]
         residual[-1] = P[-1]
         pa, dpa = self.asperity(H)
-        parts = dict(H=H, Hc=Hc, H2=H2, rho=rho, drho=drho, inv_eta=inv_eta, dinv_eta=dinv_eta,
+        parts = dict(H=H, Hc=Hc, dHc=dHc, H2=H2, rho=rho, drho=drho, inv_eta=inv_eta, dinv_eta=dinv_eta,
                      rho_inv_eta=rho_inv_eta, face=face, dP=dP, bands=bands, op=op)
         ev = Evaluation(residual, H, None, None, pa, dpa, parts)
         if jacobian:
@@ -330,9 +347,9 @@ class ReynoldsSystem:
         d_q[:, -1] = 0.0
         Hc, H2 = k["Hc"], k["H2"]
         deps_dP = H2 * Hc * (k["drho"] * k["inv_eta"] + k["rho"] * k["dinv_eta"])
-        deps_dH = 3.0 * k["rho_inv_eta"] * H2
-        dq_dP = k["drho"] * k["H"]
-        dq_dH = k["rho"]
+        deps_dH = 3.0 * k["rho_inv_eta"] * H2 * k["dHc"]
+        dq_dP = k["drho"] * Hc
+        dq_dH = k["rho"] * k["dHc"]
         window = self._window
         pad = self._pad
         pad[2:-2] = deps_dP
@@ -373,6 +390,26 @@ class ReynoldsSystem:
         if self._transfer is None:
             self._transfer = GridTransfer(self.nodes, self.kernel.dense)
         return self._transfer
+
+    def flow_film(self, H: np.ndarray):
+        """Film used in the flow and mass terms of the Reynolds equation, and d/dH.
+
+        Smooth surfaces: max(H, 0) (the film stays positive anyway).  Rough
+        surfaces: the Reynolds equation of SPEC section 4 uses the mean-plane
+        separation h, which may become negative where the asperities carry the
+        load; there the flow film is regularised smoothly as
+        h_f = sigma ln(1 + exp(k h/sigma)) / k with k = FLOW_FILM_SHARPNESS = 10:
+        h_f = h to 0.1 % for h > 0.5 sigma, h_f > 0 always (a thin flow path
+        through the contact patches, so the film can rebuild after a reversal).
+        """
+        if self._sigma is None:
+            return np.maximum(H, 0.0), (H > 0.0).astype(float)
+        z = FLOW_FILM_SHARPNESS * H / self._sigma
+        return self._sigma * np.logaddexp(0.0, z) / FLOW_FILM_SHARPNESS, 0.5 * (1.0 + np.tanh(0.5 * z))
+
+    def mass(self, P: np.ndarray, H: np.ndarray) -> np.ndarray:
+        """Nodal mass rho_bar h_f [-] (the quantity under d/dt; see :meth:`flow_film`)."""
+        return self.properties(P)[0] * self.flow_film(H)[0]
 
     def load(self, P: np.ndarray, pa: np.ndarray) -> tuple[float, float]:
         """Dimensionless film and asperity loads (element sums times dX)."""
@@ -608,7 +645,7 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
             P_try = np.maximum(P + omega * dP, 0.0)
             H0_try = H0 + omega * dH0
             ev_try = system.evaluate(P_try, H0_try, op, jacobian=False)
-            if np.all(np.isfinite(ev_try.residual)) and ev_try.film.min() > 0.0:
+            if np.all(np.isfinite(ev_try.residual)) and ev_try.film.min() > system.film_limit:
                 phi_t, load_t = merit_parts(ev_try, P_try, scale_c)
                 merit_t = float(np.sum(phi_t**2) / p_scale**2 + load_t**2)
                 if best is None or merit_t < best[0]:

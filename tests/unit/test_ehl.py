@@ -266,3 +266,20 @@ def test_transient_load_stiffness_matches_finite_difference():
     finite_difference = -(up.load_per_length - down.load_per_length) / (2 * dh)
     assert base.load_stiffness == pytest.approx(finite_difference, rel=1e-2)
     assert up.load_stiffness == pytest.approx(finite_difference, rel=2e-2)  # h0 mode reports it too
+
+
+def test_rough_reversal_with_a_long_stop_rebuilds_the_film():
+    """Heavy load held at u = 0: the film collapses locally, asperities take load, the film rebuilds."""
+    contact = TransientLineContact(E_RED, OIL, nodes=192, surfaces=Surfaces(roughness=0.2e-6))
+    radius, load = 0.01, 3.0e5
+    contact.initialise(radius, 1.0, load_per_length=load)
+    speeds = np.concatenate([np.linspace(1.0, 0.0, 40), np.zeros(60), np.linspace(0.0, -1.0, 60)])
+    shares, films = [], []
+    for u in speeds:
+        solution = contact.step(2e-5, radius=radius, entrainment_speed=u, load_per_length=load)
+        assert _all_finite(solution)
+        assert solution.load_per_length == pytest.approx(load, rel=1e-5)
+        shares.append(solution.asperity_load_fraction)
+        films.append(solution.h_min)
+    assert max(shares[40:100]) > shares[0]  # the asperities carry more during the stop
+    assert films[-1] > min(films)  # and the film recovers once entrainment resumes
