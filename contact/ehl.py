@@ -17,7 +17,36 @@ h0 is therefore a rigid separation defined up to that datum, while h(x),
 p(x), the load and all derivatives of the load with respect to h0 are
 datum-independent.
 
-The discretisation and the Newton method are described in :mod:`contact.reynolds`.
+The length scale l is the Hertz semi-width of the load given to
+:func:`solve_steady` / :meth:`TransientLineContact.initialise` (rigid, or
+initialised from h0: the rigid length sqrt(2 R h)); it is fixed for the life
+of a transient contact.
+
+Design choices of the transient solver (for the multibody coupling)
+
+* The grid is uniform and fixed in metres from ``initialise`` on (pass a
+  ``domain`` covering the widest contact of the event on both sides);
+  :meth:`TransientLineContact.regrid` moves the history to another grid on
+  request.  Radius, speed and load change freely from step to step: the rate
+  d(rho h)/dt is the difference of nodal films, so the rigid approach, the
+  elastic rate and the change of curvature are all in it.
+* ``step(..., commit=False)`` evaluates a trial state without touching the
+  history; ``snapshot()`` / ``restore()`` save and restore it.  Trial calls may
+  refresh the cached preconditioner (not history): results agree with
+  committed steps to the solver tolerance.
+* ``load_stiffness`` = -dW/dh0 of the implicit step with the history fixed
+  (from the converged Newton matrix; it contains the squeeze term ~1/dt).
+* Rough surfaces (``surfaces=``): Greenwood-Tripp asperities share the load
+  (film + asperity = applied); where the film collapses (u ~ 0 under load)
+  the mean-plane separation may become negative down to -4 sigma, with a
+  regularised positive flow film (see ReynoldsSystem.flow_film).
+* BLAS threads only add overhead at these sizes: run with
+  OPENBLAS_NUM_THREADS=1 (or the MKL equivalent) for the best step times.
+  A contact object is not thread-safe (scratch buffers); separate objects are
+  independent.
+
+The discretisation and the Newton method are described in :mod:`contact.reynolds`,
+the preconditioners in :mod:`contact.precondition`.
 
 References
 ----------

@@ -26,7 +26,6 @@ OIL = Lubricant(0.01, 1.5e-8)
 
 
 @pytest.mark.validation
-@pytest.mark.slow
 def test_mesh_convergence_steady():
     b = hertz_half_width(LOAD, RADIUS, E_RED)
     domain = (-4.5 * b, 1.5 * b)

@@ -38,7 +38,6 @@ def _solve(m_value):
 
 
 @pytest.mark.validation
-@pytest.mark.slow
 def test_heavy_load_tends_to_hertz():
     centre_100, width_100, rms_100 = _solve(100.0)
     centre, width, rms = _solve(1000.0)
