@@ -23,7 +23,8 @@ class LineContactSolution:
     p : ndarray
         Film (hydrodynamic) pressure [Pa].
     h : ndarray
-        Film thickness [m].
+        Film thickness [m] (mean-plane separation; with rough surfaces it may be
+        negative where the asperities are in contact).
     p_asperity : ndarray
         Greenwood-Tripp asperity pressure on the nominal area [Pa].
     tau_viscous, tau_boundary : ndarray
@@ -47,6 +48,10 @@ class LineContactSolution:
     load_stiffness : float
         -dW/dh0 [N/m per m]; for a transient step the derivative of the implicit
         step with the history fixed (it contains the squeeze term ~ 1/dt).
+        Computed from the converged Newton matrix with the active set frozen
+        (GMRES to 1 %; accurate to ~0.1 % in tests); 0 if that matrix is
+        singular, and 0 for a state built without a solve (initialise from h0,
+        regrid keeps the previous value).
     squeeze_velocity_central : float
         dh/dt at x = 0 [m/s].
     iterations : int
