@@ -255,9 +255,13 @@ def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iteration
     iterations : int
     """
     n = rhs.size
-    beta = float(np.sqrt(rhs @ rhs))
-    if beta == 0.0:
+    size = float(np.abs(rhs).max()) if n else 0.0
+    if size == 0.0:
         return np.zeros(n), True, 0
+    if not np.isfinite(size):
+        raise np.linalg.LinAlgError("non-finite right-hand side")
+    rhs = rhs / size  # solve for x / size (no overflow in the norms)
+    beta = float(np.sqrt(rhs @ rhs))
     m = max_iterations
     basis = np.empty((m + 1, n))
     directions = np.empty((m, n))
@@ -300,4 +304,4 @@ def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iteration
         basis[j + 1] = w / norm_w
     k = j + 1
     y = linalg.solve_triangular(r[:k, :k], g[:k], check_finite=False)
-    return y @ directions[:k], converged, k
+    return size * (y @ directions[:k]), converged, k

@@ -615,7 +615,9 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
     res_value = np.inf
     matrix = None
     for iteration in range(1, max_iterations + 1):
-        scale_c = 1.0 / np.maximum(np.abs(_jacobian_diagonal(system, ev)), 1e-300)
+        diagonal = np.abs(_jacobian_diagonal(system, ev))
+        # local scaling c_i = 1/|J_ii|, bounded to 1e12 times the smallest scaling
+        scale_c = 1.0 / np.maximum(diagonal, 1e-12 * max(float(diagonal.max()), 1e-300))
         phi, load_res = merit_parts(ev, P, scale_c)
         p_scale = max(float(P.max()), 1e-12)
         res_value = max(float(np.abs(phi).max()) / p_scale, abs(load_res))
@@ -644,7 +646,8 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
         for _ in range(12):
             P_try = np.maximum(P + omega * dP, 0.0)
             H0_try = H0 + omega * dH0
-            ev_try = system.evaluate(P_try, H0_try, op, jacobian=False)
+            with np.errstate(over="ignore", invalid="ignore"):  # wild trial steps are rejected below
+                ev_try = system.evaluate(P_try, H0_try, op, jacobian=False)
             if np.all(np.isfinite(ev_try.residual)) and ev_try.film.min() > system.film_limit:
                 phi_t, load_t = merit_parts(ev_try, P_try, scale_c)
                 merit_t = float(np.sum(phi_t**2) / p_scale**2 + load_t**2)
