@@ -83,6 +83,8 @@ def main():
     m_value, l_value = moes_parameters(LOAD, RADIUS, REDUCED_MODULUS, SPEED, OIL.eta0, OIL.alpha)
     print(f"Operating point: w = {LOAD:g} N/m, R = {RADIUS:g} m, E' = {REDUCED_MODULUS:g} Pa, u = {SPEED} m/s,"
           f" eta0 = {OIL.eta0} Pa s, alpha = {OIL.alpha} 1/Pa  (M = {m_value:.1f}, L = {l_value:.2f})")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"Machine: {os.cpu_count()} cores, 1-minute load average {load:.2f} (timings scale with it)")
     print()
     print(f"{'N':>6} {'steady [s]':>11} {'iters':>6} {'residual':>10} {'h_c/Moes-1':>11}"
           f" {'step [ms]':>10} {'newton/step':>12} {'gmres/step':>11} {'LUs':>5}")

@@ -191,7 +191,7 @@ class Workspace:
         GMRES iterations done so far.
     """
 
-    def __init__(self, max_krylov: int | None = None, krylov_tolerance: float = 1e-4,
+    def __init__(self, max_krylov: int | None = None, krylov_tolerance: float = 1e-3,
                  refresh_after: int | None = None):
         self.lu = None
         self.size = None
