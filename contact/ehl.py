@@ -79,6 +79,10 @@ from .errors import ContactSolverError, ParameterError
 from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
 from .rheology import Lubricant
 
+__all__ = ["LineContactSolution", "TransientLineContact", "solve_steady", "moes_central_film",
+           "moes_parameters", "moes_dimensionless_film", "martin_load", "rigid_squeeze_load",
+           "MARTIN_COEFFICIENT"]
+
 #: Default inlet / outlet lengths of the automatic steady domain, in Hertz semi-widths.
 STEADY_INLET, STEADY_OUTLET = 4.5, 1.5
 #: Default half-length of the symmetric transient domain, in Hertz semi-widths.
