@@ -28,7 +28,20 @@ volumes for
   c_i = 1/|J_ii| and solved by a semismooth (primal-dual active set) Newton
   method with a backtracking line search, followed by the projection P >= 0;
 * film H = H0 + X^2 R_ref/(2 R) + K P with the exact piecewise-constant influence
-  coefficients of :mod:`contact.elasticity` (coefficient -1/pi in these scales).
+  coefficients of :mod:`contact.elasticity` (coefficient -1/pi in these scales);
+  the asperity pressure shares the load but does not deflect the bodies (SPEC
+  section 4 writes delta from the film pressure);
+* rough surfaces: the flow and mass terms use a regularised positive film
+  (:meth:`ReynoldsSystem.flow_film`), equal to H for H > 0.5 sigma.
+
+Linear algebra: the Newton matrix D (B_p + B_h K) (D the row scaling, B_p, B_h
+five-diagonal, K dense Toeplitz; bordered by the h0 column and the load row in
+load mode) is applied matrix-free (bands + FFT/dense product with K) inside
+GMRES, preconditioned by the LU factors of a recent Newton matrix on coarse
+grids (refreshed when GMRES slows down, cost model in
+:class:`contact.precondition.Workspace`) and by a fresh two-grid cycle on fine
+grids (:class:`contact.precondition.TwoGridPreconditioner`), with a dense LU as
+the fallback.
 
 References
 ----------
