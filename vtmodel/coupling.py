@@ -54,11 +54,13 @@ dropped and started again from the steady film when they touch
 (``ehl_active`` = 1, film channels then hold ``separation_gap``).
 
 Grid.  The transient solver keeps a fixed grid in metres through the window:
-the domain is +-``domain_factor`` Hertz semi-widths of the largest estimated
-load over the window (the flanks, where Rc is largest).  This resolves the
-nose with about 8-10 nodes per semi-width at N = 256 and gives the flank
-contacts a shorter inlet than fully flooded (their film is then a little
-thinner than fully flooded; the flanks carry thick hydrodynamic films anyway).
+the domain is +-``domain_factor`` (default 3) Hertz semi-widths of the largest
+estimated load over the window, which falls on the flanks where Rc is largest.
+For the default engine this is +-0.22 mm: the nose (b ~ 25 um) gets about 15
+nodes per semi-width at N = 256 (1-2 % grid error in the central film against
+a converged steady solution), while the flank contacts get a shorter inlet
+than fully flooded, so their (thick, hydrodynamic) films come out a little
+thinner than fully flooded.
 """
 
 from __future__ import annotations
@@ -131,7 +133,7 @@ class EhlContact(CamContactLaw):
     needs_step_hook = True
 
     def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, field_every=5,
-                 window_load_fraction=0.05, domain_factor=5.0, separation_gap=5e-6, scheme="bdf2",
+                 window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, scheme="bdf2",
                  max_force_change=0.2):
         self.params = params
         self.nodes = 256 if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
@@ -278,6 +280,14 @@ class EhlContact(CamContactLaw):
         self._commit(time, theta, solution, us)
 
     def _commit(self, time, theta, solution, us):
+        if not solution.h_min > 0.0:
+            raise ContactSolverError(
+                f"EHL film thickness became non-positive (h_min = {solution.h_min:.3e} m at cam angle "
+                f"{math.degrees(theta):.2f} deg): the grid ({self.nodes} nodes over {self._domain[1] * 2e3:.3f} mm, "
+                f"{solution.nodes_per_half_width:.1f} nodes per Hertz semi-width) or the EHL step "
+                f"({math.degrees(self.ehl_step_angle):.2f} deg) is too coarse; refine nodes or ehl_step_angle",
+                inputs={"time": time, "cam_angle": theta, "nodes": self.nodes, "ehl_step_angle": self.ehl_step_angle},
+                state={"h_min": solution.h_min, "h_central": solution.h_central, "p_max": solution.p_max})
         self.solves += 1
         self._ehl_steps += 1
         self._last_solve = time

@@ -21,7 +21,9 @@ from .kinematics_report import kinematics_summary, plot_kinematics
 
 #: Settings of a full run and of the quick mode the tests use.
 FULL = {"nodes": None, "ehl_step_angle": math.radians(0.2), "revolutions": 1.0}
-QUICK = {"nodes": 128, "ehl_step_angle": math.radians(0.5), "revolutions": 1.0}
+#: 128 nodes put only ~6 nodes on the nose's Hertz semi-width and let the film through the reversal go
+#: negative; 256 nodes with 0.5 deg EHL steps agree with 0.2 deg steps to ~10 % in h_min at the reversal.
+QUICK = {"nodes": 256, "ehl_step_angle": math.radians(0.5), "revolutions": 1.0}
 
 
 def scenario_speeds(engine: str) -> tuple:
@@ -97,7 +99,7 @@ def build_parser(engine: str) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=f"scenarios/{engine}.py", description=f"Run the {engine} scenario.")
     parser.add_argument("--quick", action="store_true", help="short, coarse run (used by the tests)")
     parser.add_argument("--out", default=None, help=f"output folder (default output/{engine})")
-    parser.add_argument("--nodes", type=int, default=None, help="EHL grid nodes (default 256; quick 128)")
+    parser.add_argument("--nodes", type=int, default=None, help="EHL grid nodes (default 256)")
     parser.add_argument("--speeds", default=None, help="comma-separated engine speeds [rpm]")
     return parser
 

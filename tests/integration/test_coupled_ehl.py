@@ -1,0 +1,154 @@
+"""The coupled tribo-dynamics (vtmodel.coupling): Exudyn chain + transient mixed EHL at every EHL step.
+
+Runs are kept short: the low-speed run stops just past the nose; the quick scenario is the paper's engine at
+rated speed with a coarse EHL step (256 nodes, 0.5 deg steps), as ``scenarios/gx160_ohv.py --quick`` runs it.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import vtmodel
+from contact.ehl import solve_steady
+from vtmodel import engines
+from vtmodel.cam import reversal_angles
+from vtmodel.coupling import CHANNELS, EhlContact
+from vtmodel.scenario import QUICK, summarise, wrapped_angle
+
+
+class RecordingEhl(EhlContact):
+    """EhlContact that keeps, for every EHL solve, the chain's force and the EHL solution."""
+
+    def setup(self, context):
+        super().setup(context)
+        self.record = []
+
+    def _commit(self, time, theta, solution, us):
+        self.record.append((theta, self._pending_force, solution))
+        super()._commit(time, theta, solution, us)
+
+    def _advance(self, time, theta, force, radius, u, us):
+        self._pending_force = force
+        super()._advance(time, theta, force, radius, u, us)
+
+
+@pytest.fixture(scope="module")
+def low_speed():
+    params = engines.get()
+    law = RecordingEhl(params, nodes=512, ehl_step_angle=math.radians(0.5))
+    results = vtmodel.simulate(params, engine_speed_rpm=1400.0, contact=law, revolutions=0.52)
+    return params, law, results
+
+
+@pytest.fixture(scope="module")
+def rated():
+    params = engines.get()
+    law = RecordingEhl(params, nodes=QUICK["nodes"], ehl_step_angle=QUICK["ehl_step_angle"])
+    results = vtmodel.simulate(params, engine_speed_rpm=3600.0, contact=law, revolutions=1.0)
+    return params, law, results
+
+
+@pytest.mark.validation
+def test_low_speed_nose_film_matches_the_steady_solver(low_speed):
+    """At 1400 rpm the nose contact is quasi-steady: the coupled central and minimum film at the EHL solve nearest
+    the nose equal contact.ehl.solve_steady for the same load, radius, entrainment speed and surfaces (its own,
+    converged grid) within 3 % (issue 5, item 8)."""
+    params, law, _ = low_speed
+    angles = np.array([wrapped_angle(theta) for theta, _, _ in law.record])
+    nearest = int(np.argmin(np.abs(angles)))
+    assert abs(angles[nearest]) < math.radians(0.5)
+    _, _, coupled = law.record[nearest]
+    steady = solve_steady(coupled.load_per_length, coupled.radius, params.reduced_modulus,
+                          coupled.entrainment_speed, params.lubricant, surfaces=params.surfaces,
+                          sliding_speed=coupled.sliding_speed, nodes=1024)
+    assert coupled.entrainment_speed < 0.0  # the nose lies between the reversals
+    assert coupled.h_central == pytest.approx(steady.h_central, rel=0.03)
+    assert coupled.h_min == pytest.approx(steady.h_min, rel=0.03)
+
+
+def test_the_ehl_carries_the_force_the_chain_feels(low_speed, rated):
+    """At every EHL solve the film + asperity load equals the chain's cam-tappet force (load balance 1e-6)."""
+    for _, law, _ in (low_speed, rated):
+        assert len(law.record) > 50
+        for _, chain_force, solution in law.record:
+            assert solution.load_per_length * law.width == pytest.approx(chain_force, rel=1e-6)
+
+
+def test_result_channels_are_complete_finite_and_consistent(rated):
+    _, law, results = rated
+    for name, unit in CHANNELS.items():
+        values = results.channel(name)
+        assert results.units[name] == unit
+        assert np.all(np.isfinite(values)), name
+    for name in ("film_thickness_min", "film_thickness_central", "pressure_max", "friction_force",
+                 "friction_coefficient"):
+        assert results.channel(name).shape == results.time.shape
+    active = results.ehl_active > 0
+    assert active.sum() > 100
+    # the samples where the EHL ran cover the loaded event, both reversals included
+    for reversal in reversal_angles(engines.get().cam.law, engines.get().cam.base_radius):
+        near = np.abs(wrapped_angle(results.cam_angle) - reversal) < math.radians(2.0)
+        assert np.all(active[near])
+
+
+def test_film_survives_both_reversals(rated):
+    """h_min > 0 and finite through both entrainment reversals (u = 0), with the film history carried."""
+    params, _, results = rated
+    for reversal in reversal_angles(params.cam.law, params.cam.base_radius):
+        near = np.abs(wrapped_angle(results.cam_angle) - reversal) < math.radians(3.0)
+        film = results.film_thickness_min[near]
+        assert film.size > 5
+        assert np.all(np.isfinite(film)) and film.min() > 0.0
+        # the squeeze film keeps a film of the order of the nose film (no collapse to zero at u = 0)
+        assert film.min() > 0.2 * np.median(results.film_thickness_min[results.ehl_active > 0])
+
+
+def test_friction_is_lowest_on_the_flanks_and_highest_between_the_reversals(rated):
+    """Paper Fig. 9: low coefficient of friction on the flanks (thick hydrodynamic films), highest between the
+    reversals (mixed regime near the nose)."""
+    params, _, results = rated
+    low, high = reversal_angles(params.cam.law, params.cam.base_radius)
+    angle = wrapped_angle(results.cam_angle)
+    mu = results.friction_coefficient
+    active = results.ehl_active > 0
+    between = active & (angle > low + math.radians(3.0)) & (angle < high - math.radians(3.0))
+    # the flanks proper: 10 deg past the reversals up to 60 deg (beyond, the lash take-up and the ends of the
+    # EHL window carry light loads on thin films)
+    flanks = active & (np.abs(angle) > abs(low) + math.radians(10.0)) & (np.abs(angle) < math.radians(60.0))
+    assert between.sum() > 50 and flanks.sum() > 20
+    assert np.median(mu[flanks]) < 0.5 * np.median(mu[between])
+    assert np.percentile(mu[flanks], 90) < np.median(mu[between])
+
+
+def test_quick_scenario_regression(rated):
+    """Key scalars of the quick run of the paper's engine at 3600 rpm (256 nodes, 0.5 deg EHL steps).
+
+    Reference values from this code at commit time; tolerances allow for integrator and BLAS round-off, not for
+    changes of the physics: films +-10 %, peak pressure +-5 %, maximum coefficient of friction +-20 %, friction
+    energy per revolution +-10 %, seating velocity +-10 %.  (The two reversal films are within 1 % of each
+    other, so the angle of the global minimum is not compared: it may sit at either reversal.)
+    """
+    params, _, results = rated
+    summary = summarise(results)
+    assert summary.film_min == pytest.approx(REFERENCE["film_min"], rel=0.10)
+    angle = wrapped_angle(results.cam_angle)
+    for reversal, key in zip(reversal_angles(params.cam.law, params.cam.base_radius),
+                             ("film_wind_up", "film_unwind"), strict=True):
+        near = np.abs(angle - reversal) < math.radians(5.0)
+        assert results.film_thickness_min[near].min() == pytest.approx(REFERENCE[key], rel=0.10)
+    assert summary.pressure_max == pytest.approx(REFERENCE["pressure_max"], rel=0.05)
+    assert summary.friction_coefficient_max == pytest.approx(REFERENCE["friction_coefficient_max"], rel=0.20)
+    assert summary.friction_energy_per_revolution == pytest.approx(REFERENCE["friction_energy"], rel=0.10)
+    assert summary.valve_seating_velocity == pytest.approx(REFERENCE["seating_velocity"], rel=0.10)
+
+
+REFERENCE = {
+    "film_min": 39.8e-9,
+    "film_wind_up": 39.8e-9,
+    "film_unwind": 40.1e-9,
+    "pressure_max": 0.316e9,
+    "friction_coefficient_max": 0.0468,
+    "friction_energy": 63.6e-3,
+    "seating_velocity": -0.189,
+}
