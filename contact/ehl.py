@@ -127,6 +127,19 @@ def _check_domain(domain):
     return start, end
 
 
+def _ensure_finite(solution: LineContactSolution, inputs: dict) -> LineContactSolution:
+    """Raise ContactSolverError rather than return a solution with NaN or inf in it."""
+    arrays = ("p", "h", "p_asperity", "tau_viscous", "tau_boundary", "film_rate")
+    scalars = ("h_central", "h_min", "p_max", "h0", "load_per_length", "friction_force",
+               "friction_coefficient", "load_stiffness", "squeeze_velocity_central", "residual")
+    bad = [name for name in arrays if not np.all(np.isfinite(getattr(solution, name)))]
+    bad += [name for name in scalars if not np.isfinite(getattr(solution, name))]
+    if bad:
+        raise ContactSolverError(f"non-finite solution fields: {', '.join(bad)}", inputs=inputs,
+                                 state={"p": solution.p, "h": solution.h})
+    return solution
+
+
 def _grid(domain, nodes):
     return np.linspace(domain[0], domain[1], nodes)
 
@@ -303,7 +316,8 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
                                               max_iterations)
     except NewtonFailure as err:
         raise ContactSolverError(f"steady EHL solve failed: {err}", inputs=inputs, state=err.state) from None
-    return build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)
+    solution = build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)
+    return _ensure_finite(solution, inputs)
 
 
 # ---------------------------------------------------------------------- transient
@@ -601,6 +615,8 @@ class TransientLineContact:
         solution = build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding,
                                    time=state["time"] + dt, film_rate=rate, substeps=count,
                                    iterations=total_iterations)
+        _ensure_finite(solution, dict(dt=dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
+                                      load_per_length=load_per_length, h0=h0, time=state["time"]))
         if commit:
             trial["solution"] = solution
             trial["mode"] = mode
