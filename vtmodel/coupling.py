@@ -280,9 +280,12 @@ class EhlContact(CamContactLaw):
         self._commit(time, theta, solution, us)
 
     def _commit(self, time, theta, solution, us):
-        if not solution.h_min > 0.0:
+        # h is the separation of the mean planes: below zero the rough surfaces interpenetrate and the asperities
+        # carry load (contact.ehl allows it down to -4 sigma); beyond -3 sigma the Gaussian asperity statistics
+        # no longer describe real surfaces and the result is an artefact of an under-resolved run.
+        if not solution.h_min > -3.0 * self.surfaces.roughness:
             raise ContactSolverError(
-                f"EHL film thickness became non-positive (h_min = {solution.h_min:.3e} m at cam angle "
+                f"EHL film thickness fell below -3 sigma (h_min = {solution.h_min:.3e} m at cam angle "
                 f"{math.degrees(theta):.2f} deg): the grid ({self.nodes} nodes over {self._domain[1] * 2e3:.3f} mm, "
                 f"{solution.nodes_per_half_width:.1f} nodes per Hertz semi-width) or the EHL step "
                 f"({math.degrees(self.ehl_step_angle):.2f} deg) is too coarse; refine nodes or ehl_step_angle",
