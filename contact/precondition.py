@@ -30,6 +30,8 @@ Saad, Y. (2003) Iterative Methods for Sparse Linear Systems, 2nd ed. SIAM, ch. 1
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy import linalg, sparse
 from scipy.linalg import lapack
@@ -265,37 +267,38 @@ def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iteration
     m = max_iterations
     basis = np.empty((m + 1, n))
     directions = np.empty((m, n))
-    r = np.zeros((m + 1, m))
-    cs = np.zeros(m)
-    sn = np.zeros(m)
-    g = np.zeros(m + 1)
-    g[0] = beta
+    r = np.zeros((m, m))
+    cs: list[float] = []
+    sn: list[float] = []
+    g = [beta]
     basis[0] = rhs / beta
     converged = False
     j = 0
+    hypot = math.hypot
     for j in range(m):
         directions[j] = precondition(basis[j])
         w = matvec(directions[j])
-        h = basis[: j + 1] @ w
-        w -= h @ basis[: j + 1]
-        h2 = basis[: j + 1] @ w
-        w -= h2 @ basis[: j + 1]
-        h += h2
-        norm_w = float(np.sqrt(w @ w))
-        column = np.empty(j + 2)
-        column[: j + 1] = h
-        column[j + 1] = norm_w
-        for i in range(j):  # previous rotations
-            a, b = column[i], column[i + 1]
-            column[i] = cs[i] * a + sn[i] * b
-            column[i + 1] = -sn[i] * a + cs[i] * b
-        a, b = column[j], column[j + 1]
-        radius = float(np.hypot(a, b))
-        if radius == 0.0 or not np.isfinite(radius):
+        block = basis[: j + 1]
+        h = block @ w
+        w -= h @ block
+        h2 = block @ w
+        w -= h2 @ block
+        norm_w = math.sqrt(float(w @ w))
+        column = (h + h2).tolist()
+        column.append(norm_w)
+        for i in range(j):  # previous Givens rotations
+            c, s_ = cs[i], sn[i]
+            x0, x1 = column[i], column[i + 1]
+            column[i] = c * x0 + s_ * x1
+            column[i + 1] = c * x1 - s_ * x0
+        x0, x1 = column[j], column[j + 1]
+        radius = hypot(x0, x1)
+        if radius == 0.0 or not math.isfinite(radius):
             return np.zeros(n), False, j + 1
-        cs[j], sn[j] = a / radius, b / radius
-        column[j], column[j + 1] = radius, 0.0
-        g[j + 1] = -sn[j] * g[j]
+        cs.append(x0 / radius)
+        sn.append(x1 / radius)
+        column[j] = radius
+        g.append(-sn[j] * g[j])
         g[j] = cs[j] * g[j]
         r[: j + 1, j] = column[: j + 1]
         if abs(g[j + 1]) <= tolerance * beta or norm_w <= 1e-14 * beta:
@@ -303,5 +306,5 @@ def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iteration
             break
         basis[j + 1] = w / norm_w
     k = j + 1
-    y = linalg.solve_triangular(r[:k, :k], g[:k], check_finite=False)
+    y = linalg.solve_triangular(r[:k, :k], np.array(g[:k]), check_finite=False)
     return size * (y @ directions[:k]), converged, k
