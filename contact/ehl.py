@@ -333,9 +333,13 @@ class TransientLineContact:
     event on both sides (the inlet swaps ends when u changes sign) and
     ``nodes`` to resolve the narrowest; :attr:`LineContactSolution.nodes_per_half_width`
     and ``boundary_pressure_ratio`` report whether a given state is resolved.
-    About 15 or more nodes per Hertz semi-width are needed at the heaviest
-    state: on coarser grids the outlet constriction is under-resolved, the
-    minimum film is underestimated and a step may end in ContactSolverError.
+    Resolution: the scheme converges at second order but with a large
+    constant at high load parameter M (the film is a small difference of
+    large deflections).  At a cam nose (R = 2 mm, w = 3e5 N/m, u = 3 m/s,
+    M ~ 60) the film error is -50 % at 15 nodes per Hertz semi-width, -13 %
+    at 30, -5 % at 50 and -2 % at 80; at moderate M (~15) 256 nodes over
+    +-4.5 b are within 1 %.  Below ~15 nodes per semi-width the outlet
+    constriction is under-resolved and a step may end in ContactSolverError.
     :meth:`regrid` moves the state to another grid when the event requires it
     (the design choice is a grid fixed in metres, re-gridded on request).
 
