@@ -174,10 +174,14 @@ def ohc_bucket() -> EngineParameters:
     steel = Material(name="hardened steel", **STEEL)
     # A dwell-rise-return law (3-4-5, 4-5-6-7) undercuts a flat follower at automotive lift/base-radius
     # ratios (its nose deceleration exceeds (rb + s)), so bucket cams are shaped polynomials too.
-    law = symmetric_polynomial_cam(8.0e-3, math.radians(66.0), (1.3, 1.0))
+    # Lash 0.2 mm at the cam: taken up on a 1 mm/rad ramp (seating velocity 0.33 m/s at 6000 rpm; without the
+    # ramp 1.27 m/s and the bucket bounces through the flank).
+    law = RampedCam(symmetric_polynomial_cam(7.6e-3, math.radians(64.0), (1.3, 1.0)), 1.0e-3, math.radians(18.0),
+                    math.radians(4.0), math.radians(20.0))
     sources = (
-        ("cam.law", "degree-10 symmetric polynomial, lift 8.0 mm over +-66 deg cam (264 crank deg), "
-                    "minimum Rc 4.2 mm, reversals +-34.9 deg cam (typical automotive DOHC intake)"),
+        ("cam.law", "degree-10 symmetric polynomial main event 7.6 mm over +-64 deg cam with 1 mm/rad lash ramps "
+                    "to +-82 deg: peak lift 8.05 mm, minimum Rc 4.05 mm, reversals +-33.8 deg cam (typical "
+                    "automotive DOHC intake)"),
         ("cam.base_radius", "17 mm"), ("cam.width", "13 mm"),
         ("tappet", "30 g steel bucket, 31 mm diameter"),
         ("valve", "40 g intake valve; cam-bucket lash 0.20 mm"),

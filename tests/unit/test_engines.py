@@ -98,14 +98,15 @@ def test_default_cam_documented_shape():
 
 
 def test_bucket_engine_documented_shape():
-    """ohc_bucket sources: minimum Rc 4.2 mm, reversals +-34.9 deg cam, lift 8.0 mm over +-66 deg."""
+    """ohc_bucket sources: minimum Rc 4.05 mm, reversals +-33.8 deg cam, peak lift 8.05 mm, event +-82 deg."""
     engine = engines.get("ohc_bucket")
     assert engine.layout == "bucket" and engine.pushrod is None and engine.rocker is None
-    assert engine.cam.law.max_lift == pytest.approx(8.0e-3, rel=1e-12)
+    assert engine.cam.law.max_lift == pytest.approx(8.05e-3, abs=0.005e-3)
+    assert engine.cam.law.event_angles() == pytest.approx((-math.radians(82.0), math.radians(82.0)), rel=1e-12)
     _, kin = _kinematics(engine)
-    assert kin.radius_of_curvature.min() * 1e3 == pytest.approx(4.2, abs=0.05)
+    assert kin.radius_of_curvature.min() * 1e3 == pytest.approx(4.05, abs=0.005)
     roots = np.degrees(reversal_angles(engine.cam.law, engine.cam.base_radius))
-    np.testing.assert_allclose(roots, [-34.9, 34.9], atol=0.05)
+    np.testing.assert_allclose(roots, [-33.84, 33.84], atol=0.01)
 
 
 @pytest.mark.parametrize("name", engines.available())
