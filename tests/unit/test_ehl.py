@@ -283,3 +283,17 @@ def test_rough_reversal_with_a_long_stop_rebuilds_the_film():
         films.append(solution.h_min)
     assert max(shares[40:100]) > shares[0]  # the asperities carry more during the stop
     assert films[-1] > min(films)  # and the film recovers once entrainment resumes
+
+
+def test_h0_driven_replay_of_a_load_driven_reversal():
+    """Driving the contact with the h0 history of a load-driven run returns the same load at every step."""
+    speeds = np.linspace(1.0, -1.0, 30)
+    by_load = TransientLineContact(E_RED, OIL, nodes=128, tolerance=1e-9)
+    by_gap = TransientLineContact(E_RED, OIL, nodes=128, tolerance=1e-9)
+    by_load.initialise(RADIUS, 1.0, load_per_length=LOAD)
+    by_gap.initialise(RADIUS, 1.0, load_per_length=LOAD)
+    for u in speeds:
+        reference = by_load.step(2e-5, radius=RADIUS, entrainment_speed=u, load_per_length=LOAD)
+        replay = by_gap.step(2e-5, radius=RADIUS, entrainment_speed=u, h0=reference.h0)
+        assert replay.load_per_length == pytest.approx(LOAD, rel=1e-5)
+        assert replay.h_min == pytest.approx(reference.h_min, rel=1e-5)
