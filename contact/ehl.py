@@ -529,6 +529,7 @@ class TransientLineContact:
         state.update(q=self._mass(result), q_old=None, dt_old=None, P=P, P_old=None, H0_old=None,
                      H=ev.film.copy(), load=(w_film + w_asp) * old.scales.load, solution=solution)
         self._domain_override = domain
+        self.nodes = nodes
         return solution
 
     # ------------------------------------------------------------ history
@@ -546,6 +547,7 @@ class TransientLineContact:
         self._state = copy.deepcopy(snapshot["state"])
         if self.system is not snapshot["system"]:
             self.system = snapshot["system"]
+            self.nodes = self.system.nodes
             self.workspace = Workspace()
 
     # ------------------------------------------------------------ stepping

@@ -297,3 +297,15 @@ def test_h0_driven_replay_of_a_load_driven_reversal():
         replay = by_gap.step(2e-5, radius=RADIUS, entrainment_speed=u, h0=reference.h0)
         assert replay.load_per_length == pytest.approx(LOAD, rel=1e-5)
         assert replay.h_min == pytest.approx(reference.h_min, rel=1e-5)
+
+
+def test_restore_across_a_regrid():
+    contact = TransientLineContact(E_RED, OIL, nodes=128)
+    contact.initialise(RADIUS, 1.0, load_per_length=LOAD)
+    saved = contact.snapshot()
+    contact.regrid(nodes=200)
+    assert contact.nodes == 200 and contact.x.size == 200
+    contact.restore(saved)
+    assert contact.nodes == 128 and contact.x.size == 128
+    solution = contact.step(2e-5, radius=RADIUS, entrainment_speed=1.0, load_per_length=LOAD)
+    assert solution.x.size == 128 and solution.load_per_length == pytest.approx(LOAD, rel=1e-6)
