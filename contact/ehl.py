@@ -79,7 +79,7 @@ from .errors import ContactSolverError, ParameterError
 from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
 from .rheology import Lubricant
 
-__all__ = ["LineContactSolution", "TransientLineContact", "solve_steady", "moes_central_film",
+__all__ = ["LineContactSolution", "TransientLineContact", "solve_steady", "transient_grid", "moes_central_film",
            "moes_parameters", "moes_dimensionless_film", "martin_load", "rigid_squeeze_load",
            "MARTIN_COEFFICIENT"]
 
@@ -125,6 +125,56 @@ def _check_domain(domain):
     if not (start < 0.0 < end):
         raise ParameterError("domain", domain, "m", "x_start < 0 < x_end (the contact centre inside)")
     return start, end
+
+
+def transient_grid(load_per_length, radius, reduced_modulus, *, nodes_per_half_width=30.0,
+                   half_length=TRANSIENT_HALF_LENGTH, max_nodes=4096):
+    """Fixed grid for a transient contact over an event: the domain and the node count.
+
+    The domain is symmetric, +-``half_length`` times the widest Hertz semi-width
+    of the event; the spacing resolves the narrowest one with
+    ``nodes_per_half_width`` nodes (see the resolution note of
+    :class:`TransientLineContact`).
+
+    Parameters
+    ----------
+    load_per_length : array_like
+        Loads per unit length over the event [N/m] (non-positive entries ignored).
+    radius : array_like
+        Radii of curvature at the same instants [m].
+    reduced_modulus : float
+        E' [Pa].
+    nodes_per_half_width : float
+        Nodes per Hertz semi-width at the narrowest loaded state [-].
+    half_length : float
+        Half-length of the domain in widest semi-widths [-].
+    max_nodes : int
+        Upper bound of the node count.
+
+    Returns
+    -------
+    domain : (float, float)
+        (x_start, x_end) [m].
+    nodes : int
+        Node count (odd, so that a node sits at x = 0).
+    """
+    loads = check.finite_array("load_per_length", load_per_length, "N/m", ndim=None)
+    radii = check.finite_array("radius", radius, "m", ndim=None)
+    if loads.shape != radii.shape:
+        raise ParameterError("radius", f"array with shape {radii.shape}", "m",
+                             f"the shape of load_per_length {loads.shape}")
+    e_red = check.positive("reduced_modulus", reduced_modulus, "Pa")
+    resolution = check.in_range("nodes_per_half_width", nodes_per_half_width, "-", 2.0, 1000.0)
+    half_length = check.in_range("half_length", half_length, "-", 1.5, 100.0)
+    loaded = (loads > 0.0) & (radii > 0.0)
+    if not loaded.any():
+        raise ParameterError("load_per_length", "no positive load with a positive radius", "N/m",
+                             "at least one loaded state")
+    widths = np.sqrt(8.0 * loads[loaded] * radii[loaded] / (np.pi * e_red))
+    half = half_length * float(widths.max())
+    nodes = int(np.ceil(2.0 * half / (float(widths.min()) / resolution))) + 1
+    nodes = min(nodes + (nodes + 1) % 2, int(max_nodes) - (int(max_nodes) + 1) % 2)
+    return (-half, half), nodes
 
 
 def _ensure_finite(solution: LineContactSolution, inputs: dict) -> LineContactSolution:

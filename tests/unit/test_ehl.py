@@ -309,3 +309,19 @@ def test_restore_across_a_regrid():
     assert contact.nodes == 128 and contact.x.size == 128
     solution = contact.step(2e-5, radius=RADIUS, entrainment_speed=1.0, load_per_length=LOAD)
     assert solution.x.size == 128 and solution.load_per_length == pytest.approx(LOAD, rel=1e-6)
+
+
+def test_transient_grid_covers_the_widest_and_resolves_the_narrowest_contact():
+    from contact.ehl import transient_grid
+    from contact.elasticity import hertz_half_width
+
+    loads = np.array([0.0, 2e4, 1e5, 3e5])
+    radii = np.array([0.04, 0.04, 0.01, 0.002])
+    domain, nodes = transient_grid(loads, radii, E_RED, nodes_per_half_width=20)
+    widths = [hertz_half_width(w, r, E_RED) for w, r in zip(loads[1:], radii[1:], strict=True)]
+    widest, narrowest = max(widths), min(widths)
+    assert domain == pytest.approx((-4.5 * widest, 4.5 * widest))
+    assert nodes % 2 == 1
+    assert (domain[1] - domain[0]) / (nodes - 1) <= narrowest / 20
+    with pytest.raises(ParameterError):
+        transient_grid([0.0], [0.01], E_RED)
