@@ -37,6 +37,8 @@ from . import validation as check
 from .errors import ParameterError
 
 _SQRT_2PI = np.sqrt(2.0 * np.pi)
+#: Below lambda = -_SERIES_BELOW the moment series replaces the parabolic-cylinder form.
+_SERIES_BELOW = 12.0
 
 
 @dataclass(frozen=True)
@@ -116,9 +118,24 @@ def gt_integral(n, lam):
         return phi - lam * tail
     if n == 2.0:
         return (1.0 + lam**2) * tail - lam * phi
-    # Parabolic-cylinder form; scipy's pbdv takes scalars of the order.
-    d_value, _ = special.pbdv(-n - 1.0, lam)
-    return special.gamma(n + 1.0) / _SQRT_2PI * np.exp(-0.25 * lam**2) * d_value
+    # Parabolic-cylinder form; scipy's pbdv takes scalars of the order.  For lambda << 0, D_{-n-1}(lambda)
+    # grows like exp(lambda^2/4) and overflows (lambda < ~ -50); there F_n is the n-th moment of (Z - lambda),
+    # Z standard normal, whose binomial series sum_j C(n, 2j) (2j-1)!! |lambda|^(n-2j) converges fast.
+    out = np.empty_like(lam)
+    deep = lam < -_SERIES_BELOW
+    if np.any(~deep):
+        d_value, _ = special.pbdv(-n - 1.0, lam[~deep])
+        out[~deep] = special.gamma(n + 1.0) / _SQRT_2PI * np.exp(-0.25 * lam[~deep] ** 2) * d_value
+    if np.any(deep):
+        a = -lam[deep]
+        total = np.zeros_like(a)
+        double_factorial = 1.0
+        for j in range(0, 13):
+            if j > 0:
+                double_factorial *= 2 * j - 1
+            total += special.binom(n, 2 * j) * double_factorial * a ** (n - 2 * j)
+        out[deep] = total
+    return out
 
 
 def _film_ratio(h, surfaces: Surfaces):

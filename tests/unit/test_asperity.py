@@ -55,3 +55,17 @@ def test_asperity_contact_vanishes_for_thick_films():
     # lambda = 0: the area fraction is pi^2 (zeta beta sigma)^2 / 2 (F_2(0) = 1/2)
     assert asperity_area_fraction(0.0, surfaces) == pytest.approx(
         np.pi**2 * surfaces.roughness_parameter**2 / 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("n", [1.5, 2.5])
+@pytest.mark.parametrize("lam", [-11.9, -12.1, -60.0, -500.0])
+def test_gt_integral_far_below_the_mean_plane_is_finite_and_exact(n, lam):
+    """For lambda << 0 the parabolic-cylinder form overflows; the moment series takes over (reference: adaptive
+    quadrature of the defining integral, 1e-10 relative)."""
+    from scipy.integrate import quad
+
+    reference = quad(lambda s: (s - lam) ** n * np.exp(-s * s / 2), lam, 60.0, epsrel=1e-13, epsabs=0,
+                     limit=400, points=[0.0])[0] / np.sqrt(2 * np.pi)
+    value = gt_integral(n, np.array([lam]))[0]
+    assert np.isfinite(value)
+    assert value == pytest.approx(reference, rel=1e-10)
