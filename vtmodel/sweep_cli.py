@@ -107,7 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Run ``valvetrain sweep``; returns 0, 1 if some case failed, 2 for bad input."""
+    """Run ``valvetrain sweep``; returns 0, 1 if some case failed, 2 for bad input, 130 if interrupted."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -118,6 +118,10 @@ def main(argv=None) -> int:
     except SimulationError as error:
         print(f"valvetrain sweep: {error}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print("valvetrain sweep: interrupted; finished cases are kept, run the same command again to resume",
+              file=sys.stderr)
+        return 130
 
 
 def _simulate_function(text):
