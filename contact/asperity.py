@@ -138,13 +138,70 @@ def gt_integral(n, lam):
     return out
 
 
+class _LogHermiteTable:
+    """F_n(lambda) by cubic Hermite interpolation of ln F_n with exact slopes, for the solvers' hot path.
+
+    Nodes every 0.01 on [-12, 14]; the slopes d(ln F_n)/d lambda = -n F_{n-1} / F_n come from the closed
+    forms, so the interpolation error is ~ h^4/384 |d4(ln F)/d lambda4|, below 5e-9 relative (checked in the tests
+    against :func:`gt_integral`).  Outside the table :func:`gt_integral` itself is used.
+    """
+
+    LOW, HIGH, STEP = -12.0, 14.0, 0.01
+
+    def __init__(self, n: float):
+        self.n = n
+        self.nodes = np.linspace(self.LOW, self.HIGH, int(round((self.HIGH - self.LOW) / self.STEP)) + 1)
+        value = gt_integral(n, self.nodes)
+        self.log_value = np.log(value)
+        self.log_slope = -n * gt_integral(n - 1.0, self.nodes) / value * self.STEP
+
+    def __call__(self, lam):
+        lam = np.asarray(lam, dtype=float)
+        inside = (lam >= self.LOW) & (lam < self.HIGH)
+        if not np.all(inside):
+            out = np.empty_like(lam)
+            out[~inside] = gt_integral(self.n, lam[~inside])
+            out[inside] = self(lam[inside])
+            return out
+        position = (lam - self.LOW) / self.STEP
+        index = np.minimum(position.astype(np.intp), self.nodes.size - 2)
+        t = position - index
+        t2 = t * t
+        t3 = t2 * t
+        f0, f1 = self.log_value[index], self.log_value[index + 1]
+        d0, d1 = self.log_slope[index], self.log_slope[index + 1]
+        log_f = ((2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * d0 + (-2 * t3 + 3 * t2) * f1 + (t3 - t2) * d1)
+        return np.exp(log_f)
+
+
+_TABLES: dict = {}
+
+
+def gt_integral_fast(n, lam):
+    """F_n(lambda) from a cached log-Hermite table (5e-9 relative; see :class:`_LogHermiteTable`).
+
+    n must be >= 1 (the slope needs F_{n-1}); used by the asperity pressure and area in the EHL solvers,
+    where :func:`gt_integral` (parabolic-cylinder functions) costs microseconds per node.
+    """
+    n = float(n)
+    if n < 1.0:
+        return gt_integral(n, lam)
+    table = _TABLES.get(n)
+    if table is None:
+        table = _TABLES[n] = _LogHermiteTable(n)
+    lam = np.asarray(lam, dtype=float)
+    if np.isnan(lam).any():
+        raise ParameterError("lam", "array containing NaN", "-", "finite film ratios")
+    return table(lam)
+
+
 def _film_ratio(h, surfaces: Surfaces):
     return np.asarray(h, dtype=float) / surfaces.roughness
 
 
 def asperity_area_fraction(h, surfaces: Surfaces):
     """Real-contact-area fraction A_a/A = pi^2 (zeta beta sigma)^2 F_2(h/sigma) [-]."""
-    return np.pi**2 * surfaces.roughness_parameter**2 * gt_integral(2.0, _film_ratio(h, surfaces))
+    return np.pi**2 * surfaces.roughness_parameter**2 * gt_integral_fast(2.0, _film_ratio(h, surfaces))
 
 
 def asperity_pressure_coefficient(surfaces: Surfaces, reduced_modulus: float) -> float:
@@ -156,10 +213,10 @@ def asperity_pressure_coefficient(surfaces: Surfaces, reduced_modulus: float) ->
 def asperity_pressure(h, surfaces: Surfaces, reduced_modulus: float):
     """Asperity contact pressure p_a(h) [Pa] on the nominal area; E' = ``reduced_modulus`` [Pa]."""
     coefficient = asperity_pressure_coefficient(surfaces, reduced_modulus)
-    return coefficient * gt_integral(2.5, _film_ratio(h, surfaces))
+    return coefficient * gt_integral_fast(2.5, _film_ratio(h, surfaces))
 
 
 def asperity_pressure_derivative(h, surfaces: Surfaces, reduced_modulus: float):
     """d p_a / d h [Pa/m], using dF_n/dlambda = -n F_{n-1}."""
     coefficient = asperity_pressure_coefficient(surfaces, reduced_modulus)
-    return -2.5 * coefficient * gt_integral(1.5, _film_ratio(h, surfaces)) / surfaces.roughness
+    return -2.5 * coefficient * gt_integral_fast(1.5, _film_ratio(h, surfaces)) / surfaces.roughness

@@ -69,3 +69,13 @@ def test_gt_integral_far_below_the_mean_plane_is_finite_and_exact(n, lam):
     value = gt_integral(n, np.array([lam]))[0]
     assert np.isfinite(value)
     assert value == pytest.approx(reference, rel=1e-10)
+
+
+@pytest.mark.parametrize("n", [1.5, 2.0, 2.5])
+def test_fast_table_matches_the_closed_form(n):
+    """The solvers' log-Hermite table of F_n agrees with the closed form to 5e-9 relative on [-13, 15]
+    (inside and beyond the table's [-12, 14])."""
+    from contact.asperity import gt_integral_fast
+
+    lam = np.linspace(-13.0, 15.0, 20001)
+    np.testing.assert_allclose(gt_integral_fast(n, lam), gt_integral(n, lam), rtol=5e-9, atol=0)
