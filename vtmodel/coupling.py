@@ -358,14 +358,41 @@ class EhlContact(CamContactLaw):
     def sample(self) -> tuple:
         return tuple(float(self._last_sample[name]) for name in CHANNELS)
 
-    def stored_fields(self) -> dict:
-        """The stored EHL fields: ``x`` [m] and per stored step ``time, cam_angle, pressure, film, ...``."""
+    def stored_fields(self, *, stress=True) -> tuple:
+        """The stored EHL fields and their units: ``({name: array}, {name: unit})``.
+
+        ``x`` [m]; per stored step ``time, cam_angle, pressure, film, p_asperity, tau_viscous, tau_boundary``;
+        with ``stress`` the subsurface stress summary of every stored step in the tappet
+        (:func:`contact.subsurface.cycle_stress`, film + asperity pressure and total shear, tappet Poisson
+        ratio) as ``stress_*`` (per-step maxima and their positions, per-depth cycle quantities
+        ``stress_*_at_depth`` on ``stress_depth``, map abscissae ``stress_x``).  Positions of a step
+        without load are stored as 0.
+        """
         if self.field_x is None:
-            return {}
+            return {}, {}
         out = {"x": np.asarray(self.field_x)}
+        units = {"x": "m", "time": "s", "cam_angle": "rad", "pressure": "Pa", "film": "m", "p_asperity": "Pa",
+                 "tau_viscous": "Pa", "tau_boundary": "Pa"}
         for key, values in self.fields.items():
             out[key] = np.asarray(values)
-        return out
+        if stress and out["time"].size:
+            from contact.subsurface import cycle_stress
+
+            total_p = out["pressure"] + out["p_asperity"]
+            total_tau = out["tau_viscous"] + out["tau_boundary"]
+            summary = cycle_stress(out["x"], total_p, total_tau, out["cam_angle"],
+                                   poisson_ratio=self.params.tappet.material.poisson_ratio, map_size=(120, 60))
+            for name, values in summary.as_dict().items():
+                if name == "cam_angle":
+                    continue
+                values = np.asarray(values, dtype=float)
+                if name.endswith(("_x", "_depth")) and not name.endswith("_at_depth"):
+                    values = np.where(np.isfinite(values), values, 0.0)
+                key = "stress_" + name
+                out[key] = values
+                units[key] = "m" if name in ("x", "depth") or name.endswith(("_x", "_depth")) else (
+                    "N/m" if name == "load" else "Pa")
+        return out, units
 
 
 def _factory(params, **options):

@@ -15,6 +15,12 @@ rocker moves as its pushrod cup), ``cam_contact_force``, ``cam_friction_force``,
 ``cam_contact_closed``, ``tip_contact_closed``, ``valve_seated`` [0/1],
 ``camshaft_torque`` [N m] and ``kinematic_valve_lift`` [m] = r (s - lash), plus any
 channels the contact law adds.
+
+``fields`` (with ``field_units``) holds distributions the contact law stored at
+some of its steps, for the EHL: ``x`` [m] and per stored step ``time``,
+``cam_angle``, ``pressure``, ``film``, ``p_asperity``, ``tau_viscous``,
+``tau_boundary`` (one row per step) and the subsurface stress summary
+(``stress_*``); empty for the dry contact.
 """
 
 from __future__ import annotations
@@ -89,7 +95,7 @@ class Results:
     Channels are attributes: ``results.valve_lift``.
     """
 
-    def __init__(self, channels: dict, units: dict, events=(), metadata=None):
+    def __init__(self, channels: dict, units: dict, events=(), metadata=None, fields=None, field_units=None):
         channels = {name: np.asarray(values) for name, values in channels.items()}
         missing = [name for name in REQUIRED if name not in channels]
         if missing:
@@ -109,6 +115,7 @@ class Results:
         self.units = {name: str(units[name]) for name in channels}
         self.events = list(events)
         self.metadata = dict(metadata or {})
+        self.fields, self.field_units = _check_fields(fields or {}, field_units or {})
 
     def __getattr__(self, name):
         channels = self.__dict__.get("_channels")
@@ -141,6 +148,10 @@ class Results:
         if self.channel_names != other.channel_names or self.units != other.units:
             return False
         if any(not np.array_equal(self._channels[n], other._channels[n]) for n in self.channel_names):
+            return False
+        if sorted(self.fields) != sorted(other.fields) or self.field_units != other.field_units:
+            return False
+        if any(not np.array_equal(self.fields[n], other.fields[n]) for n in self.fields):
             return False
         return self.events == other.events and _json_normal(self.metadata) == _json_normal(other.metadata)
 
@@ -178,6 +189,13 @@ class Results:
             for name, values in self._channels.items():
                 dataset = group.create_dataset(name, data=values)
                 dataset.attrs["unit"] = self.units[name]
+            if self.fields:
+                stored = handle.create_group("fields")
+                stored.attrs["description"] = ("EHL fields at stored EHL steps: x [m] shared; per stored step "
+                                               "time, cam_angle and one row per step of each distribution")
+                for name, values in self.fields.items():
+                    dataset = stored.create_dataset(name, data=values, compression="gzip" if values.ndim > 1 else None)
+                    dataset.attrs["unit"] = self.field_units[name]
             events = handle.create_group("events")
             events.attrs["json"] = json.dumps([asdict(event) for event in self.events])
             events.attrs["description"] = ("separation events: kind, start/end cam angle [rad], start/end time [s], "
@@ -200,7 +218,30 @@ def load_results(path) -> Results:
         channels = {name: group[name][()] for name in order}
         units = {name: _text(group[name].attrs["unit"]) for name in order}
         events = [SeparationEvent(**item) for item in json.loads(handle["events"].attrs["json"])]
-    return Results(channels, units, events, metadata)
+        fields, field_units = {}, {}
+        if "fields" in handle:
+            for name, dataset in handle["fields"].items():
+                fields[name] = dataset[()]
+                field_units[name] = _text(dataset.attrs["unit"])
+    return Results(channels, units, events, metadata, fields, field_units)
+
+
+def _check_fields(fields: dict, units: dict):
+    """Validate stored EHL fields: finite arrays with a unit each, rows matching ``time``."""
+    out = {name: np.asarray(values) for name, values in fields.items()}
+    if not out:
+        return {}, {}
+    rows = out["time"].shape[0] if "time" in out else None
+    for name, values in out.items():
+        if name not in units:
+            raise ParameterError(f"Results.field_units[{name!r}]", None, "", "a unit string for every field")
+        if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
+            raise SimulationError(f"field {name!r} has non-finite values")
+        per_step = name not in ("x", "stress_x", "stress_depth") and not name.endswith("_at_depth")
+        if per_step and rows is not None and values.shape[0] != rows:
+            raise ParameterError(f"Results.fields[{name!r}]", f"shape {values.shape}", "",
+                                 f"{rows} rows, one per stored step like 'time'")
+    return out, {name: str(units[name]) for name in out}
 
 
 def _text(value) -> str:
