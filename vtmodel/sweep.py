@@ -85,9 +85,15 @@ def _canonical_value(field: str, value):
         return int(value)
     if isinstance(value, numbers.Real):
         return check.finite(field, value)
+    if isinstance(value, Mapping):
+        return _Options(sorted((str(k), _canonical_value(f"{field}[{k!r}]", v)) for k, v in value.items()))
     if isinstance(value, (list, tuple)):
         return tuple(_canonical_value(f"{field}[{i}]", item) for i, item in enumerate(value))
-    raise ParameterError(field, value, "", "a number, string, bool, None or a list of those (JSON-safe)")
+    raise ParameterError(field, value, "", "a number, string, bool, None, or a list or mapping of those (JSON-safe)")
+
+
+class _Options(tuple):
+    """A mapping inside a case (sorted ``(name, value)`` pairs, hashable); a dict again in JSON and for simulate."""
 
 
 def _canonical_pairs(kind: str, mapping) -> tuple:
@@ -107,8 +113,19 @@ def _canonical_pairs(kind: str, mapping) -> tuple:
 
 
 def _json_ready(value):
+    if isinstance(value, _Options):
+        return {name: _json_ready(item) for name, item in value}
     if isinstance(value, tuple):
         return [_json_ready(v) for v in value]
+    return value
+
+
+def _python_value(value):
+    """The value handed to ``simulate`` or ``dataclasses.replace``: mappings as dicts, sequences as tuples."""
+    if isinstance(value, _Options):
+        return {name: _python_value(item) for name, item in value}
+    if isinstance(value, tuple):
+        return tuple(_python_value(v) for v in value)
     return value
 
 
@@ -199,7 +216,7 @@ class Case:
 
     def parameters(self):
         """The case's ``EngineParameters`` at its engine speed, overrides applied (validated)."""
-        params = apply_overrides(load_scenario(self.scenario), dict(self.overrides))
+        params = apply_overrides(load_scenario(self.scenario), {k: _python_value(v) for k, v in self.overrides})
         return params.with_engine_speed(self.engine_speed_rpm)
 
 
@@ -476,7 +493,7 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_
         if case.contact in CONTACT_PROVIDERS:
             importlib.import_module(CONTACT_PROVIDERS[case.contact])
         results = _resolve_simulate(simulate)(params, engine_speed_rpm=case.engine_speed_rpm, contact=case.contact,
-                                             **dict(case.settings))
+                                             **{k: _python_value(v) for k, v in case.settings})
         summary = summarize_results(results, params=params, engine_speed_rpm=case.engine_speed_rpm)
         results.save(str(tmp))
         os.replace(tmp, final)

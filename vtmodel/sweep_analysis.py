@@ -97,10 +97,11 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
         ``Results.seating_velocities``) and ``seating_velocity_max`` [m/s]; ``events`` (kind, start/end angle
         [rad], max_gap [m]), ``event_counts``, ``separation_angle`` (total per kind [rad]) and
         ``separation_max_gap`` (per kind [m]).  With a non-zero friction force (``friction_force``, else
-        ``cam_friction_force``): ``friction_energy_per_revolution`` [J] (the time integral of ``|friction_power|``
-        if the contact law gives it, else of ``|F_f u_s|`` with u_s = omega (rb + s) the sliding speed of a flat
-        follower; ``friction_power_source`` says which), ``mean_friction_torque`` [N m] (that energy over 2 pi,
-        the mean friction part of the camshaft torque), ``friction_force_max`` [N] and ``friction_channel``.
+        ``cam_friction_force``): ``friction_energy`` [J] over the analysed window (the time integral of
+        ``|friction_power|`` if the contact law gives it, else of ``|F_f u_s|`` with u_s = omega (rb + s) the
+        sliding speed of a flat follower; ``friction_power_source`` says which), and if the window is a whole
+        revolution ``friction_energy_per_revolution`` [J] and ``mean_friction_torque`` [N m] (that energy over
+        2 pi, the mean friction part of the camshaft torque); ``friction_force_max`` [N], ``friction_channel``.
         With EHL: ``film_thickness_min`` [m] and its ``film_thickness_min_angle`` [rad],
         ``film_thickness_central_min`` [m] and ``lambda_min`` [-] (film over roughness), all over the samples
         where ``ehl_active`` is 1 if the results have that channel; ``pressure_max`` [Pa].
@@ -125,9 +126,10 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     span = float(angle[-1] - angle[0])
     if not span > 0.0:
         raise SimulationError(f"results.cam_angle does not advance (span {span!r} rad)")
-    window = angle >= angle[-1] - TWO_PI if span >= TWO_PI else np.ones(angle.size, dtype=bool)
-    first = int(np.flatnonzero(window)[0])
-    window[max(first - 1, 0)] = True  # include the sample before the window so that transitions at its edge count
+    whole = span >= TWO_PI * (1.0 - 1e-9)  # at least one camshaft revolution (up to rounding of the last sample)
+    exact = angle >= angle[-1] - TWO_PI * (1.0 + 1e-9) if whole else np.ones(angle.size, dtype=bool)
+    window = exact.copy()
+    window[max(int(np.flatnonzero(exact)[0]) - 1, 0)] = True  # the sample before, so transitions at the edge count
     revolutions = min(span, TWO_PI) / TWO_PI
     unavailable = {}
     summary = {"engine_speed_rpm": speed, "cam_speed": cam_speed, "revolutions_analysed": revolutions,
@@ -168,7 +170,7 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     friction, friction_channel = arrays["friction_force"], "friction_force"
     if friction is None:
         friction, friction_channel = arrays["cam_friction_force"], "cam_friction_force"
-    names = ("friction_energy_per_revolution", "mean_friction_torque", "friction_force_max")
+    names = ("friction_energy", "friction_energy_per_revolution", "mean_friction_torque", "friction_force_max")
     if friction is None:
         for name in names:
             unavailable[name] = "results have no friction_force or cam_friction_force"
@@ -185,11 +187,15 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
                                                check_undercut=False).sliding_speed
             power = np.abs(friction * sliding)
             summary["friction_power_source"] = f"|{friction_channel}| x omega (rb + s)"
-        t, p = time[window], power[window]
+        t, p = time[exact], power[exact]
         energy = float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(t)))
-        energy_per_revolution = energy / revolutions
-        summary["friction_energy_per_revolution"] = energy_per_revolution
-        summary["mean_friction_torque"] = energy_per_revolution / TWO_PI
+        summary["friction_energy"] = energy
+        if whole:
+            summary["friction_energy_per_revolution"] = energy
+            summary["mean_friction_torque"] = energy / TWO_PI
+        else:
+            reason = f"the run covers {revolutions:.3f} camshaft revolutions; per-revolution values need a whole one"
+            unavailable["friction_energy_per_revolution"] = unavailable["mean_friction_torque"] = reason
         summary["friction_force_max"] = float(np.abs(friction[window]).max())
 
     film = arrays["film_thickness_min"]

@@ -299,3 +299,20 @@ def test_real_hertz_float_onset_against_scan(client, tmp_path):
                                             tolerance_rpm=100.0, scheduler=client)
     assert onset.status == "bracketed" and onset.upper_rpm - onset.lower_rpm <= 100.0
     assert onset.lower_rpm < brute and onset.upper_rpm > brute - 100.0, (onset, brute)
+
+
+@pytest.mark.slow
+def test_real_ehl_sweep_on_two_workers(client, tmp_path):
+    """The coupled EHL contact on a coarse grid through the event (0.45 revolution from the base circle)."""
+    settings = {"revolutions": 0.45, "start_angle": -1.45, "nodes": 81, "step_angle": math.radians(0.1),
+                "output_angle": math.radians(1.0), "contact_options": {"ehl_step_angle": math.radians(1.0)}}
+    cases = sweep.make_cases("gx160_ohv", [2000.0, 4000.0], contact="ehl", settings=settings)
+    report = sweep.run_sweep(cases, tmp_path, scheduler=client, progress=False)
+    assert not report.failed, [r["error"] for r in report.records.values()]
+    slow, fast = (report.records[c.key]["summary"] for c in cases)
+    for summary in (slow, fast):
+        assert 1e-9 < summary["film_thickness_min"] < 1e-6 and summary["friction_energy"] > 0.0
+        assert "mean_friction_torque" in summary["unavailable"]  # not a whole revolution
+    assert fast["film_thickness_min"] > slow["film_thickness_min"]  # faster entrainment, thicker film
+    files = sweep_analysis.plot_sweep(tmp_path, tmp_path / "plots")
+    assert "film_thickness.png" in {p.name for p in files}

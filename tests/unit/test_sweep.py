@@ -67,6 +67,11 @@ def test_case_key_is_stable_and_canonical():
          "settings": {}})
     assert sweep.Case("gx160_ohv", 3000.0).key == "b26dbd3b3db878e7"
     assert sweep.Case.from_dict(json.loads(json.dumps(a.to_dict()))) == a
+    # mappings in settings (contact_options): key independent of order and int/float, dicts again in JSON
+    c = sweep.Case("gx160_ohv", 3000, settings={"contact_options": {"nodes": 81, "scheme": "bdf2"}})
+    d = sweep.Case("gx160_ohv", 3000, settings={"contact_options": {"scheme": "bdf2", "nodes": 81.0}})
+    assert c.key == d.key and c.to_dict()["settings"] == {"contact_options": {"nodes": 81, "scheme": "bdf2"}}
+    assert sweep.Case.from_dict(json.loads(json.dumps(c.to_dict()))).key == c.key
 
 
 @pytest.mark.parametrize("kwargs, field", [
@@ -322,3 +327,18 @@ def test_separation_angle_is_the_union_of_large_events():
     assert curve.separation_angle(min_gap=5e-4)[1][0] == pytest.approx(1.5)
     assert curve.separation_angle()[1][0] == pytest.approx(1.6)
     assert curve.max_gap()[1][0] == 3e-3
+
+
+def test_partial_revolution_gives_window_energy_but_no_per_revolution_values():
+    params = engines.get()
+    results = tiny_simulate(params, engine_speed_rpm=3000.0)
+    half = results.cam_angle <= 0.0
+    for name in ("time", "cam_angle", "valve_lift", "valve_velocity", "seat_force", "cam_contact_force"):
+        setattr(results, name, getattr(results, name)[half])
+    results.friction_power = np.full(results.time.size, 3.0)
+    results.friction_force = np.full(results.time.size, 1.0)
+    summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
+    assert summary["revolutions_analysed"] == pytest.approx(0.5)
+    assert summary["friction_energy"] == pytest.approx(3.0 * 0.02, rel=1e-12)  # half of a 0.04 s revolution
+    assert "0.500 camshaft revolutions" in summary["unavailable"]["mean_friction_torque"]
+    assert "friction_energy_per_revolution" not in summary
