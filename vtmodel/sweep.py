@@ -406,17 +406,22 @@ def _now() -> str:
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
 
 
-def _atomic_write_json(path: Path, data) -> None:
+def _atomic_write(path: Path, data: bytes) -> None:
+    """Write ``data`` to a temporary file beside ``path``, flush it to disk, then ``os.replace`` it into place."""
     tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
     try:
-        with open(tmp, "w", encoding="utf-8") as handle:
-            json.dump(data, handle, indent=1, sort_keys=True, allow_nan=False)
+        with open(tmp, "wb") as handle:
+            handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)
     finally:
         if tmp.exists():
             tmp.unlink()
+
+
+def _atomic_write_json(path: Path, data) -> None:
+    _atomic_write(path, json.dumps(data, indent=1, sort_keys=True, allow_nan=False).encode("utf-8"))
 
 
 def _cases_dir(results_dir) -> Path:
@@ -436,12 +441,9 @@ def results_path(results_dir, key: str) -> Path:
 def _resolve_simulate(simulate):
     if simulate is not None:
         return simulate
-    import vtmodel
+    from .simulation import simulate as default
 
-    try:
-        return vtmodel.simulate
-    except AttributeError:  # pragma: no cover - only before the simulation module exists
-        return importlib.import_module("vtmodel.simulation").simulate
+    return default
 
 
 def _failure_record(case: Case, error: BaseException, tb: str, elapsed: float | None, where: str) -> dict:
@@ -516,11 +518,7 @@ def _check_settings(simulate, cases) -> None:
     """Fail before running anything if a setting is not a keyword of ``simulate`` (best matches named)."""
     import inspect
 
-    try:
-        signature = inspect.signature(_resolve_simulate(simulate))
-    except (TypeError, ValueError):  # pragma: no cover - builtins without a signature
-        return
-    parameters = signature.parameters.values()
+    parameters = inspect.signature(_resolve_simulate(simulate)).parameters.values()
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters):
         return
     known = [p.name for p in parameters if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
@@ -532,12 +530,10 @@ def _check_settings(simulate, cases) -> None:
 
 
 def _warm_worker() -> bool:
-    """Import the simulation stack on a worker before the first case (keeps start-up out of case timings)."""
-    importlib.import_module("vtmodel.sweep_analysis")
-    with contextlib.suppress(ImportError):
-        import vtmodel  # noqa: F401
-
-        _resolve_simulate(None)
+    """Import the simulation stack and the contact laws on a worker before its first case."""
+    for module in ("vtmodel.sweep_analysis", "vtmodel.simulation", *CONTACT_PROVIDERS.values()):
+        with contextlib.suppress(ImportError):
+            importlib.import_module(module)
     return True
 
 
@@ -586,14 +582,7 @@ def _store_shipped(results_dir, record: dict) -> None:
     """Write a record returned with ``ship_files=True`` (and its results file) into ``results_dir``."""
     payload = record.pop("payload", None)
     if payload is not None:
-        final = results_path(results_dir, record["key"])
-        tmp = final.with_name(f".{final.name}.{uuid.uuid4().hex}.tmp")
-        try:
-            tmp.write_bytes(payload)
-            os.replace(tmp, final)
-        finally:
-            if tmp.exists():
-                tmp.unlink()
+        _atomic_write(results_path(results_dir, record["key"]), payload)
     _atomic_write_json(record_path(results_dir, record["key"]), record)
 
 
