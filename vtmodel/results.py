@@ -117,6 +117,10 @@ class Results:
         self.metadata = dict(metadata or {})
         self.fields, self.field_units = _check_fields(fields or {}, field_units or {})
 
+    def attach_fields(self, fields: dict, units: dict) -> None:
+        """Set the stored distributions (validated: finite, a unit each, one row per stored step)."""
+        self.fields, self.field_units = _check_fields(fields, units)
+
     def __getattr__(self, name):
         channels = self.__dict__.get("_channels")
         if channels is not None and name in channels:

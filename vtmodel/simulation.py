@@ -205,7 +205,10 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         "git_revision": git_revision(),
         "units_note": "SI: m, s, kg, N, rad",
     }
-    return recorder.results(params, metadata, separation_threshold, float_threshold)
+    results = recorder.results(params, metadata, separation_threshold, float_threshold)
+    if hasattr(law, "stored_fields"):  # distributions the contact law kept (EHL fields, stress summary)
+        results.attach_fields(*law.stored_fields())
+    return results
 
 
 def _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file, lift, verbose):
