@@ -73,7 +73,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="valvetrain sweep", description="Engine-speed x design sweeps on Dask, resumable, with progress.",
         epilog="Results: OUT/index.json and OUT/cases/<key>.{h5,json}; figures in OUT/plots.")
     parser.add_argument("scenario", help="engine variant (valvetrain engines) or module:function")
-    parser.add_argument("--speeds", required=True, help="engine speeds [rpm]: START:STOP:STEP (inclusive), A,B,C or A")
+    parser.add_argument("--speeds", help="engine speeds [rpm]: START:STOP:STEP (inclusive), A,B,C or A (required)")
+    parser.add_argument("--list-paths", action="store_true",
+                        help="print the dotted parameter paths that --set and --grid accept, with values, and exit")
     parser.add_argument("--contact", default="hertz", choices=sweep.CONTACTS, help="cam-tappet contact model")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
                         help="design change for every case, e.g. spring.preload=60 [SI]; repeatable")
@@ -137,6 +139,16 @@ def _simulate_function(text):
 
 
 def _run(args) -> int:
+    if args.list_paths:
+        params = sweep.load_scenario(args.scenario)
+        for path in sweep.parameter_paths(params):
+            value = params
+            for name in path.split("."):
+                value = getattr(value, name)
+            print(f"{path} = {value!r}"[:160])
+        return 0
+    if args.speeds is None:
+        raise ParameterError("--speeds", None, "rpm", "START:STOP:STEP, A,B,C or A")
     simulate = _simulate_function(args.simulate)
     speeds = parse_speeds(args.speeds)
     base = dict(_assignment(text, "--set") for text in args.overrides)
