@@ -315,7 +315,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
     overrides, contact, settings
         As in :func:`vtmodel.sweep.make_cases`.
     tolerance_rpm : float
-        Stop when the bracket is at most this wide [rpm], > 0.
+        Stop when the bracket is at most this wide [rpm], in [0.01, high_rpm - low_rpm].
     bracket_points : int, optional
         Speeds of the first, evenly spaced scan, including both ends (default ``max(5, 2 workers + 1)``), >= 2.
     kinds : sequence of str
@@ -340,7 +340,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
     high = check.in_range("high_rpm", high_rpm, "rpm", 0.0, 30000.0, low_inclusive=False)
     if not high > low:
         raise ParameterError("high_rpm", high_rpm, "rpm", f"> low_rpm = {low:g}")
-    tolerance = check.in_range("tolerance_rpm", tolerance_rpm, "rpm", 0.0, high - low, low_inclusive=False)
+    tolerance = check.in_range("tolerance_rpm", tolerance_rpm, "rpm", 0.01, high - low)  # speeds kept to 1e-6 rpm
     kinds = tuple(kinds)
     if not kinds:
         raise ParameterError("kinds", kinds, "", "at least one event kind")

@@ -342,3 +342,42 @@ def test_partial_revolution_gives_window_energy_but_no_per_revolution_values():
     assert summary["friction_energy"] == pytest.approx(3.0 * 0.02, rel=1e-12)  # half of a 0.04 s revolution
     assert "0.500 camshaft revolutions" in summary["unavailable"]["mean_friction_torque"]
     assert "friction_energy_per_revolution" not in summary
+
+
+def step_float_simulate(params, *, engine_speed_rpm, contact="hertz", onset_rpm=4321.0):
+    """tiny_simulate plus a 1 mm valve float from onset_rpm upwards (a step in speed)."""
+    results = tiny_simulate(params, engine_speed_rpm=engine_speed_rpm)
+    if engine_speed_rpm >= onset_rpm:
+        results.events = [{"kind": "valve_float", "start_angle": 0.2, "end_angle": 0.4, "max_gap": 1e-3}]
+    return results
+
+
+def test_float_onset_bisection_logic_and_input_checks(tmp_path):
+    onset = sweep_analysis.find_float_onset("gx160_ohv", 1000.0, 8000.0, tmp_path, tolerance_rpm=1.0,
+                                            simulate=step_float_simulate, scheduler="synchronous")
+    assert onset.status == "bracketed" and onset.lower_rpm < 4321.0 <= onset.upper_rpm
+    assert onset.upper_rpm - onset.lower_rpm <= 1.0 and abs(onset.speed_rpm - 4321.0) <= 0.5
+    assert onset.rounds == 1 + math.ceil(math.log2(1750.0 / 1.0))  # 5-point scan, then halving 1750 rpm to 1
+    assert "float onset 43" in str(onset)
+    below = sweep_analysis.find_float_onset("gx160_ohv", 5000.0, 6000.0, tmp_path, simulate=step_float_simulate,
+                                            scheduler="synchronous")
+    assert below.status == "below_range" and below.upper_rpm == 5000.0 and below.speed_rpm is None
+    small = sweep_analysis.find_float_onset("gx160_ohv", 5000.0, 6000.0, tmp_path, simulate=step_float_simulate,
+                                            scheduler="synchronous", min_gap=2e-3)  # the 1 mm float is too small
+    assert small.status == "above_range"
+    for kwargs, field in ((dict(low_rpm=3000.0, high_rpm=2000.0), "high_rpm"),
+                          (dict(tolerance_rpm=0.0), "tolerance_rpm"),
+                          (dict(overrides={"spring.prelod": 1.0}), "parameter path"),
+                          (dict(kinds=()), "kinds")):
+        arguments = dict(low_rpm=1000.0, high_rpm=8000.0) | kwargs
+        with pytest.raises(ParameterError) as info:
+            sweep_analysis.find_float_onset("gx160_ohv", arguments.pop("low_rpm"), arguments.pop("high_rpm"),
+                                            tmp_path, simulate=step_float_simulate, scheduler="synchronous",
+                                            **arguments)
+        assert info.value.field == field
+
+
+def test_float_onset_stops_on_a_failed_run(tmp_path):
+    with pytest.raises(SimulationError, match="float-onset run .* failed: SimulationError: synthetic failure"):
+        sweep_analysis.find_float_onset("gx160_ohv", 1000.0, 3000.0, tmp_path, simulate=tiny_simulate,
+                                        settings={"fail_at": [2000.0]}, scheduler="synchronous")
