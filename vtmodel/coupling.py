@@ -74,9 +74,11 @@ from contact.ehl import TransientLineContact, moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
 
+from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
 
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
+DEFAULT_FIELD_REVERSAL_WINDOW = math.radians(4.0)
 
 CHANNELS = {
     "ehl_active": "1",
@@ -114,7 +116,10 @@ class EhlContact(CamContactLaw):
     ehl_step_angle : float
         Cam angle between EHL solves [rad] (default 0.2 deg).
     field_every : int
-        Store p(x), h(x), tau(x) every ``field_every`` EHL steps (0: never).
+        Store p(x), h(x), tau(x) every ``field_every`` EHL steps (0: never), and at every EHL step
+        within ``field_reversal_window`` of an entrainment reversal.
+    field_reversal_window : float
+        Half-width of the cam-angle windows around the reversals with every field stored [rad].
     window_load_fraction : float
         The EHL window is where the quasi-static load estimate exceeds this
         fraction of its maximum [-].
@@ -134,7 +139,7 @@ class EhlContact(CamContactLaw):
 
     def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, field_every=5,
                  window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, scheme="bdf2",
-                 max_force_change=0.2):
+                 max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW):
         self.params = params
         self.nodes = 256 if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
         self.ehl_step_angle = check.in_range("ehl_step_angle", ehl_step_angle, "rad", 1e-6, math.radians(2.0))
@@ -144,6 +149,9 @@ class EhlContact(CamContactLaw):
         self.separation_gap = check.positive("separation_gap", separation_gap, "m")
         self.scheme = check.choice("scheme", scheme, ("euler", "bdf2"))
         self.max_force_change = check.in_range("max_force_change", max_force_change, "-", 1e-3, 10.0)
+        self.field_reversal_window = check.in_range("field_reversal_window", field_reversal_window, "rad", 0.0,
+                                                    math.pi)
+        self._reversals = ()
         self._force_floor = 1.0
         self.dry = HertzContact.from_parameters(params)
         self.reduced_modulus = params.reduced_modulus
@@ -173,6 +181,7 @@ class EhlContact(CamContactLaw):
     def setup(self, context):
         self._reset_run_state()
         self.cam_speed = context.cam_speed
+        self._reversals = tuple(reversal_angles(context.params.cam.law, context.params.cam.base_radius))
         self._window, self._domain = self._plan_window(context.params, context.cam_speed)
         self._solver = TransientLineContact(self.reduced_modulus, self.lubricant, nodes=self.nodes,
                                             domain=self._domain, surfaces=self.surfaces, scheme=self.scheme)
@@ -320,7 +329,8 @@ class EhlContact(CamContactLaw):
             "ehl_load": self._last_force,
             "rigid_separation": solution.h0,
         }
-        if self.field_every and (self._ehl_steps - 1) % self.field_every == 0:
+        near_reversal = any(abs(wrap_angle(theta - r)) <= self.field_reversal_window for r in self._reversals)
+        if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal):
             if self.field_x is None:
                 self.field_x = np.array(solution.x)
             self.fields["time"].append(time)

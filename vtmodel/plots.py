@@ -144,6 +144,14 @@ def reversal_sequence_figure(results, path, reversal_angle, span_deg=6.0, count=
         axes[1].plot(x, np.asarray(fields["film"][i]) * 1e6, label=label)
         axes[2].plot(x, (np.asarray(fields["tau_viscous"][i]) + np.asarray(fields["tau_boundary"][i])) / 1e6,
                      label=label)
+    loaded = np.flatnonzero(np.max(np.asarray(fields["pressure"])[picks], axis=0) > 0.01 * max(
+        float(np.max(np.asarray(fields["pressure"])[picks])), 1e-30))
+    if loaded.size:
+        centre, half = 0.5 * (x[loaded[0]] + x[loaded[-1]]), 0.75 * (x[loaded[-1]] - x[loaded[0]]) + 1e-6
+        axes[2].set_xlim(centre - half, centre + half)
+        zone = (x >= centre - half) & (x <= centre + half)
+        film_top = max(float(np.max(np.asarray(fields["film"])[picks][:, zone])), 1e-12) * 1e6
+        axes[1].set_ylim(min(0.0, float(np.min(np.asarray(fields["film"])[picks][:, zone])) * 1e6), film_top)
     axes[0].set(ylabel="pressure [GPa]", title="Through the inlet reversal")
     axes[1].set(ylabel="film [um]")
     axes[2].set(ylabel="total shear [MPa]", xlabel="x [mm]")

@@ -152,3 +152,33 @@ REFERENCE = {
     "friction_energy": 63.6e-3,
     "seating_velocity": -0.189,
 }
+
+
+def test_fields_and_stress_summary_are_stored_and_survive_the_file(rated, tmp_path):
+    """The EHL fields (every 5th EHL step and every step within 4 deg of a reversal) and the subsurface stress
+    summary reach the results file with units and load back equal; the stored maximum principal shear of the
+    nose step equals an independent evaluation of contact.subsurface.stress_field on a fine map of the stored
+    pressure and shear (2 %: the stored summary uses a 120 x 60 map), and lies below the Hertz value 0.300 p_max of a semi-elliptic load (the EHL
+    pressure at this light load is broader than Hertz)."""
+    from contact.subsurface import stress_field
+    from contact.subsurface_cycle import principal_shear
+
+    params, law, results = rated
+    fields = results.fields
+    assert fields["pressure"].shape == (fields["time"].size, law.nodes)
+    assert results.field_units["pressure"] == "Pa" and results.field_units["stress_tau1_max"] == "Pa"
+    angle = wrapped_angle(fields["cam_angle"])
+    for reversal in reversal_angles(params.cam.law, params.cam.base_radius):
+        assert np.sum(np.abs(angle - reversal) < math.radians(4.0)) >= 10
+    step = int(np.argmin(np.abs(angle)))
+    p = fields["pressure"][step] + fields["p_asperity"][step]
+    tau = fields["tau_viscous"][step] + fields["tau_boundary"][step]
+    loaded = fields["x"][p > 0.01 * p.max()]
+    width = loaded[-1] - loaded[0]
+    X, Y = np.meshgrid(np.linspace(loaded[0], loaded[-1], 161), np.linspace(0.0, 0.6 * width, 121))
+    tau1 = principal_shear(*stress_field(fields["x"], p, tau, X, Y))
+    assert fields["stress_tau1_max"][step] == pytest.approx(tau1.max(), rel=0.02)  # stored map is 120 x 60
+    assert 0.2 < fields["stress_tau1_max"][step] / fields["stress_p_max"][step] < 0.300
+    path = tmp_path / "run.h5"
+    results.save(path)
+    assert vtmodel.load_results(path) == results
