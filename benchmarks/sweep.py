@@ -94,7 +94,7 @@ def main(argv=None) -> int:
         others_serial = serial_busy - serial_cpu / (serial_time * cores)
         others_parallel = parallel_busy - parallel_cpu / (parallel_time * cores)
         failed = len(serial.failed) + len(parallel.failed)
-        runs.append((serial_time, parallel_time, startup, others_serial, others_parallel))
+        runs.append((serial_time, parallel_time, startup, others_serial, others_parallel, serial_cpu, parallel_cpu))
         print(f"run {repeat + 1}: serial {serial_time:6.2f} s (case CPU {serial_cpu:6.2f} s), {args.workers} workers "
               f"{parallel_time:6.2f} s (case CPU {parallel_cpu:6.2f} s): {serial_time / parallel_time:.2f} x; "
               f"other processes used ~{max(others_serial, 0.0):.0%} / ~{max(others_parallel, 0.0):.0%} of the "
@@ -102,13 +102,18 @@ def main(argv=None) -> int:
               + (f"; {failed} case(s) FAILED" if failed else ""))
 
     # the run least disturbed by other processes
-    serial_time, parallel_time, startup, others_serial, others_parallel = min(runs, key=lambda r: max(r[3], r[4]))
+    serial_time, parallel_time, startup, others_serial, others_parallel, serial_cpu, parallel_cpu = min(
+        runs, key=lambda r: max(r[3], r[4]))
     print(f"least disturbed run (others ~{max(others_serial, 0.0):.0%} / ~{max(others_parallel, 0.0):.0%}):")
     print(f"serial      : {serial_time:7.2f} s  ({serial_time / len(cases):.2f} s per case)")
     print(f"{args.workers} workers   : {parallel_time:7.2f} s  (+ {startup:.2f} s cluster start-up and worker imports)")
     print(f"speed-up    : {serial_time / parallel_time:7.2f} x  (sweep only; target >= 1.8 x on 2 cores)")
     print(f"speed-up    : {serial_time / (parallel_time + startup):7.2f} x  (including cluster start-up)")
     print(f"efficiency  : {serial_time / parallel_time / args.workers:7.1%}")
+    # what the cases' own CPU times allow when every worker has a core to itself (no other load): an estimate
+    bound = min(args.workers, cores) * serial_cpu / parallel_cpu
+    print(f"CPU bound   : {bound:7.2f} x  (workers x serial / parallel case CPU time: the speed-up without other "
+          "load, an estimate)")
     return 0
 
 
