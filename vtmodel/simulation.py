@@ -61,7 +61,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
              integrator="dopri5", step_angle=None, output_angle=None, start_angle=-math.pi, tolerance=1e-7,
              solution_file=None, separation_threshold=SEPARATION_THRESHOLD, float_threshold=FLOAT_THRESHOLD,
              initial_coordinates=None,
-             initial_velocities=None, gravity=9.81, exudyn_settings=None, verbose=False) -> Results:
+             initial_velocities=None, gravity=9.81, exudyn_settings=None, max_steps=None,
+             verbose=False) -> Results:
     """Simulate the valve train over whole or partial camshaft revolutions.
 
     Parameters
@@ -107,6 +108,9 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         Overrides of Exudyn's ``SimulationSettings.timeIntegration`` by dotted name, e.g.
         ``{"minimumStepSize": 1e-8, "discontinuous.iterationTolerance": 1.0}`` (to reproduce
         Exudyn's defaults); unknown names raise ParameterError.
+    max_steps : int, optional
+        Stop with SimulationError after this many accepted steps (a guard against an
+        integrator crawling at its minimum step size; default: no limit).
     verbose : bool
         Let Exudyn print its progress.
 
@@ -132,6 +136,14 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         options["nodes"] = nodes
     law = make_contact_law(contact, params, **options)
 
+    if initial_coordinates is None:
+        start_lift = float(params.cam.law.lift(np.array([start_angle]))[0])
+        if start_lift > 1e-9:
+            raise ParameterError("start_angle", start_angle, "rad",
+                                 "on the base circle (cam lift 0), outside the event "
+                                 f"[{params.cam.law.theta_open:.4f}, {params.cam.law.theta_close:.4f}] rad",
+                                 f"the chain starts at rest; the lift there is {start_lift:.3g} m "
+                                 "(or give initial_coordinates)")
     omega = params.operating_point.cam_speed
     model = build_chain_model(params, check.non_negative("gravity", gravity, "m/s^2"))
     table = CamTable(params.cam.law)
@@ -148,6 +160,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     mbs = system_container.AddSystem()
     chain = add_chain_to_exudyn(mbs, model, law, drive, initial_coordinates, initial_velocities)
     recorder = _Recorder(mbs, model, law, drive, chain, output_period)
+    if max_steps is not None:
+        recorder.max_steps = int(check.positive("max_steps", max_steps, "-"))
     mbs.SetPostStepUserFunction(recorder.post_step)
     mbs.Assemble()
 
@@ -268,6 +282,7 @@ class _Recorder:
         self.times, self.q, self.v, self.a, self.cam, self.extra = [], [], [], [], [], []
         self.last_forces = (0.0, 0.0)
         self.mbs = mbs
+        self.max_steps = None
 
     def _state(self):
         data = self.mbs.systemData
@@ -296,6 +311,10 @@ class _Recorder:
         self.steps += 1
         self.last_time = time
         if self.chain.failure:
+            return False
+        if self.max_steps is not None and self.steps > self.max_steps:
+            self.failure = (f"max_steps = {self.max_steps} accepted steps reached at t = {time!r} s (cam angle "
+                            f"{self.drive.angle(time):.5f} rad): the integrator is crawling")
             return False
         if self.law.needs_step_hook:
             q, v, _ = self._state()

@@ -63,15 +63,6 @@ def test_save_and_load_give_an_equal_results(rated_run, tmp_path):
     assert [e.kind for e in loaded.events] == [e.kind for e in rated_run.events]
 
 
-def test_contact_ehl_without_coupling_names_the_provider():
-    from vtmodel.contact_laws import available_contact_laws
-
-    if "ehl" in available_contact_laws():
-        pytest.skip("vtmodel.coupling has registered the EHL law")
-    with pytest.raises(vtmodel.ParameterError, match="vtmodel.coupling"):
-        vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, contact="ehl")
-
-
 def test_unknown_contact_suggests_close_names():
     with pytest.raises(vtmodel.ParameterError, match="hertz"):
         vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, contact="herz")

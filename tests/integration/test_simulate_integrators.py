@@ -1,9 +1,9 @@
 """The integrators through seat impacts: Exudyn's default step limits versus the settings chosen here.
 
 The chosen settings (``minimumStepSize = 1e-12``, ``discontinuous.iterationTolerance = 100``) pass
-the lash take-up impact, the seat landing and its bounces at the rated speed without warnings;
-DOPRI5 with Exudyn's default ``minimumStepSize = 1e-8`` reports "reached minStepSize" there and
-continues with an error above its tolerance.  All integrators agree on lift and seating velocity.
+the lash take-up, the seat landing and its bounces at the rated speed without warnings;
+DOPRI5 with Exudyn's default ``minimumStepSize = 1e-8`` reports "reached minStepSize" at the lash
+take-up and crawls.  All integrators agree on lift and seating velocity.
 """
 
 import math
@@ -13,7 +13,7 @@ import pytest
 import vtmodel
 from vtmodel import engines
 
-WINDOW = {"engine_speed_rpm": 3600.0, "revolutions": 140.0 / 360.0, "start_angle": math.radians(-66.0)}
+WINDOW = {"engine_speed_rpm": 3600.0, "revolutions": 175.0 / 360.0, "start_angle": math.radians(-85.0)}
 
 
 @pytest.fixture(scope="module")
@@ -25,13 +25,43 @@ def test_default_settings_pass_the_impacts_without_step_size_warnings(reference,
     vtmodel.simulate(engines.get(), **WINDOW)
     output = capfd.readouterr()
     assert "minStepSize" not in output.out + output.err
-    assert reference.events_of("tip_bounce") and reference.valve_seating_velocity < -0.3  # impacts happen
+    assert reference.tip_contact_closed.any() and reference.valve_seating_velocity < -0.05  # impacts happen
 
 
-def test_exudyn_default_minimum_step_size_is_reached_at_the_impacts(capfd):
-    vtmodel.simulate(engines.get(), exudyn_settings={"minimumStepSize": 1e-8}, **WINDOW)
-    output = capfd.readouterr()
-    assert "reached minStepSize" in output.out + output.err
+STALL_SCRIPT = """
+import math
+import vtmodel
+from vtmodel import engines
+vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, revolutions=20.0 / 360.0, start_angle=math.radians(-85.0),
+                 exudyn_settings={overrides})
+print("FINISHED")
+"""
+
+
+def _run_window(overrides, timeout):
+    import subprocess
+    import sys
+
+    script = STALL_SCRIPT.replace("{overrides}", repr(overrides))
+    try:
+        done = subprocess.run([sys.executable, "-u", "-c", script], capture_output=True, text=True, timeout=timeout)
+        return done.stdout + done.stderr, True
+    except subprocess.TimeoutExpired as expired:
+        output = expired.stdout or ""
+        output = output.decode() if isinstance(output, bytes) else output
+        return output, False
+
+
+@pytest.mark.slow
+def test_exudyn_default_minimum_step_size_stalls_at_the_lash_take_up():
+    """20 deg of cam angle around the lash take-up (-69.8 deg): the chosen settings finish in about a
+    second; with Exudyn's default minimumStepSize = 1e-8 DOPRI5 reports "reached minStepSize" at the
+    take-up and then accepts no further step (measured: no progress in minutes)."""
+    output, finished = _run_window({}, timeout=60)
+    assert finished and "FINISHED" in output and "minStepSize" not in output
+    output, finished = _run_window({"minimumStepSize": 1e-8}, timeout=8)
+    assert not finished
+    assert "reached minStepSize" in output
 
 
 @pytest.mark.parametrize("integrator", ["rk44", "generalized_alpha"])

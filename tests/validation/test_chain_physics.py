@@ -25,8 +25,8 @@ def series(a, b):
 @pytest.mark.validation
 def test_at_low_speed_tappet_follows_cam_and_valve_lift_is_ratio_times_tappet_lift_less_lash_and_deflections():
     params = engines.get()
-    results = vtmodel.simulate(params, engine_speed_rpm=300.0, revolutions=140.0 / 360.0,
-                               start_angle=math.radians(-70.0))
+    results = vtmodel.simulate(params, engine_speed_rpm=300.0, revolutions=175.0 / 360.0,
+                               start_angle=math.radians(-85.0))
     r = params.rocker_ratio
     open_ = results.valve_lift > 0.5e-3
     assert open_.sum() > 500
@@ -35,7 +35,7 @@ def test_at_low_speed_tappet_follows_cam_and_valve_lift_is_ratio_times_tappet_li
     gap = results.cam_lift[open_] - results.tappet_lift[open_]
     assert np.all(gap > 0.0) and gap.max() < 3e-6
     assert not results.events_of("cam_tappet_jump") or all(
-        e.end_angle < math.radians(-50.0) or e.start_angle > math.radians(60.0)
+        e.end_angle < math.radians(-60.0) or e.start_angle > math.radians(70.0)
         for e in results.events_of("cam_tappet_jump"))
     # quasi-static elastic deflection: pushrod (carries r F) and rocker + stem in series (carry F)
     force = results.tip_contact_force[open_]
@@ -124,8 +124,8 @@ def test_default_engine_valve_floats_at_high_speed_and_the_onset_is_detected_nea
     assert 5000.0 < estimate < 9000.0
 
     def floats(rpm):
-        results = vtmodel.simulate(params, engine_speed_rpm=rpm, revolutions=150.0 / 360.0,
-                                   start_angle=math.radians(-68.0))
+        results = vtmodel.simulate(params, engine_speed_rpm=rpm, revolutions=230.0 / 360.0,
+                                   start_angle=math.radians(-85.0))
         return results.events_of("valve_float"), results
 
     below, rated = floats(3600.0)

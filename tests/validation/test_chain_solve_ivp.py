@@ -3,12 +3,14 @@
 The reference is written here, in physical coordinates with the rocker ratio as a lever
 (the package refers the valve side to the pushrod side instead), with the Hertz line-contact
 force interpolated from a dense table of the Palmgren compliance delta(Q) (the package solves
-it by Newton), the cam lift by Horner's rule on the cam's polynomial coefficients (the package
-uses a Hermite table) and scipy's adaptive DOP853 at rtol 1e-10.
+it by Newton), the cam lift and its slope interpolated linearly in tables of the cam law every
+0.0005 deg, looked up by bisection (the package uses quintic Hermite interpolation every 0.05 deg) and scipy's adaptive
+DOP853 at rtol 1e-10.
 Tolerance: 1 % of the peak of each compared signal (issue 4), over the whole valve event
 including the lash take-up impact, the seat landing and its bounces.
 """
 
+import bisect
 import math
 
 import numpy as np
@@ -31,16 +33,27 @@ def hertz_force_table(params):
     coefficient = 1.36 * (2.0 / params.reduced_modulus) ** 0.9 / params.cam.width ** 0.8
     forces = np.logspace(-6.0, 5.0, 20001)
     approaches = forces / k_local + coefficient * forces ** 0.9
-    log_q, log_d = np.log(forces), np.log(approaches)
+    log_q, log_d = np.log(forces).tolist(), np.log(approaches).tolist()
     check = brentq(lambda q: q / k_local + coefficient * q ** 0.9 - approaches[7777], 0.0, 1e6, xtol=1e-15)
     assert check == pytest.approx(forces[7777], rel=1e-9)
 
     def force(approach):
         if approach <= 0.0:
             return 0.0
-        return math.exp(np.interp(math.log(approach), log_d, log_q))
+        return math.exp(interpolate(math.log(approach), log_d, log_q))
 
     return force
+
+
+def interpolate(x, xs, ys):
+    """Linear interpolation in increasing lists (scalar, clamped at the ends)."""
+    i = bisect.bisect_right(xs, x)
+    if i <= 0:
+        return ys[0]
+    if i >= len(xs):
+        return ys[-1]
+    w = (x - xs[i - 1]) / (xs[i] - xs[i - 1])
+    return ys[i - 1] + w * (ys[i] - ys[i - 1])
 
 
 def series(a, b):
@@ -59,19 +72,13 @@ def pushrod_chain_rhs(params, omega, start_angle):
     z_rest = -spring.preload / seat.stiffness
     c_cam = params.cam_contact.damping
     hertz_force = hertz_force_table(params)
-    coefficients = list(cam.coefficients[::-1])
-    derivative = [c * (len(coefficients) - 1 - i) for i, c in enumerate(coefficients[:-1])]
+    table_angle = np.linspace(-math.pi, math.pi, 720001)
+    table_lift, table_slope, _ = cam.derivatives(table_angle)
+    table_angle, table_lift, table_slope = table_angle.tolist(), table_lift.tolist(), table_slope.tolist()
 
     def lift(theta):
-        """s and ds/dtheta of the polynomial cam (zero outside its event), theta within (-pi, pi)."""
-        if not cam.theta_open <= theta <= cam.theta_close:
-            return 0.0, 0.0
-        s = ds = 0.0
-        for c in coefficients:
-            s = s * theta + c
-        for c in derivative:
-            ds = ds * theta + c
-        return s, ds
+        """s and ds/dtheta of the cam, theta within [-pi, pi]."""
+        return interpolate(theta, table_angle, table_lift), interpolate(theta, table_angle, table_slope)
 
     def rhs(t, y):
         z, w = y[:4], y[4:]
@@ -101,8 +108,8 @@ def test_exudyn_chain_agrees_with_independent_solve_ivp_within_one_percent():
     params = engines.get()
     rpm = 3000.0
     omega = rpm * math.pi / 60.0
-    start = math.radians(-66.0)
-    revolutions = 140.0 / 360.0
+    start = math.radians(-85.0)
+    revolutions = 175.0 / 360.0
     results = vtmodel.simulate(params, engine_speed_rpm=rpm, revolutions=revolutions, start_angle=start)
     rhs, z_rest = pushrod_chain_rhs(params, omega, start)
     y0 = np.zeros(8)
