@@ -410,6 +410,7 @@ class ExudynChain:
     cam_connector : int  Object number of the cam-tappet element.
     connectors : dict  ``{element name: object number}``.
     failure : list  Messages of non-finite forces met inside user functions (empty = fine).
+    symbolic : list  Exudyn symbolic user functions in use (kept alive here, as Exudyn requires).
     """
 
     model: ChainModel
@@ -419,6 +420,7 @@ class ExudynChain:
     cam_connector: int
     connectors: dict
     failure: list
+    symbolic: list = field(default_factory=list)
 
 
 class CamDrive:
@@ -452,7 +454,7 @@ class CamDrive:
 
 
 def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_coordinates=None,
-                        initial_velocities=None) -> ExudynChain:
+                        initial_velocities=None, symbolic_contacts=True) -> ExudynChain:
     """Add the chain to the Exudyn system ``mbs`` (not yet assembled).
 
     Bodies become ``Node1D`` + ``ObjectMass1D``; linear springs become C++
@@ -471,6 +473,10 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
     drive : CamDrive
     initial_coordinates, initial_velocities : array_like, optional
         Referred coordinates [m] and velocities [m/s] at t = 0 (default: rest state, at rest).
+    symbolic_contacts : bool
+        Give the tip and seat contacts (closed-form piecewise-linear laws) Exudyn symbolic
+        user functions, evaluated in C++ (default); False keeps Python user functions.  The
+        cam-tappet element always calls the Python contact law.
     """
     import exudyn.itemInterface as items
 
@@ -499,11 +505,14 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
             name=spring.name, markerNumbers=[marker_of(spring.upper), marker_of(spring.lower)],
             stiffness=spring.stiffness, damping=spring.damping, offset=spring.offset))
     failure = []
+    symbolic = []
     for contact in model.contacts:
+        python_function = _unilateral_user_function(contact.stiffness, contact.damping, contact.clearance)
         connectors[contact.name] = mbs.AddObject(items.CoordinateSpringDamper(
             name=contact.name, markerNumbers=[marker_of(contact.driven), marker_of(contact.driver)],
-            springForceUserFunction=_unilateral_user_function(contact.stiffness, contact.damping,
-                                                               contact.clearance)))
+            springForceUserFunction=python_function))
+        if symbolic_contacts:
+            symbolic.append(_make_symbolic(mbs, connectors[contact.name], contact))
     cam_connector = mbs.AddObject(items.CoordinateSpringDamper(
         name="cam_contact", markerNumbers=[markers[model.tappet], ground_marker],
         springForceUserFunction=_cam_user_function(model, law, drive, failure)))
@@ -513,7 +522,7 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
             mbs.AddLoad(items.LoadCoordinate(name=model.bodies[index].name + "_weight", markerNumber=markers[index],
                                              load=float(weight)))
     return ExudynChain(model=model, nodes=nodes, markers=markers, ground_marker=ground_marker,
-                       cam_connector=cam_connector, connectors=connectors, failure=failure)
+                       cam_connector=cam_connector, connectors=connectors, failure=failure, symbolic=symbolic)
 
 
 def _unilateral_user_function(stiffness: float, damping: float, clearance: float):
@@ -527,6 +536,25 @@ def _unilateral_user_function(stiffness: float, damping: float, clearance: float
         return value if value > 0.0 else 0.0
 
     return force
+
+
+def _make_symbolic(mbs, object_number, contact: Contact):
+    """Replace the Python user function of a unilateral contact by an Exudyn symbolic one (same law)."""
+    import exudyn as exu
+    from exudyn.utilities import CreateSymbolicUserFunction
+
+    esym = exu.symbolic
+    stiffness, damping, clearance = contact.stiffness, contact.damping, contact.clearance
+
+    def force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness_, damping_, offset):  # noqa: N803 (Exudyn names)
+        zero = esym.Real(0.0)
+        closure = deltaL - clearance
+        value = stiffness * closure + damping * deltaL_t
+        return esym.IfThenElse(closure > zero, esym.max(value, zero), zero)
+
+    function = CreateSymbolicUserFunction(mbs, force, "springForceUserFunction", object_number)
+    mbs.SetObjectParameter(object_number, "springForceUserFunction", function)
+    return function
 
 
 def _cam_user_function(model: ChainModel, law, drive: CamDrive, failure: list):

@@ -23,6 +23,7 @@ def series(a, b):
 
 
 @pytest.mark.validation
+@pytest.mark.slow
 def test_at_low_speed_tappet_follows_cam_and_valve_lift_is_ratio_times_tappet_lift_less_lash_and_deflections():
     params = engines.get()
     results = vtmodel.simulate(params, engine_speed_rpm=300.0, revolutions=175.0 / 360.0,
