@@ -5,7 +5,7 @@ Integrators (``integrator=``)
 ``"dopri5"`` (default)
     Exudyn's adaptive explicit Dormand-Prince 5(4) with relative tolerance
     ``tolerance`` (default 1e-7; absolute 1e-7 x peak lift).  The largest step is
-    tied to the cam angle, h_max = step_angle / omega (default 0.02 deg of
+    tied to the cam angle, h_max = step_angle / omega (default 0.1 deg of
     camshaft), and capped at 2 / omega_max of the stiffest closed-chain mode
     (inside DOPRI5's stability limit, 3.3 / omega_max); the error control cuts the
     step only around contact switches and impacts (a few % more steps).
@@ -14,13 +14,16 @@ Integrators (``integrator=``)
     no Jacobians and no discontinuous iterations at contact switches, so nothing
     can stall at a seat impact.  Exudyn's explicit solvers ignore constraints,
     which is why the lift enters through the cam-contact user function.
-    Against an independent DOP853 solution at rtol 1e-10 (tests/validation) it
-    agrees to 3e-4 of the peak valve velocity through the seat bounces.
+    Against an independent DOP853 solution at rtol 1e-10 (tests/validation, 3000
+    rpm, a whole valve event) it agrees to 2e-6 of the peak valve velocity and
+    4e-5 of the peak tappet velocity (3e-6 / 6e-6 with a 0.02 deg step, at twice the
+    cost); with the unramped cam of the first engine version, through a bouncing
+    landing, the agreement was 3e-4.
 ``"rk44"``
     Exudyn's explicit classical Runge-Kutta with a fixed step
-    h = min(step_angle / omega, 0.15 / omega_max); about 1 % of the peak valve
-    velocity at seat bounces for twice the cost of "dopri5" (its fixed step
-    cannot refine at the kinks of the contact laws).
+    h = min(step_angle / omega, 0.15 / omega_max); with the unramped cam it was
+    1 % off the reference in the peak valve velocity at seat bounces, at twice the
+    cost of "dopri5" (a fixed step cannot refine at the kinks of the contact laws).
 ``"generalized_alpha"``
     Exudyn's implicit Generalized-alpha (spectral radius 0.9), fixed step as rk44,
     with ``minimumStepSize = 1e-12`` and ``discontinuous.iterationTolerance = 100``
@@ -49,7 +52,7 @@ from .contact_laws import ContactContext, make_contact_law
 from .results import Results, detect_events
 
 INTEGRATORS = ("dopri5", "rk44", "generalized_alpha")
-DEFAULT_STEP_ANGLE = math.radians(0.02)
+DEFAULT_STEP_ANGLE = math.radians(0.1)
 DEFAULT_OUTPUT_ANGLE = math.radians(0.1)
 STABILITY_FRACTION = 0.15
 STABILITY_FRACTION_ADAPTIVE = 2.0
@@ -83,7 +86,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     integrator : str
         ``"dopri5"`` (default), ``"rk44"`` or ``"generalized_alpha"`` (module docstring).
     step_angle : float, optional
-        Cam angle per (largest) time step [rad] (default 0.02 deg); the step is also capped
+        Cam angle per (largest) time step [rad] (default 0.1 deg); the step is also capped
         by the stiffest chain mode (module docstring).
     output_angle : float, optional
         Cam angle between output samples [rad] (default 0.1 deg).
