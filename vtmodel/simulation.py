@@ -5,7 +5,7 @@ Integrators (``integrator=``)
 ``"dopri5"`` (default)
     Exudyn's adaptive explicit Dormand-Prince 5(4) with relative tolerance
     ``tolerance`` (default 1e-7; absolute 1e-7 x peak lift).  The largest step is
-    tied to the cam angle, h_max = step_angle / omega (default 0.1 deg of
+    tied to the cam angle, h_max = step_angle / omega (default 0.02 deg of
     camshaft), and capped at 2 / omega_max of the stiffest closed-chain mode
     (inside DOPRI5's stability limit, 3.3 / omega_max); the error control cuts the
     step only around contact switches and impacts (a few % more steps).
@@ -15,8 +15,8 @@ Integrators (``integrator=``)
     can stall at a seat impact.  Exudyn's explicit solvers ignore constraints,
     which is why the lift enters through the cam-contact user function.
     Against an independent DOP853 solution at rtol 1e-10 (tests/validation, 3000
-    rpm, a whole valve event) it agrees to 2e-6 of the peak valve velocity and
-    4e-5 of the peak tappet velocity (3e-6 / 6e-6 with a 0.02 deg step, at twice the
+    rpm, a whole valve event) it agrees to 3e-6 of the peak valve velocity and
+    6e-6 of the peak tappet velocity (2e-6 / 4e-5 with a 0.1 deg step, at half the
     cost); with the unramped cam of the first engine version, through a bouncing
     landing, the agreement was 3e-4.
 ``"rk44"``
@@ -52,7 +52,7 @@ from .contact_laws import ContactContext, make_contact_law
 from .results import Results, detect_events
 
 INTEGRATORS = ("dopri5", "rk44", "generalized_alpha")
-DEFAULT_STEP_ANGLE = math.radians(0.1)
+DEFAULT_STEP_ANGLE = math.radians(0.02)
 DEFAULT_OUTPUT_ANGLE = math.radians(0.1)
 STABILITY_FRACTION = 0.15
 STABILITY_FRACTION_ADAPTIVE = 2.0
@@ -86,7 +86,9 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     integrator : str
         ``"dopri5"`` (default), ``"rk44"`` or ``"generalized_alpha"`` (module docstring).
     step_angle : float, optional
-        Cam angle per (largest) time step [rad] (default 0.1 deg); the step is also capped
+        Cam angle per (largest) time step [rad] (default 0.02 deg; 0.1 deg is as accurate for the
+        hertz law at half the cost, but the transient EHL law commits its film history per step
+        and its regression references use 0.02 deg); the step is also capped
         by the stiffest chain mode (module docstring).
     output_angle : float, optional
         Cam angle between output samples [rad] (default 0.1 deg).
