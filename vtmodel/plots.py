@@ -34,6 +34,23 @@ def _last_revolution(results):
     return angle >= end - 2.0 * math.pi + 1e-12
 
 
+class _Cycle:
+    """Channels over the last revolution, ordered by cam angle from the nose (``deg`` [deg])."""
+
+    def __init__(self, results):
+        self._mask = _last_revolution(results)
+        deg = _deg_in_cycle(np.asarray(results.cam_angle)[self._mask])
+        self._order = np.argsort(deg)
+        self.deg = deg[self._order]
+        self._results = results
+
+    def __call__(self, name):
+        return np.asarray(getattr(self._results, name))[self._mask][self._order]
+
+    def active(self):
+        return _ehl_active(self._results)[self._mask][self._order]
+
+
 def _save(fig, path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -65,11 +82,8 @@ def tappet_velocity_figure(results_list, path, window_deg=90.0) -> Path:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
     for results in results_list:
-        mask = _last_revolution(results)
-        deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
-        order = np.argsort(deg)
-        ax.plot(deg[order], np.asarray(results.tappet_velocity)[mask][order],
-                label=f"{_engine_rpm(results):.0f} rpm")
+        cycle = _Cycle(results)
+        ax.plot(cycle.deg, cycle("tappet_velocity"), label=f"{_engine_rpm(results):.0f} rpm")
     ax.set_xlim(-window_deg, window_deg)
     ax.set(xlabel="cam angle from nose [deg]", ylabel="tappet velocity [m/s]", title="Tappet velocity")
     ax.grid(True, alpha=0.3)
@@ -80,17 +94,13 @@ def tappet_velocity_figure(results_list, path, window_deg=90.0) -> Path:
 def friction_coefficient_figure(results, path, window_deg=75.0) -> Path:
     """Coefficient of friction over the cam event (paper Fig. 9)."""
     plt = _pyplot()
-    mask = _last_revolution(results)
-    deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
-    order = np.argsort(deg)
+    cycle = _Cycle(results)
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
-    ax.plot(deg[order], np.asarray(results.friction_coefficient)[mask][order], label="total")
+    ax.plot(cycle.deg, cycle("friction_coefficient"), label="total")
     if hasattr(results, "boundary_friction") and hasattr(results, "viscous_friction"):
-        load = np.maximum(np.asarray(results.cam_contact_force)[mask][order], 1e-12)
-        ax.plot(deg[order], np.abs(np.asarray(results.boundary_friction)[mask][order]) / load, "--",
-                label="boundary part")
-        ax.plot(deg[order], np.abs(np.asarray(results.viscous_friction)[mask][order]) / load, ":",
-                label="viscous part")
+        load = np.maximum(cycle("cam_contact_force"), 1e-12)
+        ax.plot(cycle.deg, np.abs(cycle("boundary_friction")) / load, "--", label="boundary part")
+        ax.plot(cycle.deg, np.abs(cycle("viscous_friction")) / load, ":", label="viscous part")
     ax.set_xlim(-window_deg, window_deg)
     ax.set(xlabel="cam angle from nose [deg]", ylabel="coefficient of friction [-]",
            title=f"Friction, {_engine_rpm(results):.0f} rpm")
@@ -102,19 +112,17 @@ def friction_coefficient_figure(results, path, window_deg=75.0) -> Path:
 def film_over_cycle_figure(results, path, window_deg=75.0) -> Path:
     """Minimum and central film thickness and peak pressure over the cam event."""
     plt = _pyplot()
-    mask = _last_revolution(results)
-    deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
-    order = np.argsort(deg)
+    cycle = _Cycle(results)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.2), sharex=True)
-    active = _ehl_active(results)[mask][order]
-    central = np.where(active, np.asarray(results.film_thickness_central)[mask][order], np.nan)
-    minimum = np.where(active, np.asarray(results.film_thickness_min)[mask][order], np.nan)
-    ax1.plot(deg[order], central * 1e6, label="central")
-    ax1.plot(deg[order], minimum * 1e6, label="minimum")
+    active = cycle.active()
+    central = np.where(active, cycle("film_thickness_central"), np.nan)  # gaps where the EHL did not run
+    minimum = np.where(active, cycle("film_thickness_min"), np.nan)
+    ax1.plot(cycle.deg, central * 1e6, label="central")
+    ax1.plot(cycle.deg, minimum * 1e6, label="minimum")
     ax1.set(ylabel="film [um]", title=f"Film and pressure, {_engine_rpm(results):.0f} rpm")
     ax1.legend()
     ax1.grid(True, alpha=0.3)
-    ax2.plot(deg[order], np.asarray(results.pressure_max)[mask][order] / 1e9)
+    ax2.plot(cycle.deg, cycle("pressure_max") / 1e9)
     ax2.set(xlabel="cam angle from nose [deg]", ylabel="peak pressure [GPa]")
     ax2.grid(True, alpha=0.3)
     ax2.set_xlim(-window_deg, window_deg)
@@ -164,18 +172,16 @@ def reversal_sequence_figure(results, path, reversal_angle, span_deg=6.0, count=
 def squeeze_cave_figure(results, path, reversal_angle, span_deg=10.0) -> Path:
     """Squeeze-cave depth, squeeze velocity dh/dt and cave position through a reversal (paper Fig. 11)."""
     plt = _pyplot()
-    mask = _last_revolution(results)
-    deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
-    near = np.abs(deg - math.degrees(reversal_angle)) <= span_deg
-    order = np.argsort(deg[near])
-    d = deg[near][order]
+    cycle = _Cycle(results)
+    near = np.abs(cycle.deg - math.degrees(reversal_angle)) <= span_deg
+    d = cycle.deg[near]
     fig, axes = plt.subplots(3, 1, figsize=(6.5, 7.0), sharex=True)
-    axes[0].plot(d, np.asarray(results.cave_depth)[mask][near][order] * 1e9)
+    axes[0].plot(d, cycle("cave_depth")[near] * 1e9)
     axes[0].set(ylabel="cave depth [nm]", title="Squeeze cave through the inlet reversal")
-    axes[1].plot(d, np.asarray(results.squeeze_velocity_central)[mask][near][order] * 1e3)
+    axes[1].plot(d, cycle("squeeze_velocity_central")[near] * 1e3)
     axes[1].axhline(0.0, color="k", lw=0.6)
     axes[1].set(ylabel="dh/dt at centre [mm/s]")
-    axes[2].plot(d, np.asarray(results.cave_position)[mask][near][order] * 1e3)
+    axes[2].plot(d, cycle("cave_position")[near] * 1e3)
     axes[2].set(ylabel="cave position [mm]", xlabel="cam angle from nose [deg]")
     for ax in axes:
         ax.axvline(math.degrees(reversal_angle), color="k", lw=0.6, ls="--")
@@ -186,18 +192,16 @@ def squeeze_cave_figure(results, path, reversal_angle, span_deg=10.0) -> Path:
 def valve_motion_figure(results, path) -> Path:
     """Cam lift, tappet and valve lift and the contact forces over the last revolution."""
     plt = _pyplot()
-    mask = _last_revolution(results)
-    deg = _deg_in_cycle(np.asarray(results.cam_angle)[mask])
-    order = np.argsort(deg)
+    cycle = _Cycle(results)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True)
-    ax1.plot(deg[order], np.asarray(results.cam_lift)[mask][order] * 1e3, label="cam lift")
-    ax1.plot(deg[order], np.asarray(results.tappet_lift)[mask][order] * 1e3, "--", label="tappet")
-    ax1.plot(deg[order], np.asarray(results.valve_lift)[mask][order] * 1e3, label="valve")
+    ax1.plot(cycle.deg, cycle("cam_lift") * 1e3, label="cam lift")
+    ax1.plot(cycle.deg, cycle("tappet_lift") * 1e3, "--", label="tappet")
+    ax1.plot(cycle.deg, cycle("valve_lift") * 1e3, label="valve")
     ax1.set(ylabel="lift [mm]", title=f"Valve train, {_engine_rpm(results):.0f} rpm")
     ax1.legend()
     ax1.grid(True, alpha=0.3)
-    ax2.plot(deg[order], np.asarray(results.cam_contact_force)[mask][order], label="cam-tappet")
-    ax2.plot(deg[order], np.asarray(results.seat_force)[mask][order], label="valve seat")
+    ax2.plot(cycle.deg, cycle("cam_contact_force"), label="cam-tappet")
+    ax2.plot(cycle.deg, cycle("seat_force"), label="valve seat")
     ax2.set(xlabel="cam angle from nose [deg]", ylabel="force [N]")
     ax2.legend()
     ax2.grid(True, alpha=0.3)
