@@ -158,8 +158,8 @@ def test_fields_and_stress_summary_are_stored_and_survive_the_file(rated, tmp_pa
     """The EHL fields (every 5th EHL step and every step within 4 deg of a reversal) and the subsurface stress
     summary reach the results file with units and load back equal; the stored maximum principal shear of the
     nose step equals an independent evaluation of contact.subsurface.stress_field on a fine map of the stored
-    pressure and shear (2 %: the stored summary uses a 120 x 60 map), and lies below the Hertz value 0.300 p_max of a semi-elliptic load (the EHL
-    pressure at this light load is broader than Hertz)."""
+    pressure and shear (2 %: the stored summary uses a 120 x 60 map), and lies below the Hertz value
+    0.300 p_max of a semi-elliptic load (the EHL pressure at this light load is broader than Hertz)."""
     from contact.subsurface import stress_field
     from contact.subsurface_cycle import principal_shear
 
