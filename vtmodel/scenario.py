@@ -72,8 +72,13 @@ def wrapped_angle(angle):
 
 
 def summarise(results) -> RunSummary:
-    """Summary scalars of a coupled run (over the whole run; friction energy per revolution)."""
+    """Summary scalars of a coupled run (over the whole run; friction energy per revolution; the maximum
+    coefficient of friction over the samples carrying at least 5 % of the peak contact force)."""
     active = np.asarray(results.ehl_active) > 0
+    # the coefficient of friction F/W of a contact carrying a fraction of a newton (lash take-up, window
+    # edges) says nothing about the conjunction: its maximum is taken where the load is >= 5 % of the peak
+    force = np.asarray(results.cam_contact_force)
+    loaded = active & (force >= 0.05 * force.max())
     film = np.where(active, results.film_thickness_min, np.inf)
     i_min = int(np.argmin(film))
     time = np.asarray(results.time)
@@ -89,7 +94,7 @@ def summarise(results) -> RunSummary:
         film_min=float(results.film_thickness_min[i_min]),
         film_min_angle=float(wrapped_angle(results.cam_angle[i_min])),
         pressure_max=float(np.max(results.pressure_max)),
-        friction_coefficient_max=float(np.max(results.friction_coefficient)),
+        friction_coefficient_max=float(np.max(results.friction_coefficient[loaded])),
         friction_energy_per_revolution=energy, mean_friction_torque=mean_torque,
         valve_seating_velocity=float(seating) if math.isfinite(seating) else 0.0,
         separations=seps)
