@@ -182,3 +182,20 @@ def test_fields_and_stress_summary_are_stored_and_survive_the_file(rated, tmp_pa
     path = tmp_path / "run.h5"
     results.save(path)
     assert vtmodel.load_results(path) == results
+
+
+def test_report_command_rebuilds_the_figures_and_stress_maps_from_the_file(rated, tmp_path, capsys):
+    """valvetrain report: summary and figures from a results file alone (no re-run), Fig. 10 maps included."""
+    from vtmodel.cli import main
+
+    _, _, results = rated
+    path = tmp_path / "gx160_ohv_3600rpm.h5"
+    results.save(path)
+    assert main(["report", str(path), "--out", str(tmp_path / "report")]) == 0
+    printed = capsys.readouterr().out
+    assert "minimum film" in printed and "friction energy / rev" in printed
+    names = {p.name for p in (tmp_path / "report").glob("*.png")}
+    for expected in ("tappet_velocity.png", "film_and_pressure.png", "friction_coefficient.png",
+                     "squeeze_cave.png", "reversal_sequence.png"):
+        assert expected in names
+    assert any(name.startswith("stress_map") for name in names)
