@@ -47,7 +47,6 @@ Houpert, L. (2001) An engineering approach to Hertzian contact elasticity, part 
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -311,9 +310,3 @@ def make_contact_law(contact, params, **options) -> CamContactLaw:
     raise ParameterError("contact", contact, "", "a registered name (" + ", ".join(available_contact_laws())
                          + ") or a CamContactLaw instance")
 
-
-def line_contact_half_width(force, radius, width, reduced_modulus):
-    """Hertz semi-width b = sqrt(8 w R / (pi E')) [m], w = force / width (SPEC section 8)."""
-    if force <= 0.0 or radius <= 0.0:
-        return 0.0
-    return math.sqrt(8.0 * force / width * radius / (math.pi * reduced_modulus))

@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields
 
+from contact import elasticity
 from contact import validation as check
 from contact.asperity import Surfaces
 from contact.errors import ParameterError
@@ -57,9 +58,9 @@ class Material:
 
 
 def reduced_modulus(first: Material, second: Material) -> float:
-    """E' = 2 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2) [Pa] (SPEC section 4: E' = 2 E*)."""
-    return 2.0 / ((1.0 - first.poisson_ratio**2) / first.youngs_modulus
-                  + (1.0 - second.poisson_ratio**2) / second.youngs_modulus)
+    """E' = 2 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2) [Pa] (SPEC section 4: E' = 2 E*) of two materials."""
+    return elasticity.reduced_modulus(first.youngs_modulus, first.poisson_ratio,
+                                      second.youngs_modulus, second.poisson_ratio)
 
 
 @dataclass(frozen=True)
