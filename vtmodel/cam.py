@@ -77,6 +77,10 @@ class Cam:
         """(theta_open, theta_close) [rad]."""
         return self.theta_open, self.theta_close
 
+    def breakpoints(self) -> tuple:
+        """Angles [rad] where a derivative of the lift may jump (the event ends, and joins inside it)."""
+        return (self.theta_open, self.theta_close)
+
 
 def _check_event(theta_open, theta_close):
     theta_open = check.in_range("theta_open", theta_open, "rad", -math.pi, 0.0,
@@ -239,6 +243,9 @@ class DwellRiseReturnCam(Cam):
                 d2s[mask] = piece(theta[mask], 2)
         return s, ds, d2s
 
+    def breakpoints(self) -> tuple:
+        return tuple(sorted({self.theta_open, self._rise_start, 0.0, self._return_end, self.theta_close}))
+
     def __repr__(self):
         return (f"DwellRiseReturnCam(lift={self.lift_max:g}, law={self.law!r}, theta_open={self.theta_open:.4f}, "
                 f"theta_close={self.theta_close:.4f}, ramp_height={self.ramp_height:g})")
@@ -320,6 +327,9 @@ class LiftTableCam(Cam):
         ds = -s_ @ (self._k * self._a) + c @ (self._k * self._b)
         d2s = -(c @ (self._k**2 * self._a) + s_ @ (self._k**2 * self._b))
         return s, ds, d2s
+
+    def breakpoints(self) -> tuple:
+        return ()  # a Fourier series: smooth over the whole revolution
 
     def __repr__(self):
         return (f"LiftTableCam(points={self.table_angle.size}, harmonics={self.harmonics}, "
@@ -528,6 +538,9 @@ class RampedCam(Cam):
         v = self.ramp_velocity
         return (s_main + v * (self._lift(theta) - self._offset), ds_main + v * self._velocity(theta),
                 d2s_main + v * self._velocity(theta, 1))
+
+    def breakpoints(self) -> tuple:
+        return tuple(sorted({*self.main.breakpoints(), *(float(x) for x in self._velocity.x)}))
 
     def __repr__(self):
         return (f"RampedCam(main={self.main!r}, ramp_velocity={self.ramp_velocity:g}, "

@@ -40,6 +40,7 @@ closed, zero while open (no tension).
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -59,6 +60,17 @@ def _series(first: float, second: float) -> float:
 
 
 # --- cam kinematics table -------------------------------------------------------
+
+
+_TABLES = weakref.WeakKeyDictionary()
+
+
+def cam_table(cam, samples: int = 7200) -> CamTable:
+    """The :class:`CamTable` of a cam, built once per cam object and sample count."""
+    tables = _TABLES.setdefault(cam, {})
+    if samples not in tables:
+        tables[samples] = CamTable(cam, samples)
+    return tables[samples]
 
 
 class CamTable:
@@ -256,15 +268,18 @@ class ChainModel:
         return spring.stiffness * (q_lower - q_upper - spring.offset) + spring.damping * (v_lower - v_upper)
 
     @staticmethod
-    def contact_force(contact: Contact, q, v) -> float:
-        """Force of a unilateral contact [N, referred] (>= 0)."""
+    def contact_force(contact: Contact, q, v):
+        """Force of a unilateral contact [N, referred] (>= 0).
+
+        ``q``, ``v`` index by coordinate: vectors (a float is returned) or 2-D arrays with one row
+        per coordinate (an array over the columns is returned).
+        """
         q_driver = q[contact.driver] if contact.driver >= 0 else 0.0
         v_driver = v[contact.driver] if contact.driver >= 0 else 0.0
         closure = q_driver - q[contact.driven] - contact.clearance
-        if closure <= 0.0:
-            return 0.0
         force = contact.stiffness * closure + contact.damping * (v_driver - v[contact.driven])
-        return force if force > 0.0 else 0.0
+        force = np.where(closure > 0.0, np.maximum(force, 0.0), 0.0)
+        return float(force) if force.ndim == 0 else force
 
     def contact_closure(self, contact: Contact, q) -> float:
         """Closure (overlap) of a contact [m, referred]; > 0 closed."""
@@ -411,6 +426,10 @@ class ExudynChain:
     connectors : dict  ``{element name: object number}``.
     failure : list  Messages of non-finite forces met inside user functions (empty = fine).
     symbolic : list  Exudyn symbolic user functions in use (kept alive here, as Exudyn requires).
+    cam_node : int or None  Node1D of the driven cam coordinate (symbolic cam contact), else None;
+        its ODE2 coordinate comes after the chain's.
+    cam_drive : vtmodel.symbolic_drive.PiecewisePolynomial or None  The tracking acceleration that drives it.
+    cam_frictionless : bool  The symbolic cam law has no friction (its force is the normal force).
     """
 
     model: ChainModel
@@ -421,6 +440,9 @@ class ExudynChain:
     connectors: dict
     failure: list
     symbolic: list = field(default_factory=list)
+    cam_node: int | None = None
+    cam_drive: object = None
+    cam_frictionless: bool = False
 
 
 class CamDrive:
@@ -432,9 +454,11 @@ class CamDrive:
     cam_speed : float  omega [rad/s].
     start_angle : float  Cam angle at t = 0 [rad from the nose].
     base_radius : float  rb [m].
+    cam : vtmodel.cam.Cam, optional  The cam law itself (needed for the symbolic cam contact).
     """
 
-    def __init__(self, table: CamTable, cam_speed: float, start_angle: float, base_radius: float):
+    def __init__(self, table: CamTable, cam_speed: float, start_angle: float, base_radius: float, cam=None):
+        self.cam = cam
         self.table = table
         self.cam_speed = float(cam_speed)
         self.start_angle = float(start_angle)
@@ -454,7 +478,7 @@ class CamDrive:
 
 
 def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_coordinates=None,
-                        initial_velocities=None, symbolic_contacts=True) -> ExudynChain:
+                        initial_velocities=None, symbolic_contacts=True, symbolic_cam=None) -> ExudynChain:
     """Add the chain to the Exudyn system ``mbs`` (not yet assembled).
 
     Bodies become ``Node1D`` + ``ObjectMass1D``; linear springs become C++
@@ -475,8 +499,13 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
         Referred coordinates [m] and velocities [m/s] at t = 0 (default: rest state, at rest).
     symbolic_contacts : bool
         Give the tip and seat contacts (closed-form piecewise-linear laws) Exudyn symbolic
-        user functions, evaluated in C++ (default); False keeps Python user functions.  The
-        cam-tappet element always calls the Python contact law.
+        user functions, evaluated in C++ (default); False keeps Python user functions.
+    symbolic_cam : bool, optional
+        Make the cam-tappet element an Exudyn symbolic user function driven by a cam
+        coordinate (:mod:`vtmodel.symbolic_drive`).  None (default): whenever the law offers
+        :meth:`~vtmodel.contact_laws.CamContactLaw.symbolic_forces`, ``drive.cam`` is given
+        and its s' is continuous; True demands it (ParameterError if impossible); False keeps
+        the Python user function calling ``law.evaluate``.
     """
     import exudyn.itemInterface as items
 
@@ -513,16 +542,100 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
             springForceUserFunction=python_function))
         if symbolic_contacts:
             symbolic.append(_make_symbolic(mbs, connectors[contact.name], contact))
-    cam_connector = mbs.AddObject(items.CoordinateSpringDamper(
-        name="cam_contact", markerNumbers=[markers[model.tappet], ground_marker],
-        springForceUserFunction=_cam_user_function(model, law, drive, failure)))
+    cam_node = cam_drive = None
+    frictionless = False
+    if _symbolic_cam_possible(law, drive, symbolic_cam):
+        cam_connector, cam_node, cam_drive, frictionless = _add_symbolic_cam(
+            mbs, model, law, drive, markers[model.tappet], ground_marker, symbolic)
+    else:
+        cam_connector = mbs.AddObject(items.CoordinateSpringDamper(
+            name="cam_contact", markerNumbers=[markers[model.tappet], ground_marker],
+            springForceUserFunction=_cam_user_function(model, law, drive, failure)))
     connectors["cam_contact"] = cam_connector
     for index, weight in enumerate(model.weights):
         if weight != 0.0:
             mbs.AddLoad(items.LoadCoordinate(name=model.bodies[index].name + "_weight", markerNumber=markers[index],
                                              load=float(weight)))
     return ExudynChain(model=model, nodes=nodes, markers=markers, ground_marker=ground_marker,
-                       cam_connector=cam_connector, connectors=connectors, failure=failure, symbolic=symbolic)
+                       cam_connector=cam_connector, connectors=connectors, failure=failure, symbolic=symbolic,
+                       cam_node=cam_node, cam_drive=cam_drive, cam_frictionless=frictionless)
+
+
+def _symbolic_cam_possible(law, drive: CamDrive, demanded) -> bool:
+    """Whether the cam-tappet element can be symbolic (see :func:`add_chain_to_exudyn`)."""
+    from .symbolic_drive import first_derivative_jumps
+
+    if demanded is False:
+        return False
+    reasons = []
+    if drive.cam is None:
+        reasons.append("the CamDrive has no cam law")
+    elif first_derivative_jumps(drive.cam) > 1e-9:
+        reasons.append("the cam's s' jumps (a constant-velocity ramp starting from rest)")
+    if not law.has_symbolic_forces():
+        reasons.append(f"contact law {law.name!r} has no symbolic form")
+    if reasons and demanded:
+        raise ParameterError("symbolic_cam", demanded, "", "False or None here", "; ".join(reasons))
+    return not reasons
+
+
+def _add_symbolic_cam(mbs, model: ChainModel, law, drive: CamDrive, tappet_marker, ground_marker, keep: list):
+    """The driven cam coordinate and the symbolic cam-tappet element (:mod:`vtmodel.symbolic_drive`).
+
+    Returns (cam connector object, cam node, PiecewisePolynomial of the drive, whether the law is frictionless).
+    """
+    import exudyn as exu
+    import exudyn.itemInterface as items
+    from exudyn.utilities import CreateSymbolicUserFunction
+
+    from .symbolic_drive import CAM_MASS, TRACKING_RATE, drive_acceleration, fit_piecewise, symbolic_wrapped_angle
+
+    esym = exu.symbolic
+    cam = drive.cam
+    omega, start = drive.cam_speed, drive.start_angle
+    s0, ds0, _ = drive.table(start)
+    node = mbs.AddNode(items.Node1D(name="cam", referenceCoordinates=[0.0], initialCoordinates=[float(s0)],
+                                    initialVelocities=[float(omega * ds0)], visualization={"show": False}))
+    mbs.AddObject(items.ObjectMass1D(name="cam_mass", nodeNumber=node, mass=CAM_MASS,
+                                     visualization={"show": False, "graphicsData": []}))
+    cam_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+    # the drive: spring-force user function on ground -> cam (deltaL = q_cam, -f acts on the cam)
+    drive = mbs.AddObject(items.CoordinateSpringDamper(
+        name="cam_drive", markerNumbers=[ground_marker, cam_marker], springForceUserFunction=0))
+    rate = TRACKING_RATE * omega
+    tracking = drive_acceleration(cam)
+
+    def drive_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, offset):  # noqa: N803
+        # M (omega^2 g(theta) - w^2 q - 2 w v) on the cam, returned as -f
+        return (tracking.symbolic(esym, symbolic_wrapped_angle(esym, t, omega, start), -CAM_MASS * omega * omega)
+                + deltaL * (CAM_MASS * rate * rate) + deltaL_t * (2.0 * CAM_MASS * rate))
+
+    function = CreateSymbolicUserFunction(mbs, drive_force, "springForceUserFunction", drive)
+    mbs.SetObjectParameter(drive, "springForceUserFunction", function)
+    keep.append(function)
+    connector = mbs.AddObject(items.CoordinateSpringDamper(
+        name="cam_contact", markerNumbers=[tappet_marker, cam_marker], springForceUserFunction=0))
+    clearance = model.cam_clearance
+    bore = model.bore_friction_coefficient
+    frictionless = law.symbolic_forces(esym, esym.Real(1e-6), esym.Real(0.0))[1] is None
+    first = fit_piecewise(cam, order=1) if bore > 0.0 and not frictionless else None
+
+    def contact_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, offset):  # noqa: N803
+        # deltaL = q_cam - q_tappet = s - z_tappet; the approach subtracts the cam-side lash
+        approach = deltaL - clearance if clearance != 0.0 else deltaL
+        normal, coefficient = law.symbolic_forces(esym, approach, deltaL_t)
+        if coefficient is None or first is None:
+            return normal
+        # Coulomb friction in the bore against the tappet velocity, tanh-regularised (as the Python path):
+        # normal + bore |mu normal| tanh(-v_tappet / V), with -v_tappet = deltaL_t - omega s'
+        minus_tappet_velocity = deltaL_t - first.symbolic(esym, symbolic_wrapped_angle(esym, t, omega, start)) * omega
+        bore_term = esym.abs(coefficient) * esym.tanh(minus_tappet_velocity * (1.0 / BORE_FRICTION_VELOCITY)) * bore
+        return normal * (bore_term + 1.0)
+
+    function = CreateSymbolicUserFunction(mbs, contact_force, "springForceUserFunction", connector)
+    mbs.SetObjectParameter(connector, "springForceUserFunction", function)
+    keep.append(function)
+    return connector, node, tracking, frictionless
 
 
 def _unilateral_user_function(stiffness: float, damping: float, clearance: float):

@@ -101,6 +101,8 @@ class CamContactLaw:
 
     name = "base"
     needs_step_hook = False
+    default_step_angle = None
+    """Largest chain step in cam angle the law asks for [rad] (None: the chain's own bound)."""
 
     def setup(self, context: ContactContext) -> None:
         """Called once before the first step; default: nothing."""
@@ -149,6 +151,32 @@ class CamContactLaw:
 
     def stiffness_bound(self) -> float:
         """An upper bound of d(normal force)/d(approach) [N/m], used to choose the time step."""
+        raise NotImplementedError
+
+    def has_symbolic_forces(self) -> bool:
+        """Whether :meth:`symbolic_forces` is implemented (the chain then evaluates the law in C++)."""
+        return type(self).symbolic_forces is not CamContactLaw.symbolic_forces
+
+    def symbolic_forces(self, esym, approach, approach_rate):
+        """The forces of :meth:`evaluate` as Exudyn symbolic expressions (optional).
+
+        Parameters
+        ----------
+        esym : module
+            ``exudyn.symbolic``.
+        approach, approach_rate : exudyn.symbolic.Real
+            Symbolic approach [m] and its rate [m/s] (cheap to reference repeatedly).
+
+        Returns
+        -------
+        tuple
+            ``(normal_force, friction_coefficient)``: the normal force [N] (>= 0) and the
+            coefficient of friction [-] as an expression or named symbolic variable, or None for a
+            frictionless law (the friction force is coefficient x normal force).  The law must
+            give the same values as :meth:`evaluate` would; time-dependent state (a friction
+            coefficient committed in :meth:`accept_step`) goes through named variables set with
+            ``SetValue``.
+        """
         raise NotImplementedError
 
     def describe(self) -> dict:
@@ -243,6 +271,11 @@ class HertzContact(CamContactLaw):
 
     def stiffness_bound(self) -> float:
         return self.local_stiffness
+
+    def symbolic_forces(self, esym, approach, approach_rate):
+        from .symbolic_drive import symbolic_hertz_force
+
+        return symbolic_hertz_force(esym, self, approach, approach_rate), None
 
     def describe(self) -> dict:
         return {"name": self.name, "type": type(self).__name__, "reduced_modulus": self.reduced_modulus,

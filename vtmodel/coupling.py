@@ -136,6 +136,7 @@ class EhlContact(CamContactLaw):
 
     name = "ehl"
     needs_step_hook = True
+    default_step_angle = math.radians(0.02)  # the film history is committed per accepted chain step
 
     def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, field_every=5,
                  window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, scheme="bdf2",
@@ -172,7 +173,7 @@ class EhlContact(CamContactLaw):
                        "tau_viscous": [], "tau_boundary": []}
         self.field_x = None
         self._film = None  # "film" | "separated" | None (outside the window)
-        self._mu = 0.0
+        self.friction_coefficient = 0.0
         self._last_solve = 0.0
         self._last_force = 0.0
         self._last_sample = self._quiet_sample(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
@@ -240,6 +241,29 @@ class EhlContact(CamContactLaw):
     def _dry_force(self, approach, rate):
         return self.dry.evaluate(0.0, 0.0, approach, rate, 0.0, 0.0, 0.0, self.width)[0]
 
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_mu_symbol"] = None  # an Exudyn symbolic variable does not pickle; it is made again on use
+        return state
+
+    @property
+    def friction_coefficient(self) -> float:
+        """Coefficient of friction of the last committed EHL solve [-] (the chain's friction uses it)."""
+        return self._mu
+
+    @friction_coefficient.setter
+    def friction_coefficient(self, value):
+        self._mu = float(value)
+        if getattr(self, "_mu_symbol", None) is not None:
+            self._mu_symbol.SetValue(self._mu)
+
+    def symbolic_forces(self, esym, approach, approach_rate):
+        # the dry law in C++; the committed coefficient of friction enters through a named variable
+        # that accept_step updates (a fresh name per law object: runs stay independent)
+        if getattr(self, "_mu_symbol", None) is None:
+            self._mu_symbol = esym.Real(f"ehl_friction_coefficient_{id(self):x}", self._mu)
+        return self.dry.symbolic_forces(esym, approach, approach_rate)[0], self._mu_symbol
+
     def evaluate(self, time, cam_angle, approach, approach_rate, radius_of_curvature,
                  entrainment_speed, sliding_speed, width):
         force = self._dry_force(approach, approach_rate)
@@ -304,7 +328,7 @@ class EhlContact(CamContactLaw):
         self._ehl_steps += 1
         self._last_solve = time
         self._last_force = solution.load_per_length * self.width
-        self._mu = solution.friction_coefficient
+        self.friction_coefficient = solution.friction_coefficient
         depth, position = squeeze_cave(solution.x, solution.h, solution.p)
         friction = solution.friction_force * self.width
         self._last_sample = {
@@ -358,7 +382,7 @@ class EhlContact(CamContactLaw):
             h = moes_central_film(load, radius, self.reduced_modulus, u, lub.eta0, lub.alpha)
         else:
             h = self.separation_gap
-        self._mu = 0.0
+        self.friction_coefficient = 0.0
         self._last_sample = self._quiet_sample(h, h, radius, u, us, force, active=active)
 
     # ---------------------------------------------------------------- outputs

@@ -170,6 +170,10 @@ def build_replay_system(results):
                                         initialVelocities=[0.0]))
         mbs.AddObject(items.ObjectMass1D(nodeNumber=node, mass=max(body["mass_referred"], 1e-6),
                                          visualization={"show": False, "graphicsData": []}))
+    if metadata["chain"].get("cam_coordinate") is not None:  # the driven cam coordinate comes last
+        node = mbs.AddNode(items.Node1D(name="cam", referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                        initialVelocities=[0.0]))
+        mbs.AddObject(items.ObjectMass1D(nodeNumber=node, mass=1.0, visualization={"show": False, "graphicsData": []}))
 
     def draw(mbs_, item_number):
         data = mbs_.systemData

@@ -5,20 +5,23 @@ Integrators (``integrator=``)
 ``"dopri5"`` (default)
     Exudyn's adaptive explicit Dormand-Prince 5(4) with relative tolerance
     ``tolerance`` (default 1e-7; absolute 1e-7 x peak lift).  The largest step is
-    tied to the cam angle, h_max = step_angle / omega (default 0.02 deg of
-    camshaft), and capped at 2 / omega_max of the stiffest closed-chain mode
-    (inside DOPRI5's stability limit, 3.3 / omega_max); the error control cuts the
-    step only around contact switches and impacts (a few % more steps).
-    ``minimumStepSize = 1e-12``: with Exudyn's default 1e-8 the solver crawls on
-    after "reached minStepSize" at seat impacts.  Explicit: no Newton iterations,
-    no Jacobians and no discontinuous iterations at contact switches, so nothing
-    can stall at a seat impact.  Exudyn's explicit solvers ignore constraints,
-    which is why the lift enters through the cam-contact user function.
-    Against an independent DOP853 solution at rtol 1e-10 (tests/validation, 3000
-    rpm, a whole valve event) it agrees to 3e-6 of the peak valve velocity and
-    6e-6 of the peak tappet velocity (2e-6 / 4e-5 with a 0.1 deg step, at half the
-    cost); with the unramped cam of the first engine version, through a bouncing
-    landing, the agreement was 3e-4.
+    2 / omega_max of the stiffest closed-chain mode (inside DOPRI5's stability
+    limit, 3.3 / omega_max), and at most ``step_angle`` / omega of cam angle: by
+    default 1 deg for the dry ``hertz`` law (so the stability bound decides: 0.14
+    deg at 3600 rpm for the default engine) and 0.02 deg for the transient EHL
+    law, which commits its film history per accepted step (its regression
+    references use it).  The error control cuts the step around contact switches
+    and impacts.  ``minimumStepSize = 1e-12``: with Exudyn's default 1e-8 the
+    solver crawls on after "reached minStepSize" at seat impacts.  Explicit: no
+    Newton iterations, no Jacobians and no discontinuous iterations at contact
+    switches, so nothing can stall at a seat impact.  Exudyn's explicit solvers
+    ignore constraints, which is why the lift enters through the cam contact (a
+    driven cam coordinate, :mod:`vtmodel.symbolic_drive`, or the Python user function).
+    Measured against a run at 0.005 deg and tolerance 1e-10 over one revolution at
+    3600 rpm: peak valve velocity 7e-5, peak cam force 1.5e-3 and valve lift 1.4e-6
+    (rms, of the peak) off with the default 0.14 deg bound; 6e-6, 2e-5 and 2e-7 with
+    0.02 deg at 4.7x the cost.  Against an independent DOP853 solution
+    (tests/validation) the default agrees to better than 1e-4 of the peak velocities.
 ``"rk44"``
     Exudyn's explicit classical Runge-Kutta with a fixed step
     h = min(step_angle / omega, 0.15 / omega_max); with the unramped cam it was
@@ -36,6 +39,7 @@ circle half a revolution before the nose), unwrapped.
 
 from __future__ import annotations
 
+import functools
 import math
 import subprocess
 import sys
@@ -47,17 +51,21 @@ import numpy as np
 from contact import validation as check
 from contact.errors import ParameterError, SimulationError
 
-from .chain import CamDrive, CamTable, add_chain_to_exudyn, build_chain_model
+from .chain import CamDrive, add_chain_to_exudyn, build_chain_model, cam_table
 from .contact_laws import ContactContext, make_contact_law
 from .results import Results, detect_events
 
 INTEGRATORS = ("dopri5", "rk44", "generalized_alpha")
-DEFAULT_STEP_ANGLE = math.radians(0.02)
+DEFAULT_STEP_ANGLE = math.radians(1.0)
+"""Largest step in cam angle when neither the caller nor the contact law asks for less [rad]."""
 DEFAULT_OUTPUT_ANGLE = math.radians(0.1)
 STABILITY_FRACTION = 0.15
 STABILITY_FRACTION_ADAPTIVE = 2.0
 SEPARATION_THRESHOLD = 1.0e-6
 FLOAT_THRESHOLD = 0.15e-3
+CAM_DRIVE_TOLERANCE = 1.0e-8
+"""Largest allowed deviation of the driven cam coordinate from the cam lift [m] (10 nm; 10x that for the
+second-order fixed-step integrators)."""
 
 
 def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=None, contact_options=None,
@@ -65,7 +73,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
              solution_file=None, separation_threshold=SEPARATION_THRESHOLD, float_threshold=FLOAT_THRESHOLD,
              initial_coordinates=None,
              initial_velocities=None, gravity=9.81, exudyn_settings=None, max_steps=None,
-             verbose=False) -> Results:
+             symbolic_cam=None, step_fraction=None, verbose=False) -> Results:
     """Simulate the valve train over whole or partial camshaft revolutions.
 
     Parameters
@@ -86,10 +94,10 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     integrator : str
         ``"dopri5"`` (default), ``"rk44"`` or ``"generalized_alpha"`` (module docstring).
     step_angle : float, optional
-        Cam angle per (largest) time step [rad] (default 0.02 deg; 0.1 deg is as accurate for the
-        hertz law at half the cost, but the transient EHL law commits its film history per step
-        and its regression references use 0.02 deg); the step is also capped
-        by the stiffest chain mode (module docstring).
+        Cam angle per (largest) time step [rad].  Default: the contact law's
+        ``default_step_angle`` (0.02 deg for the transient EHL law) or 1 deg; the step is
+        also capped by the stiffest chain mode (module docstring), which decides for the
+        ``hertz`` law.
     output_angle : float, optional
         Cam angle between output samples [rad] (default 0.1 deg).
     start_angle : float
@@ -116,6 +124,14 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     max_steps : int, optional
         Stop with SimulationError after this many accepted steps (a guard against an
         integrator crawling at its minimum step size; default: no limit).
+    symbolic_cam : bool, optional
+        The cam-tappet element as an Exudyn symbolic (C++) user function with a driven cam
+        coordinate (:mod:`vtmodel.symbolic_drive`).  None (default): whenever the law and the
+        cam allow it; False: the Python user function calling the law's ``evaluate`` (about 5x
+        slower for the dry law); True: demand it (ParameterError if impossible).
+    step_fraction : float, optional
+        The step bound as a fraction of 1 / omega_max of the stiffest chain mode [-]
+        (default 2 for "dopri5", 0.15 for the fixed-step integrators).
     verbose : bool
         Let Exudyn print its progress.
 
@@ -128,8 +144,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     params = params.with_engine_speed(engine_speed_rpm)
     revolutions = check.in_range("revolutions", revolutions, "-", 0.0, 1000.0, low_inclusive=False)
     integrator = check.choice("integrator", integrator, INTEGRATORS)
-    step_angle = DEFAULT_STEP_ANGLE if step_angle is None else check.in_range(
-        "step_angle", step_angle, "rad", 1e-7, math.radians(1.0))
+    if step_angle is not None:
+        step_angle = check.in_range("step_angle", step_angle, "rad", 1e-7, math.radians(1.0))
     output_angle = DEFAULT_OUTPUT_ANGLE if output_angle is None else check.in_range(
         "output_angle", output_angle, "rad", 1e-6, math.radians(10.0))
     start_angle = check.finite("start_angle", start_angle, "rad")
@@ -140,6 +156,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     if nodes is not None:
         options["nodes"] = nodes
     law = make_contact_law(contact, params, **options)
+    if step_angle is None:
+        step_angle = law.default_step_angle if law.default_step_angle is not None else DEFAULT_STEP_ANGLE
 
     if initial_coordinates is None:
         start_lift = float(params.cam.law.lift(np.array([start_angle]))[0])
@@ -151,11 +169,14 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                                  "(or give initial_coordinates)")
     omega = params.operating_point.cam_speed
     model = build_chain_model(params, check.non_negative("gravity", gravity, "m/s^2"))
-    table = CamTable(params.cam.law)
-    drive = CamDrive(table, omega, start_angle, params.cam.base_radius)
+    table = cam_table(params.cam.law)
+    drive = CamDrive(table, omega, start_angle, params.cam.base_radius, cam=params.cam.law)
     end_time = revolutions * 2.0 * math.pi / omega
     omega_max = model.highest_natural_frequency(law.stiffness_bound())
-    fraction = STABILITY_FRACTION_ADAPTIVE if integrator == "dopri5" else STABILITY_FRACTION
+    if step_fraction is None:
+        fraction = STABILITY_FRACTION_ADAPTIVE if integrator == "dopri5" else STABILITY_FRACTION
+    else:
+        fraction = check.in_range("step_fraction", step_fraction, "-", 1e-3, 3.0 if integrator == "dopri5" else 10.0)
     step = min(step_angle / omega, fraction / omega_max)
     steps = max(int(math.ceil(end_time / step - 1e-9)), 1)
     step = end_time / steps
@@ -163,15 +184,28 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
 
     system_container = exu.SystemContainer()
     mbs = system_container.AddSystem()
-    chain = add_chain_to_exudyn(mbs, model, law, drive, initial_coordinates, initial_velocities)
+    if symbolic_cam is not None and not isinstance(symbolic_cam, bool):
+        raise ParameterError("symbolic_cam", symbolic_cam, "", "None, True or False")
+    chain = add_chain_to_exudyn(mbs, model, law, drive, initial_coordinates, initial_velocities,
+                                symbolic_cam=symbolic_cam)
     recorder = _Recorder(mbs, model, law, drive, chain, output_period)
     if max_steps is not None:
         recorder.max_steps = int(check.positive("max_steps", max_steps, "-"))
-    mbs.SetPostStepUserFunction(recorder.post_step)
+    # all in C++ when the cam contact is symbolic and the law needs no Python per step or per sample
+    in_cpp = chain.cam_node is not None and chain.cam_frictionless and not law.needs_step_hook \
+        and not law.result_channels()
+    if in_cpp:
+        import exudyn.itemInterface as items
+
+        recorder.add_sensors(exu, items)
+        mbs.SetPostStepUserFunction(recorder.count_step)
+    else:
+        mbs.SetPostStepUserFunction(recorder.post_step)
     mbs.Assemble()
 
     settings = _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file,
                          params.cam.law.max_lift, verbose)
+    settings.solution.sensors.writePeriod = output_period
     _apply_overrides(settings.timeIntegration, exudyn_settings or {})
     solver_type = {"rk44": exu.DynamicSolverType.RK44, "dopri5": exu.DynamicSolverType.DOPRI5,
                    "generalized_alpha": exu.DynamicSolverType.GeneralizedAlpha}[integrator]
@@ -179,8 +213,11 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                              start_angle=start_angle, time_step=step))
     wall = clock.perf_counter()
     try:
-        recorder.record_state(0.0)
+        if not in_cpp:
+            recorder.record_state(0.0)
         success = mbs.SolveDynamic(settings, solverType=solver_type)
+        if in_cpp:
+            recorder.collect_sensors()
     except SimulationError:
         raise
     except RuntimeError as error:  # Exudyn reports solver aborts as RuntimeError
@@ -199,8 +236,19 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         raise SimulationError(f"simulation stopped at t = {recorder.last_time:g} s before {end_time:g} s")
     if recorder.times[-1] < recorder.last_time:
         recorder.record_state(recorder.last_time)
+    drive_error = None
+    if chain.cam_node is not None:
+        lift = params.cam.law.lift(start_angle + omega * np.asarray(recorder.times))
+        drive_error = float(np.max(np.abs(np.asarray(recorder.cam_lift) - lift)))
+        allowed = CAM_DRIVE_TOLERANCE * (1.0 if integrator == "dopri5" else 10.0)
+        if not drive_error <= allowed:
+            raise SimulationError(f"the driven cam coordinate left the cam lift by {drive_error:.3g} m (allowed "
+                                  f"{allowed:g} m with {integrator}): tighten the tolerance or the step")
     statistics = {"wall_time": wall, "steps": int(recorder.steps), "time_step": step,
-                  "highest_natural_frequency": omega_max, "end_time": end_time}
+                  "highest_natural_frequency": omega_max, "end_time": end_time,
+                  "cam_contact": "symbolic (C++)" if chain.cam_node is not None else "Python user function",
+                  "recording": "Exudyn sensors" if in_cpp else "Python post-step hook",
+                  "cam_drive_error": drive_error}
     metadata = {
         "engine": params.name,
         "engine_speed_rpm": float(engine_speed_rpm),
@@ -210,14 +258,17 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         "contact_law": law.describe(),
         "integrator": {"name": integrator, "exudyn_solver": str(solver_type), "time_step": step,
                        "steps": steps, "step_angle": step_angle, "output_angle": output_angle,
-                       "tolerance": tolerance if integrator == "dopri5" else None,
+                       "tolerance": tolerance if integrator == "dopri5" else None, "step_fraction": fraction,
                        "minimum_step_size": settings.timeIntegration.minimumStepSize,
                        "discontinuous_iteration_tolerance": settings.timeIntegration.discontinuous.iterationTolerance},
         "statistics": statistics,
         "separation_threshold": separation_threshold,
         "float_threshold": float_threshold,
         "parameters": params.to_dict(),
-        "chain": _chain_description(model),
+        "chain": {**_chain_description(model),
+                  "cam_coordinate": model.size if chain.cam_node is not None else None,
+                  "cam_coordinate_note": "the driven cam coordinate (symbolic cam contact) follows the bodies' "
+                                         "coordinates in Exudyn's solution file"},
         "geometry": _geometry(params, table),
         "solution_file": str(solution_file) if solution_file is not None else None,
         "versions": package_versions(),
@@ -241,6 +292,9 @@ def _settings(exu, integrator, end_time, steps, output_period, tolerance, soluti
     ti.discontinuous.maxIterations = 5
     ti.stepInformation = 0
     if integrator == "dopri5":
+        # DOPRI5's last stage is evaluated at the end of the step (first same as last): the extra
+        # end-of-step evaluation gives identical accelerations (measured: equal to the bit) at 12 % more cost
+        ti.explicit.computeEndOfStepAccelerations = False
         ti.automaticStepSize = True
         ti.relativeTolerance = tolerance
         ti.absoluteTolerance = tolerance * lift
@@ -288,11 +342,15 @@ class _Recorder:
         self.last_forces = (0.0, 0.0)
         self.mbs = mbs
         self.max_steps = None
+        self.cam_lift = []
 
     def _state(self):
         data = self.mbs.systemData
-        return (np.array(data.GetODE2Coordinates()), np.array(data.GetODE2Coordinates_t()),
-                np.array(data.GetODE2Coordinates_tt()))
+        n = self.model.size
+        q = data.GetODE2Coordinates()
+        self._cam_coordinate = q[n] if self.chain.cam_node is not None else math.nan
+        return (np.array(q[:n]), np.array(data.GetODE2Coordinates_t()[:n]),
+                np.array(data.GetODE2Coordinates_tt()[:n]))
 
     def _contact_arguments(self, time, q, v):
         theta, s, ds, d2s, radius, u, us = self.drive.kinematics(time)
@@ -308,9 +366,51 @@ class _Recorder:
         self.q.append(q)
         self.v.append(v)
         self.a.append(a)
+        self.cam_lift.append(self._cam_coordinate)
         self.cam.append(self.last_forces)
         self.extra.append(tuple(self.law.sample()))
         self.next_time = (math.floor(time / self.period + 1e-6) + 1) * self.period
+
+    # --- the C++ path: sensors record the samples, the post-step hook only counts ------------------
+    def add_sensors(self, exu, items):
+        """Sensors storing every sample in C++ (used when the law needs no Python per step)."""
+        nodes = list(self.chain.nodes) + [self.chain.cam_node]
+        kinds = (exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t,
+                 exu.OutputVariableType.Coordinates_tt)
+        self.sensors = [[self.mbs.AddSensor(items.SensorNode(nodeNumber=node, outputVariableType=kind,
+                                                             storeInternal=True, writeToFile=False))
+                         for node in nodes] for kind in kinds]
+        self.force_sensor = self.mbs.AddSensor(items.SensorObject(
+            objectNumber=self.chain.cam_connector, outputVariableType=exu.OutputVariableType.Force,
+            storeInternal=True, writeToFile=False))
+
+    def count_step(self, mbs, time):
+        self.steps += 1
+        self.last_time = time
+        if self.max_steps is not None and self.steps > self.max_steps:
+            self.failure = (f"max_steps = {self.max_steps} accepted steps reached at t = {time!r} s (cam angle "
+                            f"{self.drive.angle(time):.5f} rad): the integrator is crawling")
+            return False
+        return True
+
+    def collect_sensors(self):
+        """Move the sensors' samples into the recorder (after the run)."""
+        n = self.model.size
+        data = [[np.asarray(self.mbs.GetSensorStoredData(sensor)) for sensor in row] for row in self.sensors]
+        time = data[0][0][:, 0]
+        q, v, a = (np.column_stack([column[:, 1] for column in row]) for row in data)
+        force = np.asarray(self.mbs.GetSensorStoredData(self.force_sensor))[:, 1]
+        if not (len(force) == len(time) and all(len(c) == len(time) for row in data for c in row)):
+            raise SimulationError("the Exudyn sensors stored different numbers of samples")
+        self.times = list(time)
+        self.q, self.v, self.a = list(q[:, :n]), list(v[:, :n]), list(a[:, :n])
+        self.cam_lift = list(q[:, n])
+        self.cam = [(float(f), 0.0) for f in force]
+        self.extra = [() for _ in self.times]
+        bad = ~(np.isfinite(q).all(axis=1) & np.isfinite(v).all(axis=1) & np.isfinite(force))
+        if np.any(bad):
+            first = float(time[np.argmax(bad)])
+            self.failure = f"non-finite chain state or cam force at t = {first!r} s"
 
     def post_step(self, mbs, time):
         self.steps += 1
@@ -356,14 +456,12 @@ class _Recorder:
                 units[f"{label}_{suffix}"] = unit
         normal, friction = cam_forces[:, 0], cam_forces[:, 1]
         tip, seat = model.contacts
-        tip_force = np.array([model.contact_force(tip, qi, vi) for qi, vi in zip(q, v, strict=True)]) / tip.scale
-        seat_force = np.array([model.contact_force(seat, qi, vi) for qi, vi in zip(q, v, strict=True)]) / seat.scale
-        valve_spring = model.springs[-1]
-        spring_force = np.array([model.spring_force(valve_spring, qi, vi) for qi, vi in zip(q, v, strict=True)])
-        spring_force /= model.ratio
+        tip_force = model.contact_force(tip, q.T, v.T) / tip.scale
+        seat_force = model.contact_force(seat, q.T, v.T) / seat.scale
+        spring_force = model.spring_force(model.springs[-1], q.T, v.T) / model.ratio
         rb = model.base_radius
         approach = s - model.cam_clearance - q[:, model.tappet]
-        tip_gap = -np.array([model.contact_closure(tip, qi) for qi in q]) * tip.scale
+        tip_gap = -model.contact_closure(tip, q.T) * tip.scale
         lash = params.valve.lash
         kinematic = model.ratio * (s - lash)
         more = {
@@ -427,17 +525,22 @@ def _geometry(params, table) -> dict:
             "valve_arm": params.rocker.valve_arm if params.rocker is not None else None}
 
 
-def package_versions() -> dict:
-    """Versions of Python and the packages a run depends on."""
+@functools.lru_cache(maxsize=1)
+def _versions() -> tuple:
     from importlib import metadata
 
-    versions = {"python": sys.version.split()[0]}
+    found = []
     for name in ("valvetrain", "exudyn", "numpy", "scipy", "h5py"):
         try:
-            versions[name] = metadata.version(name)
+            found.append((name, metadata.version(name)))
         except metadata.PackageNotFoundError:
-            versions[name] = None
-    return versions
+            found.append((name, None))
+    return tuple(found)
+
+
+def package_versions() -> dict:
+    """Versions of Python and the packages a run depends on (looked up once per process)."""
+    return {"python": sys.version.split()[0], **dict(_versions())}
 
 
 def git_revision() -> dict:

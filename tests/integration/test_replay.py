@@ -25,8 +25,10 @@ def test_solution_file_is_written_and_loadable(run):
     solution = replay.load_solution(results)
     assert (folder / "solution.sol").exists()
     assert solution["nRows"] >= 150
-    # one coordinate per chain body; rows follow the run's time
-    assert solution["columnsExported"][0] == len(results.metadata["chain"]["bodies"])
+    # one coordinate per chain body, and the driven cam coordinate last; rows follow the run's time
+    chain = results.metadata["chain"]
+    assert chain["cam_coordinate"] == len(chain["bodies"])
+    assert solution["columnsExported"][0] == len(chain["bodies"]) + 1
     assert solution["data"][-1][0] == pytest.approx(results.time[-1], rel=1e-6)
 
 

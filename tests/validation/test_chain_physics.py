@@ -86,9 +86,10 @@ def mechanical_energy(params, results):
 
 @pytest.mark.validation
 def test_undamped_free_vibration_conserves_energy():
-    """Tolerance: drift below 2.5e-4 of the energy over 40 ms with ~25 contact impacts (default DOPRI5, rtol 1e-7).
+    """Tolerance: drift below 5e-4 of the energy over 40 ms with ~25 contact impacts (default DOPRI5, rtol 1e-7,
+    step bound 2 / omega_max), and below 5e-6 at rtol 1e-9 (the integrator converges).
 
-    Measured 1.25e-4; it falls to 1.3e-5 at rtol 1e-8 and 9e-7 at rtol 1e-9 (the integrator converges).
+    Measured 3.6e-4 at the default (5.4e-5 with a 0.02 deg step bound), 2.3e-5 at rtol 1e-8, 1.2e-6 at rtol 1e-9.
     """
     params = _undamped(engines.get())
     # on the base circle the cam is a fixed flat: throw the tappet side up into the lash and the valve
@@ -100,7 +101,12 @@ def test_undamped_free_vibration_conserves_energy():
     assert results.cam_contact_closed.sum() > 0 and results.tip_contact_closed.sum() > 0
     energy = mechanical_energy(params, results)
     drift = np.max(np.abs(energy - energy[0])) / energy[0]
-    assert drift < 2.5e-4, f"energy drift {drift:.2e}"
+    assert drift < 5e-4, f"energy drift {drift:.2e}"
+    tight = vtmodel.simulate(params, engine_speed_rpm=600.0, revolutions=0.12, gravity=0.0,
+                             initial_velocities=start_velocity, tolerance=1e-9)
+    energy = mechanical_energy(params, tight)
+    drift = np.max(np.abs(energy - energy[0])) / energy[0]
+    assert drift < 5e-6, f"energy drift {drift:.2e} at rtol 1e-9"
 
 
 def quasi_static_float_speed(params):
