@@ -163,6 +163,27 @@ class _LogHermiteTable:
             out[~inside] = gt_integral(self.n, lam[~inside])
             out[inside] = self(lam[inside])
             return out
+        return self._inside(lam)[0]
+
+    def with_derivative(self, lam):
+        """(F_n, dF_n/dlambda) at ``lam`` from one look-up (the derivative of the interpolant of log F_n).
+
+        The derivative is the cubic Hermite's slope, accurate to about 1e-6 relative (for Newton
+        Jacobians); outside the table both come from the exact :func:`gt_integral` (F' = -n F_{n-1}).
+        """
+        lam = np.asarray(lam, dtype=float)
+        inside = (lam >= self.LOW) & (lam < self.HIGH)
+        if not np.all(inside):
+            value, slope = np.empty_like(lam), np.empty_like(lam)
+            outside = ~inside
+            value[outside] = gt_integral(self.n, lam[outside])
+            slope[outside] = -self.n * gt_integral(self.n - 1.0, lam[outside])
+            value[inside], slope[inside] = self.with_derivative(lam[inside])
+            return value, slope
+        value, log_slope = self._inside(lam)
+        return value, value * log_slope
+
+    def _inside(self, lam):
         position = (lam - self.LOW) / self.STEP
         index = np.minimum(position.astype(np.intp), self.nodes.size - 2)
         t = position - index
@@ -171,7 +192,8 @@ class _LogHermiteTable:
         f0, f1 = self.log_value[index], self.log_value[index + 1]
         d0, d1 = self.log_slope[index], self.log_slope[index + 1]
         log_f = ((2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * d0 + (-2 * t3 + 3 * t2) * f1 + (t3 - t2) * d1)
-        return np.exp(log_f)
+        dlog_f = ((6 * t2 - 6 * t) * (f0 - f1) + (3 * t2 - 4 * t + 1) * d0 + (3 * t2 - 2 * t) * d1) / self.STEP
+        return np.exp(log_f), dlog_f
 
 
 _TABLES: dict = {}
@@ -195,6 +217,13 @@ def gt_integral_fast(n, lam):
     return table(lam)
 
 
+def _table(n):
+    table = _TABLES.get(n)
+    if table is None:
+        table = _TABLES[n] = _LogHermiteTable(n)
+    return table
+
+
 def _film_ratio(h, surfaces: Surfaces):
     return np.asarray(h, dtype=float) / surfaces.roughness
 
@@ -214,6 +243,16 @@ def asperity_pressure(h, surfaces: Surfaces, reduced_modulus: float):
     """Asperity contact pressure p_a(h) [Pa] on the nominal area; E' = ``reduced_modulus`` [Pa]."""
     coefficient = asperity_pressure_coefficient(surfaces, reduced_modulus)
     return coefficient * gt_integral_fast(2.5, _film_ratio(h, surfaces))
+
+
+def asperity_pressure_with_derivative(h, surfaces: Surfaces, reduced_modulus: float):
+    """(p_a(h) [Pa], d p_a / d h [Pa/m]) from one table look-up (derivative to ~1e-6 relative)."""
+    coefficient = asperity_pressure_coefficient(surfaces, reduced_modulus)
+    lam = _film_ratio(h, surfaces)
+    if np.isnan(lam).any():
+        raise ParameterError("h", "array containing NaN", "m", "finite films")
+    value, slope = _table(2.5).with_derivative(lam)
+    return coefficient * value, coefficient * slope / surfaces.roughness
 
 
 def asperity_pressure_derivative(h, surfaces: Surfaces, reduced_modulus: float):

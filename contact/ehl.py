@@ -183,7 +183,8 @@ def _ensure_finite(solution: LineContactSolution, inputs: dict) -> LineContactSo
     scalars = ("h_central", "h_min", "p_max", "h0", "load_per_length", "friction_force",
                "friction_coefficient", "load_stiffness", "squeeze_velocity_central", "residual")
     bad = [name for name in arrays if not np.all(np.isfinite(getattr(solution, name)))]
-    bad += [name for name in scalars if not np.isfinite(getattr(solution, name))]
+    bad += [name for name in scalars
+            if getattr(solution, name) is not None and not np.isfinite(getattr(solution, name))]
     if bad:
         raise ContactSolverError(f"non-finite solution fields: {', '.join(bad)}", inputs=inputs,
                                  state={"p": solution.p, "h": solution.h})
@@ -417,10 +418,14 @@ class TransientLineContact:
         Newton iteration limit per (sub)step.
     max_substep_levels : int
         On failure the step is retried with 2, 4, ... 2^levels substeps.
+    load_stiffness : bool
+        Compute ``load_stiffness`` of every step (one more linear solve per step); False leaves it
+        None in the solutions of :meth:`step` (the coupled chain does not use it).
     """
 
     def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
-                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4):
+                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True):
+        self.load_stiffness = bool(load_stiffness)
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
         self.lubricant = _check_lubricant(lubricant)
         self.rigid = bool(rigid)
@@ -712,7 +717,8 @@ class TransientLineContact:
         for k, (P_guess, H0_guess) in enumerate(guesses):
             try:
                 result = solve(self.system, P_guess, H0_guess, op, tolerance=self.tolerance,
-                               max_iterations=self.max_iterations, workspace=self.workspace)
+                               max_iterations=self.max_iterations, workspace=self.workspace,
+                               stiffness=self.load_stiffness)
                 break
             except NewtonFailure:
                 if k == len(guesses) - 1:

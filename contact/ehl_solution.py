@@ -48,8 +48,9 @@ class LineContactSolution:
         Friction force per unit length [N/m] (signed with the sliding speed).
     friction_coefficient : float
         friction_force / load_per_length [-] (0 when the load is 0).
-    load_stiffness : float
-        -dW/dh0 [N/m per m]; for a transient step the derivative of the implicit
+    load_stiffness : float or None
+        -dW/dh0 [N/m per m] (None from a transient solver built with ``load_stiffness=False``); for a
+        transient step the derivative of the implicit
         step with the history fixed (it contains the squeeze term ~ 1/dt).
         Computed from the converged Newton matrix with the active set frozen
         (GMRES to 1 %; accurate to ~0.1 % in tests); 0 if that matrix is
@@ -90,7 +91,7 @@ class LineContactSolution:
     viscous_friction: float
     boundary_friction: float
     friction_coefficient: float
-    load_stiffness: float
+    load_stiffness: float | None
     squeeze_velocity_central: float
     iterations: int
     residual: float
@@ -144,7 +145,7 @@ def build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, spee
         asperity_load_per_length=w_asp, asperity_load_fraction=w_asp / w_total if w_total > 0 else 0.0,
         friction_force=f_total, viscous_friction=f_visc, boundary_friction=f_bound,
         friction_coefficient=f_total / w_total if w_total > 0 else 0.0,
-        load_stiffness=float(result.stiffness * sc.load / sc.film),
+        load_stiffness=None if result.stiffness is None else float(result.stiffness * sc.load / sc.film),
         squeeze_velocity_central=float(np.interp(0.0, x, rate)),
         iterations=int(result.iterations if iterations is None else iterations),
         residual=float(result.residual), radius=float(radius), entrainment_speed=float(speed),

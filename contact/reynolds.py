@@ -59,7 +59,7 @@ from numpy.lib.stride_tricks import sliding_window_view
 from scipy.linalg import lapack
 
 from . import rheology
-from .asperity import Surfaces, asperity_pressure, asperity_pressure_derivative
+from .asperity import Surfaces, asperity_pressure_with_derivative
 from .elasticity import InfluenceMatrix
 from .precondition import GridTransfer, TwoGridPreconditioner, Workspace, gmres  # noqa: F401
 from .rheology import Lubricant
@@ -299,9 +299,9 @@ class ReynoldsSystem:
         near = h < ASPERITY_LAMBDA_CUTOFF * self.surfaces.roughness
         if near.any():
             e_red = self.scales.reduced_modulus
-            pa[near] = asperity_pressure(h[near], self.surfaces, e_red) / self.scales.pressure
-            dpa[near] = (asperity_pressure_derivative(h[near], self.surfaces, e_red)
-                         * self.scales.film / self.scales.pressure)
+            value, slope = asperity_pressure_with_derivative(h[near], self.surfaces, e_red)
+            pa[near] = value / self.scales.pressure
+            dpa[near] = slope * self.scales.film / self.scales.pressure
         return pa, dpa
 
     # ------------------------------------------------------------------ system
@@ -444,7 +444,7 @@ class NewtonResult:
     iterations: int
     residual: float
     active: np.ndarray
-    stiffness: float  # -dW/dH0 (dimensionless)
+    stiffness: float | None  # -dW/dH0 (dimensionless); None when not asked for
 
 
 class _NewtonMatrix:
@@ -589,8 +589,10 @@ def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, 
 
 
 def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, tolerance: float = 1e-8,
-          max_iterations: int = 60, workspace: Workspace | None = None) -> NewtonResult:
+          max_iterations: int = 60, workspace: Workspace | None = None, stiffness: bool = True) -> NewtonResult:
     """Damped semismooth Newton for min(P, -c R) = 0 (and the load balance in load mode).
+
+    ``stiffness=False`` skips the extra linear solve of -dW/dH0 (``NewtonResult.stiffness`` is then None).
 
     Raises
     ------
@@ -677,8 +679,8 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
     else:
         raise NewtonFailure(f"no convergence in {max_iterations} iterations (residual {res_value:.3g})",
                             _failure_state(P, H0, ev, stats))
-    stiffness = _stiffness(system, matrix, workspace, stats)
-    return NewtonResult(P, H0, ev, iteration, res_value, active=matrix.active & (P <= 0.0), stiffness=stiffness)
+    value = _stiffness(system, matrix, workspace, stats) if stiffness else None
+    return NewtonResult(P, H0, ev, iteration, res_value, active=matrix.active & (P <= 0.0), stiffness=value)
 
 
 def _stiffness(system: ReynoldsSystem, matrix: _NewtonMatrix, workspace: Workspace, stats: dict) -> float:

@@ -21,7 +21,9 @@ Teodorescu, M. et al. (2007) Proc. IMechE K 221, section 5 and Fig. 10.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -368,8 +370,17 @@ class CycleStress:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
+def _workers(workers, steps):
+    """Threads for the per-step maps: ``workers``, or the CPU count (at most 4), never more than steps."""
+    if workers is None:
+        workers = min(os.cpu_count() or 1, 4)
+    if isinstance(workers, bool) or int(workers) != workers or workers < 1:
+        raise ParameterError("workers", workers, "-", "an integer >= 1 (or None)")
+    return max(1, min(int(workers), steps))
+
+
 def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_ratio=0.3,
-                 map_size=(200, 100), half_period=None, harmonics=None, tolerance=1e-3):
+                 map_size=(200, 100), half_period=None, harmonics=None, tolerance=1e-3, workers=None):
     """Per-step stress summary and cycle durability quantities from stored EHL fields.
 
     For every stored step the harmonic method
@@ -400,6 +411,9 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
         Default map size (along x, in depth), used only without x_map/depths.
     half_period, harmonics, tolerance :
         Passed to :func:`contact.subsurface.stress_field` for every step.
+    workers : int, optional
+        Threads computing the steps' maps (default: the CPU count, at most 4; 1: serial).
+        The result does not depend on it.
 
     Returns
     -------
@@ -430,18 +444,27 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
     tau1_depth = np.zeros(depths.size)
     txy_hi = np.full(depths.size, -np.inf)
     txy_lo = np.full(depths.size, np.inf)
-    for k in range(n):
+    def one_step(k):
         maps = stress_maps(x_steps[k], p_steps[k], tau_steps[k], x_map, depths,
                            poisson_ratio=poisson_ratio, half_period=half_period,
                            harmonics=harmonics, tolerance=tolerance)
-        summary = summarize_maps(maps)
+        return (summarize_maps(maps), maps.tau1.max(axis=1), maps.tau_xy.max(axis=1), maps.tau_xy.min(axis=1))
+
+    workers = _workers(workers, n)
+    if workers > 1:
+        # the maps are matrix products and exponentials over 1e4 points: numpy releases the GIL there
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            steps = list(pool.map(one_step, range(n)))
+    else:
+        steps = [one_step(k) for k in range(n)]
+    for k, (summary, tau1_row, hi_row, lo_row) in enumerate(steps):
         for name in per_step:
             per_step[name][k] = getattr(summary, name)
         p_max[k] = float(p_steps[k].max())
         load[k] = float(np.trapezoid(p_steps[k], x_steps[k]))
-        tau1_depth = np.maximum(tau1_depth, maps.tau1.max(axis=1))
-        txy_hi = np.maximum(txy_hi, maps.tau_xy.max(axis=1))
-        txy_lo = np.minimum(txy_lo, maps.tau_xy.min(axis=1))
+        tau1_depth = np.maximum(tau1_depth, tau1_row)
+        txy_hi = np.maximum(txy_hi, hi_row)
+        txy_lo = np.minimum(txy_lo, lo_row)
     return CycleStress(cam_angle=angles, p_max=p_max, load=load, **per_step, x=x_map, depth=depths,
                        tau1_max_at_depth=tau1_depth, tau_xy_max_at_depth=txy_hi,
                        tau_xy_min_at_depth=txy_lo, tau_xy_range_at_depth=txy_hi - txy_lo)

@@ -136,7 +136,12 @@ class EhlContact(CamContactLaw):
 
     name = "ehl"
     needs_step_hook = True
-    default_step_angle = math.radians(0.02)  # the film history is committed per accepted chain step
+    default_step_angle = math.radians(0.1)
+    """Chain step bound for this law [rad]: half the EHL step, so EHL solves fall every second chain step.
+
+    Measured at 3000 rpm, N = 256, against 0.02 deg: h_min +0.2 %, nose film 0.0 %, wind-up reversal
+    film -0.03 %, maximum coefficient of friction -2.4 %, at 4400 instead of 18200 chain steps (the
+    stability bound alone, 0.12 deg, lets EHL steps stretch to 0.24 deg: h_min +0.9 %)."""
 
     def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, field_every=5,
                  window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, scheme="bdf2",
@@ -185,7 +190,8 @@ class EhlContact(CamContactLaw):
         self._reversals = tuple(reversal_angles(context.params.cam.law, context.params.cam.base_radius))
         self._window, self._domain = self._plan_window(context.params, context.cam_speed)
         self._solver = TransientLineContact(self.reduced_modulus, self.lubricant, nodes=self.nodes,
-                                            domain=self._domain, surfaces=self.surfaces, scheme=self.scheme)
+                                            domain=self._domain, surfaces=self.surfaces, scheme=self.scheme,
+                                            load_stiffness=False)  # the load-driven coupling never uses it
 
     def finish(self):
         if self.error is not None:

@@ -8,10 +8,9 @@ Integrators (``integrator=``)
     2 / omega_max of the stiffest closed-chain mode (inside DOPRI5's stability
     limit, 3.3 / omega_max), and at most ``step_angle`` / omega of cam angle: by
     default 1 deg for the dry ``hertz`` law (so the stability bound decides: 0.14
-    deg at 3600 rpm for the default engine) and 0.02 deg for the transient EHL
-    law, which commits its film history per accepted step (its regression
-    references use it).  The error control cuts the step around contact switches
-    and impacts.  ``minimumStepSize = 1e-12``: with Exudyn's default 1e-8 the
+    deg at 3600 rpm for the default engine) and 0.1 deg, half its EHL step, for the
+    transient EHL law, which advances its film on accepted steps.  The error control
+    cuts the step around contact switches and impacts.  ``minimumStepSize = 1e-12``: with Exudyn's default 1e-8 the
     solver crawls on after "reached minStepSize" at seat impacts.  Explicit: no
     Newton iterations, no Jacobians and no discontinuous iterations at contact
     switches, so nothing can stall at a seat impact.  Exudyn's explicit solvers
@@ -95,7 +94,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         ``"dopri5"`` (default), ``"rk44"`` or ``"generalized_alpha"`` (module docstring).
     step_angle : float, optional
         Cam angle per (largest) time step [rad].  Default: the contact law's
-        ``default_step_angle`` (0.02 deg for the transient EHL law) or 1 deg; the step is
+        ``default_step_angle`` (0.1 deg for the transient EHL law) or 1 deg; the step is
         also capped by the stiffest chain mode (module docstring), which decides for the
         ``hertz`` law.
     output_angle : float, optional

@@ -10,6 +10,7 @@ from contact.asperity import (
     asperity_area_fraction,
     asperity_pressure,
     asperity_pressure_derivative,
+    asperity_pressure_with_derivative,
     gt_integral,
 )
 
@@ -79,3 +80,16 @@ def test_fast_table_matches_the_closed_form(n):
 
     lam = np.linspace(-13.0, 15.0, 20001)
     np.testing.assert_allclose(gt_integral_fast(n, lam), gt_integral(n, lam), rtol=5e-9, atol=0)
+
+
+def test_pressure_with_derivative_from_one_look_up():
+    """One table look-up gives p_a to 5e-9 and dp_a/dh to 1e-6 of the closed forms (-2.5 K F_3/2 / sigma),
+    from -3.5 sigma to 8 sigma and beyond the table (exact branch)."""
+    surfaces = Surfaces(roughness=0.2e-6, asperity_density=1e10, asperity_radius=5e-6)
+    h = np.linspace(-3.5, 9.0, 2001) * surfaces.roughness
+    value, slope = asperity_pressure_with_derivative(h, surfaces, 2.3e11)
+    np.testing.assert_allclose(value, asperity_pressure(h, surfaces, 2.3e11), rtol=5e-9)
+    exact = -2.5 * gt_integral(1.5, h / surfaces.roughness)
+    exact *= asperity_pressure(0.0, surfaces, 2.3e11) / gt_integral(2.5, 0.0) / surfaces.roughness
+    np.testing.assert_allclose(slope, exact, rtol=1e-6)
+    np.testing.assert_allclose(slope, asperity_pressure_derivative(h, surfaces, 2.3e11), rtol=1e-6)

@@ -97,6 +97,17 @@ def test_step_with_load_and_with_h0(transient):
     assert transient.time == pytest.approx(4e-5)
 
 
+def test_step_without_load_stiffness_gives_the_same_film():
+    """load_stiffness=False skips one linear solve per step: same film, load_stiffness None."""
+    films = []
+    for flag in (True, False):
+        contact = TransientLineContact(E_RED, OIL, nodes=128, load_stiffness=flag)
+        contact.initialise(RADIUS, 1.0, load_per_length=LOAD)
+        films.append(contact.step(2e-5, radius=RADIUS, entrainment_speed=0.9, load_per_length=1.1 * LOAD))
+    np.testing.assert_array_equal(films[0].h, films[1].h)
+    assert films[0].load_stiffness > 0.0 and films[1].load_stiffness is None
+
+
 def test_commit_false_leaves_history_untouched(transient):
     reference = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.5, load_per_length=LOAD, commit=False)
     for _ in range(3):  # trial evaluations with other inputs

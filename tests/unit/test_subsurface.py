@@ -322,3 +322,17 @@ def test_figures_render_to_png(tmp_path):
     assert len(spike.axes) == 2 * 5 + 4   # 5 panels a row plus 2 colour bars a row
     with pytest.raises(ParameterError):
         migrating_spike_figure(x, [p], [tau], [0.0], [3])
+
+
+def test_cycle_stress_is_the_same_with_threads():
+    """The per-step maps run on a thread pool; the result is identical to the serial loop."""
+    x, p, tau = ehl_like_field(n=128)
+    scales = np.linspace(0.2, 1.0, 7)
+    angles = np.linspace(-0.3, 0.3, 7)
+    serial = cycle_stress(x, [s * p for s in scales], [s * tau for s in scales], angles, map_size=(30, 20), workers=1)
+    threaded = cycle_stress(x, [s * p for s in scales], [s * tau for s in scales], angles, map_size=(30, 20),
+                            workers=3)
+    for name, values in serial.as_dict().items():
+        np.testing.assert_array_equal(threaded.as_dict()[name], values)
+    with pytest.raises(ParameterError):
+        cycle_stress(x, [p], None, [0.0], workers=0)
