@@ -8,10 +8,14 @@ calls :meth:`EhlContact.evaluate` at every integrator stage and
 
 Scheme: load-driven transient EHL, one solve per EHL step, committed on accepted steps
 -------------------------------------------------------------------------------------
-The chain resolves its stiffest mode with steps of about 1e-6 s; the film
+The chain resolves its stiffest mode with steps of about 1e-5 s; the film
 varies on the scale of the contact transit and of the cam kinematics, 10-100x
 slower.  So the transient EHL (:class:`contact.ehl.TransientLineContact`) is
-advanced with its own step, ``ehl_step_angle`` of cam angle (default 0.2 deg),
+advanced with its own step: ``ehl_step_angle`` of cam angle (default 0.2 deg)
+within ``reversal_step_window`` (6 deg) of the entrainment reversals, where the
+squeeze film changes fastest and the minimum films occur, and ``step_growth``
+(2.5) times that elsewhere (measured at 3000 rpm, N = 256: minimum, nose and
+wind-up films within 0.2 % of the uniform 0.2 deg step at 55 % of the solves),
 and earlier whenever the contact force has changed by more than
 ``max_force_change`` since the last solve (lash take-up, impacts).  It is
 called only from ``accept_step``: trial evaluations at integrator stages never
@@ -49,7 +53,7 @@ estimate of the load (spring and inertia forces along the chain) exceeds
 ``window_load_fraction`` of its maximum.  Outside the window the film channels
 report Moes' central film for the current load and kinematics (``ehl_active``
 = 0 flags those samples) and no friction.  If the chain separates cam and
-tappet inside the window (load below 0.1 % of the estimated peak), the film is
+tappet inside the window (load below ``separation_load_fraction``, 1 %, of the estimated peak), the film is
 dropped and started again from the steady film when they touch
 (``ehl_active`` = 1, film channels then hold ``separation_gap``).
 
@@ -78,6 +82,8 @@ from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
 
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
+DEFAULT_STEP_GROWTH = 2.5
+DEFAULT_REVERSAL_STEP_WINDOW = math.radians(6.0)
 DEFAULT_FIELD_REVERSAL_WINDOW = math.radians(4.0)
 
 CHANNELS = {
@@ -114,7 +120,16 @@ class EhlContact(CamContactLaw):
     nodes : int, optional
         EHL grid size (default 256).
     ehl_step_angle : float
-        Cam angle between EHL solves [rad] (default 0.2 deg).
+        Cam angle between EHL solves within ``reversal_step_window`` of an entrainment
+        reversal [rad] (default 0.2 deg).
+    step_growth : float
+        Away from the reversals the EHL step is ``step_growth`` x ``ehl_step_angle`` [-]
+        (default 2.5; 1 for a uniform step).  The squeeze film through the reversals is
+        the fast transient (the minimum films sit 2 deg past them); on the flanks and at
+        the nose the film follows the slowly changing kinematics.
+    reversal_step_window : float
+        Half-width of the cam-angle windows around the reversals with the fine EHL step [rad]
+        (default 6 deg).
     field_every : int
         Store p(x), h(x), tau(x) every ``field_every`` EHL steps (0: never), and at every EHL step
         within ``field_reversal_window`` of an entrainment reversal.
@@ -128,6 +143,14 @@ class EhlContact(CamContactLaw):
         estimated load over the window [-].
     separation_gap : float
         Film value reported while cam and tappet are apart [m] (default 5 um).
+    separation_load_fraction : float
+        Below this fraction of the estimated peak load the contact counts as separated (film
+        dropped, ``separation_gap`` reported, restarted from the steady film on contact) [-]
+        (default 0.01).  With 0.001 a single solve at the unloading edge of a cam-tappet jump
+        (33 N/m) took 270 Newton iterations and 16 substeps.
+    newton_tolerance : float
+        Newton tolerance of the transient EHL solves [-] (default 1e-4; against 1e-6 the minimum,
+        nose and reversal films change by < 0.05 % at 40 % fewer iterations).
     scheme : str
         Time discretisation of the EHL: ``"bdf2"`` (default) or ``"euler"``.
     max_force_change : float
@@ -143,16 +166,24 @@ class EhlContact(CamContactLaw):
     film -0.03 %, maximum coefficient of friction -2.4 %, at 4400 instead of 18200 chain steps (the
     stability bound alone, 0.12 deg, lets EHL steps stretch to 0.24 deg: h_min +0.9 %)."""
 
-    def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, field_every=5,
-                 window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, scheme="bdf2",
+    def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, step_growth=DEFAULT_STEP_GROWTH,
+                 reversal_step_window=DEFAULT_REVERSAL_STEP_WINDOW, field_every=5,
+                 window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, separation_load_fraction=0.01,
+                 newton_tolerance=1e-4, scheme="bdf2",
                  max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW):
         self.params = params
         self.nodes = 256 if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
         self.ehl_step_angle = check.in_range("ehl_step_angle", ehl_step_angle, "rad", 1e-6, math.radians(2.0))
+        self.step_growth = check.in_range("step_growth", step_growth, "-", 1.0, 10.0)
+        self.reversal_step_window = check.in_range("reversal_step_window", reversal_step_window, "rad", 0.0,
+                                                   math.pi)
         self.field_every = int(check.in_range("field_every", field_every, "-", 0, 10**6))
         self.window_load_fraction = check.in_range("window_load_fraction", window_load_fraction, "-", 1e-4, 0.5)
         self.domain_factor = check.in_range("domain_factor", domain_factor, "-", 2.0, 50.0)
         self.separation_gap = check.positive("separation_gap", separation_gap, "m")
+        self.separation_load_fraction = check.in_range("separation_load_fraction", separation_load_fraction, "-",
+                                                       1e-5, 0.2)
+        self.newton_tolerance = check.in_range("newton_tolerance", newton_tolerance, "-", 1e-10, 1e-2)
         self.scheme = check.choice("scheme", scheme, ("euler", "bdf2"))
         self.max_force_change = check.in_range("max_force_change", max_force_change, "-", 1e-3, 10.0)
         self.field_reversal_window = check.in_range("field_reversal_window", field_reversal_window, "rad", 0.0,
@@ -191,7 +222,8 @@ class EhlContact(CamContactLaw):
         self._window, self._domain = self._plan_window(context.params, context.cam_speed)
         self._solver = TransientLineContact(self.reduced_modulus, self.lubricant, nodes=self.nodes,
                                             domain=self._domain, surfaces=self.surfaces, scheme=self.scheme,
-                                            load_stiffness=False)  # the load-driven coupling never uses it
+                                            load_stiffness=False,  # the load-driven coupling never uses it
+                                            tolerance=self.newton_tolerance)
 
     def finish(self):
         if self.error is not None:
@@ -199,9 +231,11 @@ class EhlContact(CamContactLaw):
 
     def describe(self) -> dict:
         return {"name": self.name, "type": type(self).__name__, "nodes": self.nodes,
-                "ehl_step_angle": self.ehl_step_angle, "field_every": self.field_every,
+                "ehl_step_angle": self.ehl_step_angle, "step_growth": self.step_growth,
+                "reversal_step_window": self.reversal_step_window, "field_every": self.field_every,
                 "window_load_fraction": self.window_load_fraction, "domain_factor": self.domain_factor,
-                "separation_gap": self.separation_gap, "dry_law": self.dry.describe(),
+                "separation_gap": self.separation_gap, "separation_load_fraction": self.separation_load_fraction,
+                "newton_tolerance": self.newton_tolerance, "dry_law": self.dry.describe(),
                 "window": list(getattr(self, "_window", (None, None))),
                 "domain": list(getattr(self, "_domain", (None, None))),
                 "ehl_solves": self.solves, "accepted_steps": self.accepted_steps,
@@ -236,8 +270,13 @@ class EhlContact(CamContactLaw):
                     / (math.pi * self.reduced_modulus))
         half = self.domain_factor * float(b[inside].max())
         self._force_floor = 0.05 * peak
-        self._load_floor = 1e-3 * peak / self.width
+        self._load_floor = self.separation_load_fraction * peak / self.width
         return window, (-half, half)
+
+    def step_angle_at(self, cam_angle) -> float:
+        """EHL step [rad] at a cam angle: fine near the entrainment reversals, ``step_growth`` x coarser elsewhere."""
+        near = any(abs(wrap_angle(cam_angle - r)) <= self.reversal_step_window for r in self._reversals)
+        return self.ehl_step_angle if near else self.ehl_step_angle * self.step_growth
 
     def _in_window(self, cam_angle):
         wrapped = (cam_angle + math.pi) % (2.0 * math.pi) - math.pi
@@ -310,7 +349,7 @@ class EhlContact(CamContactLaw):
             self._commit(time, theta, solution, us)
             return
         elapsed = time - self._last_solve
-        due = elapsed >= self.ehl_step_angle / self.cam_speed * (1.0 - 1e-9)
+        due = elapsed >= self.step_angle_at(theta) / self.cam_speed * (1.0 - 1e-9)
         strays = abs(force - self._last_force) > self.max_force_change * max(self._last_force, self._force_floor)
         if not (due or strays):
             return

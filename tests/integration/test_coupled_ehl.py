@@ -11,6 +11,7 @@ import pytest
 
 import vtmodel
 from contact.ehl import solve_steady
+from contact.errors import ParameterError
 from vtmodel import engines
 from vtmodel.cam import reversal_angles
 from vtmodel.coupling import CHANNELS, EhlContact
@@ -57,7 +58,7 @@ def test_low_speed_nose_film_matches_the_steady_solver(low_speed):
     params, law, _ = low_speed
     angles = np.array([wrapped_angle(theta) for theta, _, _ in law.record])
     nearest = int(np.argmin(np.abs(angles)))
-    assert abs(angles[nearest]) < math.radians(0.5)
+    assert abs(angles[nearest]) <= 0.5 * law.step_angle_at(0.0) * 1.01  # within half an EHL step of the nose
     _, _, coupled = law.record[nearest]
     steady = solve_steady(coupled.load_per_length, coupled.radius, params.reduced_modulus,
                           coupled.entrainment_speed, params.lubricant, surfaces=params.surfaces,
@@ -68,11 +69,12 @@ def test_low_speed_nose_film_matches_the_steady_solver(low_speed):
 
 
 def test_the_ehl_carries_the_force_the_chain_feels(low_speed, rated):
-    """At every EHL solve the film + asperity load equals the chain's cam-tappet force (load balance 1e-6)."""
+    """At every EHL solve the film + asperity load equals the chain's cam-tappet force, to the Newton tolerance
+    of the load balance (law.newton_tolerance, default 1e-4 relative; measured up to 4e-6)."""
     for _, law, _ in (low_speed, rated):
         assert len(law.record) > 50
         for _, chain_force, solution in law.record:
-            assert solution.load_per_length * law.width == pytest.approx(chain_force, rel=1e-6)
+            assert solution.load_per_length * law.width == pytest.approx(chain_force, rel=law.newton_tolerance)
 
 
 def test_result_channels_are_complete_finite_and_consistent(rated):
@@ -122,7 +124,8 @@ def test_friction_is_lowest_on_the_flanks_and_highest_between_the_reversals(rate
 
 
 def test_quick_scenario_regression(rated):
-    """Key scalars of the quick run of the paper's engine at 3600 rpm (256 nodes, 0.5 deg EHL steps).
+    """Key scalars of the quick run of the paper's engine at 3600 rpm (256 nodes, 0.5 deg EHL steps near the
+    reversals, 1.25 deg elsewhere).
 
     Reference values from this code at commit time; tolerances allow for integrator and BLAS round-off, not for
     changes of the physics: films +-10 %, peak pressure +-5 %, maximum coefficient of friction +-20 %, friction
@@ -143,14 +146,14 @@ def test_quick_scenario_regression(rated):
     assert summary.valve_seating_velocity == pytest.approx(REFERENCE["seating_velocity"], rel=0.10)
 
 
-REFERENCE = {
-    "film_min": 39.8e-9,
-    "film_wind_up": 39.8e-9,
-    "film_unwind": 40.1e-9,
-    "pressure_max": 0.316e9,
-    "friction_coefficient_max": 0.0468,
-    "friction_energy": 63.6e-3,
-    "seating_velocity": -0.189,
+REFERENCE = {  # session 2 (C++ chain, 0.1 deg chain step, EHL step growth 2.5, Newton 1e-4); session 1 in brackets
+    "film_min": 39.5e-9,  # (39.8)
+    "film_wind_up": 39.9e-9,  # (39.8)
+    "film_unwind": 39.5e-9,  # (40.1)
+    "pressure_max": 0.315e9,  # (0.316)
+    "friction_coefficient_max": 0.0469,  # (0.0468)
+    "friction_energy": 63.6e-3,  # (63.6)
+    "seating_velocity": -0.186,  # (-0.189)
 }
 
 
@@ -199,3 +202,17 @@ def test_report_command_rebuilds_the_figures_and_stress_maps_from_the_file(rated
                      "squeeze_cave.png", "reversal_sequence.png"):
         assert expected in names
     assert any(name.startswith("stress_map") for name in names)
+
+
+def test_ehl_step_is_fine_near_the_reversals_only(rated):
+    """ehl_step_angle within reversal_step_window of each reversal, step_growth x it elsewhere; bad values refused."""
+    params, law, _ = rated
+    for reversal in reversal_angles(params.cam.law, params.cam.base_radius):
+        assert law.step_angle_at(reversal) == law.ehl_step_angle
+        assert law.step_angle_at(reversal + 0.99 * law.reversal_step_window) == law.ehl_step_angle
+    assert law.step_angle_at(0.0) == pytest.approx(law.step_growth * law.ehl_step_angle)
+    assert law.step_growth == 2.5
+    for bad in ({"step_growth": 0.5}, {"reversal_step_window": -0.1}, {"newton_tolerance": 0.5},
+                {"separation_load_fraction": 0.0}):
+        with pytest.raises(ParameterError):
+            RecordingEhl(params, **bad)
