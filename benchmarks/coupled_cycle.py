@@ -1,7 +1,8 @@
 """Benchmark: one camshaft revolution of the paper's engine at 3000 engine rpm, coupled with the transient EHL.
 
 Prints, for N = 256 and 512 EHL nodes: wall time, chain steps, EHL solves (and per chain step), and the
-minimum film against a run refined 2x in time (EHL step) and space (nodes).  Target (issue 5): under 3 s at
+minimum film against a run refined 2x in time (EHL step: 0.1 deg near the reversals and 0.25 deg elsewhere
+instead of 0.2 and 0.5) and space (nodes).  Target (issue 5): under 3 s at
 N = 256 on 2 cores, with h_min within 3 % of the refined run.  Timing decides nothing in the tests.
 
 Run: python benchmarks/coupled_cycle.py [--quick]
@@ -23,9 +24,34 @@ from vtmodel.coupling import DEFAULT_EHL_STEP_ANGLE, EhlContact
 from vtmodel.scenario import wrapped_angle
 
 
+class _TimedEhl(EhlContact):
+    """The EHL law with wall clocks on its transient solves and on the stored-field (stress) post-processing."""
+
+    def setup(self, context):
+        super().setup(context)
+        self.solve_time = 0.0
+        step = self._solver.step
+
+        def timed(*args, **kwargs):
+            start = time.perf_counter()
+            try:
+                return step(*args, **kwargs)
+            finally:
+                self.solve_time += time.perf_counter() - start
+
+        self._solver.step = timed
+
+    def stored_fields(self, **options):
+        start = time.perf_counter()
+        try:
+            return super().stored_fields(**options)
+        finally:
+            self.fields_time = time.perf_counter() - start
+
+
 def run(nodes, step_angle, rpm=3000.0):
     params = engines.get()
-    law = EhlContact(params, nodes=nodes, ehl_step_angle=step_angle)
+    law = _TimedEhl(params, nodes=nodes, ehl_step_angle=step_angle)
     start = time.perf_counter()
     results = vtmodel.simulate(params, engine_speed_rpm=rpm, contact=law, revolutions=1.0)
     wall = time.perf_counter() - start
@@ -36,6 +62,7 @@ def run(nodes, step_angle, rpm=3000.0):
     near = active & (np.abs(angle - reversal) < math.radians(5.0))
     return {
         "wall": wall, "steps": results.metadata["statistics"]["steps"], "solves": law.solves,
+        "ehl_time": law.solve_time, "stress_time": getattr(law, "fields_time", 0.0),
         "h_min": float(results.film_thickness_min[active].min()),
         "h_nose": float(np.median(results.film_thickness_central[nose])),
         "h_reversal": float(results.film_thickness_min[near].min()),
@@ -56,6 +83,10 @@ def main(argv=None):
               f"{base['wall'] / max(base['solves'], 1) * 1e3:.1f} ms per solve incl. chain), "
               f"h_min {base['h_min'] * 1e9:.2f} nm, nose h_c {base['h_nose'] * 1e9:.2f} nm, "
               f"wind-up reversal h_min {base['h_reversal'] * 1e9:.2f} nm")
+        other = base["wall"] - base["ehl_time"] - base["stress_time"]
+        print(f"    where the time goes: transient EHL solves {base['ehl_time']:.2f} s "
+              f"({base['ehl_time'] / max(base['solves'], 1) * 1e3:.1f} ms each), stored fields and subsurface "
+              f"stress {base['stress_time']:.2f} s, chain and the rest {other:.2f} s")
         if args.quick:
             continue
         fine = run(2 * nodes, 0.5 * DEFAULT_EHL_STEP_ANGLE)

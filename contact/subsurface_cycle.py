@@ -371,9 +371,14 @@ class CycleStress:
 
 
 def _workers(workers, steps):
-    """Threads for the per-step maps: ``workers``, or the CPU count (at most 4), never more than steps."""
+    """Threads for the per-step maps: ``workers``, or the CPUs available to the process (at most 4), never more
+    than steps."""
     if workers is None:
-        workers = min(os.cpu_count() or 1, 4)
+        try:
+            available = len(os.sched_getaffinity(0))  # CPUs this process may use (affinity, cgroups)
+        except AttributeError:  # not on every platform
+            available = os.cpu_count() or 1
+        workers = min(available, 4)
     if isinstance(workers, bool) or int(workers) != workers or workers < 1:
         raise ParameterError("workers", workers, "-", "an integer >= 1 (or None)")
     return max(1, min(int(workers), steps))

@@ -154,8 +154,17 @@ class CamContactLaw:
         raise NotImplementedError
 
     def has_symbolic_forces(self) -> bool:
-        """Whether :meth:`symbolic_forces` is implemented (the chain then evaluates the law in C++)."""
-        return type(self).symbolic_forces is not CamContactLaw.symbolic_forces
+        """Whether :meth:`symbolic_forces` is implemented for this law's :meth:`evaluate`.
+
+        True only if the class that defines ``symbolic_forces`` is the class that defines
+        ``evaluate`` or a subclass of it: a subclass that overrides ``evaluate`` alone would
+        otherwise run its parent's law in C++ (it falls back to the Python user function).
+        """
+        def owner(name):
+            return next(cls for cls in type(self).__mro__ if name in vars(cls))
+
+        symbolic = owner("symbolic_forces")
+        return symbolic is not CamContactLaw and issubclass(symbolic, owner("evaluate"))
 
     def symbolic_forces(self, esym, approach, approach_rate):
         """The forces of :meth:`evaluate` as Exudyn symbolic expressions (optional).

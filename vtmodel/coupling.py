@@ -78,7 +78,7 @@ from contact.ehl import TransientLineContact, moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
 
-from .cam import reversal_angles, wrap_angle
+from .cam import reversal_angles
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
 
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
@@ -108,6 +108,11 @@ CHANNELS = {
     "ehl_load": "N",
     "rigid_separation": "m",
 }
+
+
+def _wrapped(angle: float) -> float:
+    """A scalar angle wrapped to [-pi, pi) [rad] (math, not numpy: called at every chain step)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class EhlContact(CamContactLaw):
@@ -275,12 +280,11 @@ class EhlContact(CamContactLaw):
 
     def step_angle_at(self, cam_angle) -> float:
         """EHL step [rad] at a cam angle: fine near the entrainment reversals, ``step_growth`` x coarser elsewhere."""
-        near = any(abs(wrap_angle(cam_angle - r)) <= self.reversal_step_window for r in self._reversals)
+        near = any(abs(_wrapped(cam_angle - r)) <= self.reversal_step_window for r in self._reversals)
         return self.ehl_step_angle if near else self.ehl_step_angle * self.step_growth
 
     def _in_window(self, cam_angle):
-        wrapped = (cam_angle + math.pi) % (2.0 * math.pi) - math.pi
-        return self._window[0] <= wrapped <= self._window[1]
+        return self._window[0] <= _wrapped(cam_angle) <= self._window[1]
 
     # ---------------------------------------------------------------- forces
     def _dry_force(self, approach, rate):
@@ -366,8 +370,10 @@ class EhlContact(CamContactLaw):
                 f"EHL film thickness fell below -3 sigma (h_min = {solution.h_min:.3e} m at cam angle "
                 f"{math.degrees(theta):.2f} deg): the grid ({self.nodes} nodes over {self._domain[1] * 2e3:.3f} mm, "
                 f"{solution.nodes_per_half_width:.1f} nodes per Hertz semi-width) or the EHL step "
-                f"({math.degrees(self.ehl_step_angle):.2f} deg) is too coarse; refine nodes or ehl_step_angle",
-                inputs={"time": time, "cam_angle": theta, "nodes": self.nodes, "ehl_step_angle": self.ehl_step_angle},
+                f"({math.degrees(self.step_angle_at(theta)):.2f} deg here) is too coarse; refine nodes or "
+                f"ehl_step_angle",
+                inputs={"time": time, "cam_angle": theta, "nodes": self.nodes,
+                        "ehl_step_angle": self.step_angle_at(theta)},
                 state={"h_min": solution.h_min, "h_central": solution.h_central, "p_max": solution.p_max})
         self.solves += 1
         self._ehl_steps += 1
@@ -398,7 +404,7 @@ class EhlContact(CamContactLaw):
             "ehl_load": self._last_force,
             "rigid_separation": solution.h0,
         }
-        near_reversal = any(abs(wrap_angle(theta - r)) <= self.field_reversal_window for r in self._reversals)
+        near_reversal = any(abs(_wrapped(theta - r)) <= self.field_reversal_window for r in self._reversals)
         if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal):
             if self.field_x is None:
                 self.field_x = np.array(solution.x)

@@ -175,7 +175,9 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     if step_fraction is None:
         fraction = STABILITY_FRACTION_ADAPTIVE if integrator == "dopri5" else STABILITY_FRACTION
     else:
-        fraction = check.in_range("step_fraction", step_fraction, "-", 1e-3, 3.0 if integrator == "dopri5" else 10.0)
+        # explicit stability limits: DOPRI5 3.3 / omega_max, RK4 2.8 / omega_max; generalized-alpha is implicit
+        limit = {"dopri5": 3.0, "rk44": 2.5}.get(integrator, 10.0)
+        fraction = check.in_range("step_fraction", step_fraction, "-", 1e-3, limit)
     step = min(step_angle / omega, fraction / omega_max)
     steps = max(int(math.ceil(end_time / step - 1e-9)), 1)
     step = end_time / steps

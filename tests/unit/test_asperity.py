@@ -84,9 +84,9 @@ def test_fast_table_matches_the_closed_form(n):
 
 def test_pressure_with_derivative_from_one_look_up():
     """One table look-up gives p_a to 5e-9 and dp_a/dh to 1e-6 of the closed forms (-2.5 K F_3/2 / sigma),
-    from -3.5 sigma to 8 sigma and beyond the table (exact branch)."""
+    from -3.5 sigma to 9 sigma, and beyond the table's [-12, 14) (the exact branch)."""
     surfaces = Surfaces(roughness=0.2e-6, asperity_density=1e10, asperity_radius=5e-6)
-    h = np.linspace(-3.5, 9.0, 2001) * surfaces.roughness
+    h = np.concatenate([[-13.0, -12.5], np.linspace(-3.5, 9.0, 2001), [14.0, 15.0]]) * surfaces.roughness
     value, slope = asperity_pressure_with_derivative(h, surfaces, 2.3e11)
     np.testing.assert_allclose(value, asperity_pressure(h, surfaces, 2.3e11), rtol=5e-9)
     exact = -2.5 * gt_integral(1.5, h / surfaces.roughness)

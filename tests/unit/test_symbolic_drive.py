@@ -65,13 +65,14 @@ def test_symbolic_tree_equals_the_numpy_evaluation():
         assert expression.Evaluate() == pytest.approx(2.0 * fitted(theta)[0], rel=1e-12, abs=1e-18)
 
 
-def test_wrapped_angle():
+@pytest.mark.parametrize("start", [-math.pi, -2.5, 0.4, 7.0])
+def test_wrapped_angle(start):
     """theta(t) = start + omega t, wrapped to [-pi, pi)."""
     time = esym.Real("test_time", 0.0)
-    expression = symbolic_wrapped_angle(esym, time, 10.0, -math.pi)
+    expression = symbolic_wrapped_angle(esym, time, 10.0, start)
     for t in (0.0, 0.1, 0.3, 0.7, 2.0):
         time.SetValue(t)
-        expected = (-math.pi + 10.0 * t + math.pi) % (2 * math.pi) - math.pi
+        expected = (start + 10.0 * t + math.pi) % (2 * math.pi) - math.pi
         assert expression.Evaluate() == pytest.approx(expected, abs=1e-12)
 
 
@@ -146,3 +147,37 @@ def test_demanding_the_symbolic_cam_where_impossible_is_a_named_error():
     assert results.metadata["statistics"]["cam_contact"].startswith("Python")
     with pytest.raises(ParameterError, match="symbolic_cam"):
         vtmodel.simulate(engines.get(), engine_speed_rpm=3000, symbolic_cam="yes", revolutions=0.05)
+
+
+def test_cam_side_lash_two_revolutions_and_a_late_start_agree_with_python():
+    """ohc_bucket (0.2 mm lash at the cam, bore friction), two revolutions from -2.5 rad, 3000 rpm: the symbolic
+    and the Python run agree in peak valve velocity (1e-4), peak cam force (5e-3) and events."""
+    params = engines.get("ohc_bucket")
+    options = {"engine_speed_rpm": 3000, "revolutions": 2, "start_angle": -2.5}
+    fast = vtmodel.simulate(params, **options)
+    slow = vtmodel.simulate(params, **options, symbolic_cam=False)
+    assert fast.metadata["statistics"]["cam_contact"].startswith("symbolic")
+    assert fast.metadata["statistics"]["cam_drive_error"] < 1e-9
+    assert fast.valve_velocity.max() == pytest.approx(slow.valve_velocity.max(), rel=1e-4)
+    assert fast.cam_contact_force.max() == pytest.approx(slow.cam_contact_force.max(), rel=5e-3)
+    assert [e.kind for e in fast.events] == [e.kind for e in slow.events]
+
+
+def test_a_subclass_that_changes_evaluate_runs_in_python():
+    """A law whose evaluate() differs from the parent's symbolic form must not run the parent's law in C++."""
+
+    class Stiffer(HertzContact):
+        def evaluate(self, *args):
+            normal, friction = super().evaluate(*args)
+            return 2.0 * normal, friction
+
+    class Same(HertzContact):
+        pass
+
+    params = engines.get()
+    stiffer = Stiffer.from_parameters(params)
+    assert not stiffer.has_symbolic_forces() and Same.from_parameters(params).has_symbolic_forces()
+    results = vtmodel.simulate(params, engine_speed_rpm=3000, contact=stiffer, revolutions=0.6)
+    assert results.metadata["statistics"]["cam_contact"].startswith("Python")
+    with pytest.raises(ParameterError, match="symbolic_cam"):
+        vtmodel.simulate(params, engine_speed_rpm=3000, contact=stiffer, revolutions=0.1, symbolic_cam=True)
