@@ -156,6 +156,9 @@ class EhlContact(CamContactLaw):
     newton_tolerance : float
         Newton tolerance of the transient EHL solves [-] (default 1e-4; against 1e-6 the minimum,
         nose and reversal films change by < 0.05 % at 40 % fewer iterations).
+    stress_workers : int, optional
+        Threads for the subsurface stress maps after the run (default: the CPUs available, at
+        most 4; sweeps running one process per core pass 1).
     scheme : str
         Time discretisation of the EHL: ``"bdf2"`` (default) or ``"euler"``.
     max_force_change : float
@@ -174,7 +177,7 @@ class EhlContact(CamContactLaw):
     def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, step_growth=DEFAULT_STEP_GROWTH,
                  reversal_step_window=DEFAULT_REVERSAL_STEP_WINDOW, field_every=5,
                  window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, separation_load_fraction=0.01,
-                 newton_tolerance=1e-4, scheme="bdf2",
+                 newton_tolerance=1e-4, stress_workers=None, scheme="bdf2",
                  max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW):
         self.params = params
         self.nodes = 256 if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
@@ -189,6 +192,10 @@ class EhlContact(CamContactLaw):
         self.separation_load_fraction = check.in_range("separation_load_fraction", separation_load_fraction, "-",
                                                        1e-5, 0.2)
         self.newton_tolerance = check.in_range("newton_tolerance", newton_tolerance, "-", 1e-10, 1e-2)
+        if stress_workers is not None and (isinstance(stress_workers, bool) or int(stress_workers) != stress_workers
+                                           or stress_workers < 1):
+            raise ParameterError("stress_workers", stress_workers, "-", "an integer >= 1 or None")
+        self.stress_workers = None if stress_workers is None else int(stress_workers)
         self.scheme = check.choice("scheme", scheme, ("euler", "bdf2"))
         self.max_force_change = check.in_range("max_force_change", max_force_change, "-", 1e-3, 10.0)
         self.field_reversal_window = check.in_range("field_reversal_window", field_reversal_window, "rad", 0.0,
@@ -240,7 +247,8 @@ class EhlContact(CamContactLaw):
                 "reversal_step_window": self.reversal_step_window, "field_every": self.field_every,
                 "window_load_fraction": self.window_load_fraction, "domain_factor": self.domain_factor,
                 "separation_gap": self.separation_gap, "separation_load_fraction": self.separation_load_fraction,
-                "newton_tolerance": self.newton_tolerance, "dry_law": self.dry.describe(),
+                "newton_tolerance": self.newton_tolerance, "stress_workers": self.stress_workers,
+                "dry_law": self.dry.describe(),
                 "window": list(getattr(self, "_window", (None, None))),
                 "domain": list(getattr(self, "_domain", (None, None))),
                 "ehl_solves": self.solves, "accepted_steps": self.accepted_steps,
@@ -466,7 +474,8 @@ class EhlContact(CamContactLaw):
             total_p = out["pressure"] + out["p_asperity"]
             total_tau = out["tau_viscous"] + out["tau_boundary"]
             summary = cycle_stress(out["x"], total_p, total_tau, out["cam_angle"],
-                                   poisson_ratio=self.params.tappet.material.poisson_ratio, map_size=(120, 60))
+                                   poisson_ratio=self.params.tappet.material.poisson_ratio, map_size=(120, 60),
+                                   workers=self.stress_workers)
             for name, values in summary.as_dict().items():
                 if name == "cam_angle":
                     continue

@@ -455,6 +455,28 @@ def _failure_record(case: Case, error: BaseException, tb: str, elapsed: float | 
     }
 
 
+def _accepts(function, name) -> bool:
+    import inspect
+
+    try:
+        return name in inspect.signature(function).parameters
+    except (TypeError, ValueError):
+        return False
+
+
+def _in_dask_worker() -> bool:
+    """Whether this code runs inside a Dask worker (which already uses one process per core)."""
+    try:
+        from distributed import get_worker
+    except ImportError:
+        return False
+    try:
+        get_worker()
+    except ValueError:
+        return False
+    return True
+
+
 def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_files: bool = False) -> dict:
     """Run one case, write its results and record atomically, return the record (never raises for the case).
 
@@ -494,8 +516,12 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_
         params = case.parameters()
         if case.contact in CONTACT_PROVIDERS:
             importlib.import_module(CONTACT_PROVIDERS[case.contact])
-        results = _resolve_simulate(simulate)(params, engine_speed_rpm=case.engine_speed_rpm, contact=case.contact,
-                                             **{k: _python_value(v) for k, v in case.settings})
+        settings = {k: _python_value(v) for k, v in case.settings}
+        run = _resolve_simulate(simulate)
+        if case.contact == "ehl" and _in_dask_worker() and _accepts(run, "contact_options"):
+            # one worker process per core already: no extra threads for the stress post-processing
+            settings["contact_options"] = {"stress_workers": 1, **(settings.get("contact_options") or {})}
+        results = run(params, engine_speed_rpm=case.engine_speed_rpm, contact=case.contact, **settings)
         summary = summarize_results(results, params=params, engine_speed_rpm=case.engine_speed_rpm)
         results.save(str(tmp))
         os.replace(tmp, final)

@@ -18,6 +18,7 @@ import h5py
 import numpy as np
 import pytest
 
+import vtmodel
 from contact.errors import SimulationError
 from vtmodel import cli, engines, sweep, sweep_analysis, sweep_cli
 
@@ -318,3 +319,6 @@ def test_real_ehl_sweep_on_two_workers(client, tmp_path):
     assert fast["film_thickness_min"] > slow["film_thickness_min"]  # faster entrainment, thicker film
     files = sweep_analysis.plot_sweep(tmp_path, tmp_path / "plots")
     assert "film_thickness.png" in {p.name for p in files}
+    # inside a Dask worker (one process per core) the stress post-processing runs on one thread
+    results = vtmodel.load_results(tmp_path / report.records[cases[0].key]["results_file"])
+    assert results.metadata["contact_law"]["stress_workers"] == 1
