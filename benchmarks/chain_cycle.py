@@ -10,6 +10,7 @@ Rows:
   default            symbolic (C++) cam contact with the driven cam coordinate, DOPRI5, step bound 2/omega_max
   python cam         the same with the cam contact as a Python user function (the law's evaluate)
   0.02 deg           the default with the step bound of the first version (0.02 deg of cam)
+  rk44 fast          explicit RK4, fixed step 2.5/omega_max (4 stages a step, no error control)
   galpha fast        implicit generalized-alpha, fixed step 2/omega_max (cheaper per step, less accurate)
 
 Timing never decides a test.
@@ -32,6 +33,7 @@ ROWS = (
     ("default", {}),
     ("python cam", {"symbolic_cam": False}),
     ("0.02 deg", {"step_angle": math.radians(0.02)}),
+    ("rk44 fast", {"integrator": "rk44", "step_fraction": 2.5}),
     ("galpha fast", {"integrator": "generalized_alpha", "step_fraction": 2.0}),
 )
 

@@ -43,6 +43,7 @@ import math
 import subprocess
 import sys
 import time as clock
+import weakref
 from pathlib import Path
 
 import numpy as np
@@ -205,7 +206,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     mbs.Assemble()
 
     settings = _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file,
-                         params.cam.law.max_lift, verbose)
+                         _max_lift(params.cam.law), verbose)
     settings.solution.sensors.writePeriod = output_period
     _apply_overrides(settings.timeIntegration, exudyn_settings or {})
     solver_type = {"rk44": exu.DynamicSolverType.RK44, "dopri5": exu.DynamicSolverType.DOPRI5,
@@ -237,19 +238,11 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         raise SimulationError(f"simulation stopped at t = {recorder.last_time:g} s before {end_time:g} s")
     if recorder.times[-1] < recorder.last_time:
         recorder.record_state(recorder.last_time)
-    drive_error = None
-    if chain.cam_node is not None:
-        lift = params.cam.law.lift(start_angle + omega * np.asarray(recorder.times))
-        drive_error = float(np.max(np.abs(np.asarray(recorder.cam_lift) - lift)))
-        allowed = CAM_DRIVE_TOLERANCE * (1.0 if integrator == "dopri5" else 10.0)
-        if not drive_error <= allowed:
-            raise SimulationError(f"the driven cam coordinate left the cam lift by {drive_error:.3g} m (allowed "
-                                  f"{allowed:g} m with {integrator}): tighten the tolerance or the step")
     statistics = {"wall_time": wall, "steps": int(recorder.steps), "time_step": step,
                   "highest_natural_frequency": omega_max, "end_time": end_time,
                   "cam_contact": "symbolic (C++)" if chain.cam_node is not None else "Python user function",
                   "recording": "Exudyn sensors" if in_cpp else "Python post-step hook",
-                  "cam_drive_error": drive_error}
+                  "cam_drive_error": None}
     metadata = {
         "engine": params.name,
         "engine_speed_rpm": float(engine_speed_rpm),
@@ -277,6 +270,14 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         "units_note": "SI: m, s, kg, N, rad",
     }
     results = recorder.results(params, metadata, separation_threshold, float_threshold)
+    if chain.cam_node is not None:
+        # the driven cam coordinate against the cam lift at every sample
+        drive_error = float(np.max(np.abs(np.asarray(recorder.cam_lift) - results.cam_lift)))
+        allowed = CAM_DRIVE_TOLERANCE * (1.0 if integrator == "dopri5" else 10.0)
+        if not drive_error <= allowed:
+            raise SimulationError(f"the driven cam coordinate left the cam lift by {drive_error:.3g} m (allowed "
+                                  f"{allowed:g} m with {integrator}): tighten the tolerance or the step")
+        results.metadata["statistics"]["cam_drive_error"] = drive_error
     if hasattr(law, "stored_fields"):  # distributions the contact law kept (EHL fields, stress summary)
         results.attach_fields(*law.stored_fields())
     return results
@@ -360,6 +361,8 @@ class _Recorder:
         return (time, theta, approach, rate, radius, u, us, self.model.cam_width)
 
     def record_state(self, time):
+        if isinstance(self.q, np.ndarray):  # sensor samples so far (a final sample is added after them)
+            self.q, self.v, self.a = list(self.q), list(self.v), list(self.a)
         q, v, a = self._state()
         if not self.law.needs_step_hook or not self.times:
             self.last_forces = self.law.evaluate(*self._contact_arguments(time, q, v))
@@ -404,7 +407,7 @@ class _Recorder:
         if not (len(force) == len(time) and all(len(c) == len(time) for row in data for c in row)):
             raise SimulationError("the Exudyn sensors stored different numbers of samples")
         self.times = list(time)
-        self.q, self.v, self.a = list(q[:, :n]), list(v[:, :n]), list(a[:, :n])
+        self.q, self.v, self.a = q[:, :n], v[:, :n], a[:, :n]  # 2-D arrays (results() takes both forms)
         self.cam_lift = list(q[:, n])
         self.cam = [(float(f), 0.0) for f in force]
         self.extra = [() for _ in self.times]
@@ -439,9 +442,8 @@ class _Recorder:
     def results(self, params, metadata, threshold, float_threshold) -> Results:
         model = self.model
         time = np.asarray(self.times)
-        q = np.vstack(self.q)
-        v = np.vstack(self.v)
-        a = np.vstack(self.a)
+        q, v, a = (values if isinstance(values, np.ndarray) else np.vstack(values)
+                   for values in (self.q, self.v, self.a))
         cam_forces = np.asarray(self.cam, dtype=float).reshape(-1, 2)
         scales = np.array([body.scale for body in model.bodies])
         z, zd, zdd = q * scales, v * scales, a * scales
@@ -514,10 +516,29 @@ def _chain_description(model) -> dict:
     }
 
 
+_PROFILES = weakref.WeakKeyDictionary()
+_MAX_LIFTS = weakref.WeakKeyDictionary()
+
+
+def _max_lift(cam) -> float:
+    """The cam's peak lift [m], sampled once per cam object (cams are not changed after construction)."""
+    if cam not in _MAX_LIFTS:
+        _MAX_LIFTS[cam] = cam.max_lift
+    return _MAX_LIFTS[cam]
+
+
+def _profile(cam):
+    """(angles, lift, slope) of a cam at 720 angles, kept per cam object."""
+    if cam not in _PROFILES:
+        theta = np.linspace(-math.pi, math.pi, 720, endpoint=False)
+        lift, slope, _ = cam.derivatives(theta)
+        _PROFILES[cam] = (theta, lift, slope)
+    return _PROFILES[cam]
+
+
 def _geometry(params, table) -> dict:
     """What the replay needs to draw the train without the parameter objects."""
-    theta = np.linspace(-math.pi, math.pi, 720, endpoint=False)
-    lift, slope, _ = params.cam.law.derivatives(theta)
+    theta, lift, slope = _profile(params.cam.law)
     return {"base_radius": params.cam.base_radius, "cam_width": params.cam.width,
             "profile_angle": theta.tolist(), "profile_lift": lift.tolist(), "profile_slope": slope.tolist(),
             "rocker_ratio": params.rocker_ratio,

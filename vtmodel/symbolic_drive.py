@@ -224,14 +224,25 @@ def drive_acceleration(cam):
     return fitted
 
 
+_JUMPS = weakref.WeakKeyDictionary()
+
+
 def first_derivative_jumps(cam, eps=1e-9):
-    """Largest jump of s' across the cam's breakpoints [m/rad] (a driven coordinate needs s' continuous)."""
-    jumps = [0.0]
-    for b in cam.breakpoints():
-        _, left, _ = cam.derivatives(np.array([b - eps]))
-        _, right, _ = cam.derivatives(np.array([b + eps]))
-        jumps.append(abs(float(right[0] - left[0])))
-    return max(jumps)
+    """Largest jump of s' across the cam's breakpoints [m/rad] (a driven coordinate needs s' continuous).
+
+    Kept per cam object for the default ``eps``.
+    """
+    if eps == 1e-9 and cam in _JUMPS:
+        return _JUMPS[cam]
+    breaks = np.asarray(cam.breakpoints(), dtype=float)
+    if not breaks.size:
+        return 0.0
+    _, left, _ = cam.derivatives(breaks - eps)
+    _, right, _ = cam.derivatives(breaks + eps)
+    jump = float(np.max(np.abs(right - left)))
+    if eps == 1e-9:
+        _JUMPS[cam] = jump
+    return jump
 
 
 def symbolic_wrapped_angle(esym, time, cam_speed, start_angle):
