@@ -21,6 +21,7 @@ Teodorescu, M. et al. (2007) Proc. IMechE K 221, eq. (10).
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +33,20 @@ from contact import validation as check
 from contact.errors import ParameterError
 
 TWO_PI = 2.0 * math.pi
+
+_DERIVED = weakref.WeakKeyDictionary()
+
+
+def derived(cam, key, build):
+    """A quantity derived from a cam (a table, a fit, a sampled maximum), built once per cam object.
+
+    Cams are not changed after construction, so what is derived from one stays valid while it lives;
+    ``key`` names the quantity (with its options), ``build()`` makes it on first use.
+    """
+    store = _DERIVED.setdefault(cam, {})
+    if key not in store:
+        store[key] = build()
+    return store[key]
 
 
 def wrap_angle(theta):

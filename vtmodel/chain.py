@@ -40,12 +40,13 @@ closed, zero while open (no tension).
 from __future__ import annotations
 
 import math
-import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from contact.errors import ParameterError
+
+from .cam import derived
 
 TWO_PI = 2.0 * math.pi
 BORE_FRICTION_VELOCITY = 1.0e-3
@@ -62,15 +63,9 @@ def _series(first: float, second: float) -> float:
 # --- cam kinematics table -------------------------------------------------------
 
 
-_TABLES = weakref.WeakKeyDictionary()
-
-
 def cam_table(cam, samples: int = 7200) -> CamTable:
     """The :class:`CamTable` of a cam, built once per cam object and sample count."""
-    tables = _TABLES.setdefault(cam, {})
-    if samples not in tables:
-        tables[samples] = CamTable(cam, samples)
-    return tables[samples]
+    return derived(cam, ("table", samples), lambda: CamTable(cam, samples))
 
 
 class CamTable:

@@ -43,7 +43,6 @@ import math
 import subprocess
 import sys
 import time as clock
-import weakref
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +50,7 @@ import numpy as np
 from contact import validation as check
 from contact.errors import ParameterError, SimulationError
 
+from .cam import derived
 from .chain import CamDrive, add_chain_to_exudyn, build_chain_model, cam_table
 from .contact_laws import ContactContext, make_contact_law
 from .results import Results, detect_events
@@ -516,24 +516,19 @@ def _chain_description(model) -> dict:
     }
 
 
-_PROFILES = weakref.WeakKeyDictionary()
-_MAX_LIFTS = weakref.WeakKeyDictionary()
-
-
 def _max_lift(cam) -> float:
-    """The cam's peak lift [m], sampled once per cam object (cams are not changed after construction)."""
-    if cam not in _MAX_LIFTS:
-        _MAX_LIFTS[cam] = cam.max_lift
-    return _MAX_LIFTS[cam]
+    """The cam's peak lift [m], sampled once per cam object."""
+    return derived(cam, "max_lift", lambda: cam.max_lift)
 
 
 def _profile(cam):
     """(angles, lift, slope) of a cam at 720 angles, kept per cam object."""
-    if cam not in _PROFILES:
+    def build():
         theta = np.linspace(-math.pi, math.pi, 720, endpoint=False)
         lift, slope, _ = cam.derivatives(theta)
-        _PROFILES[cam] = (theta, lift, slope)
-    return _PROFILES[cam]
+        return theta, lift, slope
+
+    return derived(cam, "profile", build)
 
 
 def _geometry(params, table) -> dict:

@@ -49,12 +49,13 @@ about 1e-9 relative (tests compare with the Newton solution of
 from __future__ import annotations
 
 import math
-import weakref
 
 import numpy as np
 from numpy.polynomial import Chebyshev
 
 from contact.errors import ParameterError
+
+from .cam import derived
 
 TWO_PI = 2.0 * math.pi
 CAM_MASS = 1.0e15
@@ -201,9 +202,6 @@ def fit_function(function, breakpoints, *, relative_tolerance=1e-9, degree=8, sa
     return PiecewisePolynomial(breaks, pieces, max(errors))
 
 
-_DRIVES = weakref.WeakKeyDictionary()
-
-
 def drive_acceleration(cam):
     """The tracking drive of the cam coordinate per omega^2: s'' + n^2 s + 2 n s' [m/rad^2], n = TRACKING_RATE.
 
@@ -211,38 +209,30 @@ def drive_acceleration(cam):
     e = q - s the critically damped e'' + 2 w e' + w^2 e = 0: integration errors die out with the rate
     w [1/s].  The fit depends on the cam only, and is kept for each cam object.
     """
-    fitted = _DRIVES.get(cam)
-    if fitted is None:
-        n = TRACKING_RATE
+    n = TRACKING_RATE
 
-        def function(theta):
-            s, ds, d2s = cam.derivatives(np.asarray(theta, dtype=float))
-            return d2s + n * n * s + 2.0 * n * ds
+    def function(theta):
+        s, ds, d2s = cam.derivatives(np.asarray(theta, dtype=float))
+        return d2s + n * n * s + 2.0 * n * ds
 
-        fitted = fit_function(function, cam.breakpoints(), label="the cam drive s'' + n^2 s + 2 n s'")
-        _DRIVES[cam] = fitted
-    return fitted
-
-
-_JUMPS = weakref.WeakKeyDictionary()
+    return derived(cam, ("drive", n), lambda: fit_function(function, cam.breakpoints(),
+                                                           label="the cam drive s'' + n^2 s + 2 n s'"))
 
 
 def first_derivative_jumps(cam, eps=1e-9):
     """Largest jump of s' across the cam's breakpoints [m/rad] (a driven coordinate needs s' continuous).
 
-    Kept per cam object for the default ``eps``.
+    Kept per cam object and ``eps``.
     """
-    if eps == 1e-9 and cam in _JUMPS:
-        return _JUMPS[cam]
-    breaks = np.asarray(cam.breakpoints(), dtype=float)
-    if not breaks.size:
-        return 0.0
-    _, left, _ = cam.derivatives(breaks - eps)
-    _, right, _ = cam.derivatives(breaks + eps)
-    jump = float(np.max(np.abs(right - left)))
-    if eps == 1e-9:
-        _JUMPS[cam] = jump
-    return jump
+    def build():
+        breaks = np.asarray(cam.breakpoints(), dtype=float)
+        if not breaks.size:
+            return 0.0
+        _, left, _ = cam.derivatives(breaks - eps)
+        _, right, _ = cam.derivatives(breaks + eps)
+        return float(np.max(np.abs(right - left)))
+
+    return derived(cam, ("s' jumps", eps), build)
 
 
 def symbolic_wrapped_angle(esym, time, cam_speed, start_angle):
