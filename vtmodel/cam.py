@@ -50,7 +50,12 @@ def derived(cam, key, build):
 
 
 def wrap_angle(theta):
-    """Map angles [rad] to [-pi, pi); angles already inside are returned unchanged (bit for bit)."""
+    """Map angles [rad] to [-pi, pi); angles already inside are returned unchanged (bit for bit).
+
+    A Python float gives a float (no numpy on that path: the coupled law wraps one angle per chain step).
+    """
+    if isinstance(theta, float):
+        return theta if -math.pi <= theta < math.pi else (theta + math.pi) % TWO_PI - math.pi
     theta = np.asarray(theta, dtype=float)
     outside = (theta < -math.pi) | (theta >= math.pi)
     if not np.any(outside):
@@ -66,7 +71,7 @@ class Cam:
 
     def derivatives(self, theta):
         """Lift and its first two angle derivatives at ``theta`` [rad]: ``(s, ds, d2s)``."""
-        theta = wrap_angle(theta)
+        theta = wrap_angle(np.asarray(theta, dtype=float))
         s = np.zeros_like(theta)
         ds = np.zeros_like(theta)
         d2s = np.zeros_like(theta)

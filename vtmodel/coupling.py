@@ -78,7 +78,7 @@ from contact.ehl import TransientLineContact, moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
 
-from .cam import reversal_angles
+from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
 
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
@@ -108,11 +108,6 @@ CHANNELS = {
     "ehl_load": "N",
     "rigid_separation": "m",
 }
-
-
-def _wrapped(angle: float) -> float:
-    """A scalar angle wrapped to [-pi, pi) [rad] (math, not numpy: called at every chain step)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class EhlContact(CamContactLaw):
@@ -288,11 +283,11 @@ class EhlContact(CamContactLaw):
 
     def step_angle_at(self, cam_angle) -> float:
         """EHL step [rad] at a cam angle: fine near the entrainment reversals, ``step_growth`` x coarser elsewhere."""
-        near = any(abs(_wrapped(cam_angle - r)) <= self.reversal_step_window for r in self._reversals)
+        near = any(abs(wrap_angle(float(cam_angle - r))) <= self.reversal_step_window for r in self._reversals)
         return self.ehl_step_angle if near else self.ehl_step_angle * self.step_growth
 
     def _in_window(self, cam_angle):
-        return self._window[0] <= _wrapped(cam_angle) <= self._window[1]
+        return self._window[0] <= wrap_angle(float(cam_angle)) <= self._window[1]
 
     # ---------------------------------------------------------------- forces
     def _dry_force(self, approach, rate):
@@ -412,7 +407,7 @@ class EhlContact(CamContactLaw):
             "ehl_load": self._last_force,
             "rigid_separation": solution.h0,
         }
-        near_reversal = any(abs(_wrapped(theta - r)) <= self.field_reversal_window for r in self._reversals)
+        near_reversal = any(abs(wrap_angle(float(theta - r))) <= self.field_reversal_window for r in self._reversals)
         if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal):
             if self.field_x is None:
                 self.field_x = np.array(solution.x)
