@@ -248,17 +248,6 @@ def hertz_scales(law):
     return -(10.0 * math.log(c) + 9.0 * math.log(k)), math.log(c * k)
 
 
-def hertz_force_numpy(law, approach, iterations=HERTZ_ITERATIONS):
-    """The elastic force of the symbolic inversion, in numpy (same arithmetic; for tests) [N]."""
-    log_inverse_scale, log_ck = hertz_scales(law)
-    approach = np.asarray(approach, dtype=float)
-    level = np.log(np.maximum(approach, 1e-300)) + log_inverse_scale
-    w = (level - np.log1p(np.exp(level / 10.0))) / 9.0
-    for _ in range(iterations):
-        w = (level - np.log1p(np.exp(w))) / 9.0
-    return np.where(approach > 0.0, np.exp(10.0 * (w + log_ck)), 0.0)
-
-
 def symbolic_hertz_force(esym, law, approach, approach_rate, iterations=HERTZ_ITERATIONS):
     """Symbolic dry contact force max(0, Q(delta) + c d(delta)/dt) for delta > 0, else 0 [N].
 

@@ -22,7 +22,6 @@ from vtmodel.symbolic_drive import (
     drive_acceleration,
     first_derivative_jumps,
     fit_piecewise,
-    hertz_force_numpy,
     symbolic_hertz_force,
     symbolic_wrapped_angle,
 )
@@ -91,7 +90,13 @@ def test_hertz_inversion_matches_newton(name):
     law = HertzContact.from_parameters(engines.get(name))
     approach = np.logspace(-13, -3.5, 400)
     newton = np.array([law.elastic_force(a) for a in approach])
-    assert np.max(np.abs(hertz_force_numpy(law, approach) / newton - 1.0)) < 1e-8
+    delta, rate = esym.Real(f"inversion_approach_{name}", 0.0), esym.Real(f"inversion_rate_{name}", 0.0)
+    expression = symbolic_hertz_force(esym, law, delta, rate)
+    recorded = []
+    for a in approach:
+        delta.SetValue(float(a))
+        recorded.append(expression.Evaluate())
+    assert np.max(np.abs(np.array(recorded) / newton - 1.0)) < 1e-8
 
 
 def test_symbolic_hertz_force_matches_evaluate():
