@@ -18,11 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
+from .scenario import wrapped_angle
+
 
 def _wind_up_angle(results) -> float:
     """Angle [rad] of the first entrainment reversal in the stored run (sign change of u from + to -)."""
     u = np.asarray(results.entrainment_speed)
-    angle = (np.asarray(results.cam_angle) + math.pi) % (2.0 * math.pi) - math.pi
+    angle = wrapped_angle(results.cam_angle)
     crossings = np.flatnonzero((u[:-1] > 0.0) & (u[1:] <= 0.0) & (np.abs(angle[:-1]) < math.pi / 2))
     if crossings.size == 0:
         return 0.0
@@ -63,7 +65,7 @@ def _stress_maps(results, out_dir, wind_up):
     from .stress_plots import write_stress_maps
 
     fields = results.fields
-    angles = (np.asarray(fields["cam_angle"]) + math.pi) % (2.0 * math.pi) - math.pi
+    angles = wrapped_angle(fields["cam_angle"])
     picks = sorted({int(np.argmin(np.abs(angles - target))) for target in (wind_up + math.radians(1.0), 0.0)})
     tau = np.asarray(fields["tau_viscous"]) + np.asarray(fields["tau_boundary"])
     written = write_stress_maps(np.asarray(fields["x"]), np.asarray(fields["pressure"]), tau, angles, picks, out_dir)
