@@ -30,6 +30,7 @@ import numpy as np
 
 from .errors import ParameterError
 from .subsurface import stress_field
+from .subsurface_steps import stress_fields_on_grid
 from .validation import finite_array, in_range
 
 __all__ = [
@@ -203,12 +204,31 @@ def _parabola(coords, values, i):
     return float(x1 + shift), float(f1 + slope_at_x1 * shift + curvature * shift ** 2)
 
 
+#: grid local maxima within this fraction of the grid maximum are refined too (the largest refined value wins)
+PEAK_CANDIDATE_MARGIN = 0.05
+
+
 def _peak(values, x, depth):
-    j, i = np.unravel_index(int(np.argmax(values)), values.shape)
-    peak = float(values[j, i])
-    x_at, gain_x = _parabola(x, values[j, :], i)
-    y_at, gain_y = _parabola(depth, values[:, i], j)
-    return peak + (gain_x - peak) + (gain_y - peak), x_at, y_at
+    """Largest parabola-refined value over the grid's local maxima near the grid maximum, and where it sits.
+
+    Refining the grid maximum alone would make the result jump when two local maxima, one of them between grid
+    points, are within the map's own error of each other.
+    """
+    top = float(values.max())
+    rows, cols = np.nonzero(values >= top - PEAK_CANDIDATE_MARGIN * abs(top))
+    v = values[rows, cols]
+    ny, nx = values.shape
+    local = ((v >= values[np.maximum(rows - 1, 0), cols]) & (v >= values[np.minimum(rows + 1, ny - 1), cols])
+             & (v >= values[rows, np.maximum(cols - 1, 0)]) & (v >= values[rows, np.minimum(cols + 1, nx - 1)]))
+    best = None
+    for j, i in zip(rows[local], cols[local], strict=True):
+        peak = float(values[j, i])
+        x_at, gain_x = _parabola(x, values[j, :], i)
+        y_at, gain_y = _parabola(depth, values[:, i], j)
+        refined = peak + (gain_x - peak) + (gain_y - peak)
+        if best is None or refined > best[0]:
+            best = (refined, x_at, y_at)
+    return best
 
 
 def summarize_maps(maps: StressMaps) -> StressSummary:
@@ -370,6 +390,10 @@ class CycleStress:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
+#: steps whose maps are held in memory at once on the shared-grid path (5 maps of 120 x 60 take 29 MB per 128)
+CYCLE_CHUNK = 128
+
+
 def _workers(workers, steps):
     """Threads for the per-step maps: ``workers``, or the CPUs available to the process (at most 4), never more
     than steps."""
@@ -388,9 +412,12 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
                  map_size=(200, 100), half_period=None, harmonics=None, tolerance=1e-3, workers=None):
     """Per-step stress summary and cycle durability quantities from stored EHL fields.
 
-    For every stored step the harmonic method
-    (:func:`contact.subsurface.stress_field`) gives sigma_x, sigma_y, tau_xy on
-    one common map grid (x_map, depths) in contact coordinates; from them
+    For every stored step the harmonic method gives sigma_x, sigma_y, tau_xy on
+    one common map grid (x_map, depths) in contact coordinates: when the steps
+    share one sample grid, all at once (:func:`contact.subsurface_steps.stress_fields_on_grid`:
+    steps with similar loads share the expansion period and the harmonics, each
+    step within its own error budget), otherwise step by step
+    (:func:`contact.subsurface.stress_field`); from them
     tau1, the plane-strain von Mises stress and tau_xy, their maxima and where
     they sit (:func:`summarize_maps`).  Over the cycle, at each depth: the
     largest tau1 and the range of tau_xy over x and over all steps (see the
@@ -415,10 +442,10 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
     map_size : (int, int), optional
         Default map size (along x, in depth), used only without x_map/depths.
     half_period, harmonics, tolerance :
-        Passed to :func:`contact.subsurface.stress_field` for every step.
+        As in :func:`contact.subsurface.stress_field`, for every step.
     workers : int, optional
-        Threads computing the steps' maps (default: the CPU count, at most 4; 1: serial).
-        The result does not depend on it.
+        Threads computing the maps (default: the CPU count, at most 4; 1: serial): groups of
+        steps on a shared sample grid, single steps otherwise.  The result does not depend on it.
 
     Returns
     -------
@@ -449,19 +476,35 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
     tau1_depth = np.zeros(depths.size)
     txy_hi = np.full(depths.size, -np.inf)
     txy_lo = np.full(depths.size, np.inf)
-    def one_step(k):
-        maps = stress_maps(x_steps[k], p_steps[k], tau_steps[k], x_map, depths,
-                           poisson_ratio=poisson_ratio, half_period=half_period,
-                           harmonics=harmonics, tolerance=tolerance)
-        return (summarize_maps(maps), maps.tau1.max(axis=1), maps.tau_xy.max(axis=1), maps.tau_xy.min(axis=1))
-
     workers = _workers(workers, n)
-    if workers > 1:
-        # the maps are matrix products and exponentials over 1e4 points: numpy releases the GIL there
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            steps = list(pool.map(one_step, range(n)))
+    shared = all(xs is x_steps[0] or np.array_equal(xs, x_steps[0]) for xs in x_steps)
+    if shared:
+        steps = []
+        for first in range(0, n, CYCLE_CHUNK):
+            part = range(first, min(first + CYCLE_CHUNK, n))
+            tau_part = None if tau_steps[0] is None else np.stack([tau_steps[k] for k in part])
+            sx, sy, txy = stress_fields_on_grid(x_steps[0], np.stack([p_steps[k] for k in part]), tau_part,
+                                                x_map, depths, half_period=half_period, harmonics=harmonics,
+                                                tolerance=tolerance, workers=workers)
+            tau1 = principal_shear(sx, sy, txy)
+            von_mises = von_mises_plane_strain(sx, sy, txy, poisson_ratio)
+            for i in range(len(part)):
+                maps = StressMaps(x=x_map, depth=depths, sigma_x=sx[i], sigma_y=sy[i], tau_xy=txy[i],
+                                  tau1=tau1[i], von_mises=von_mises[i])
+                steps.append((summarize_maps(maps), tau1[i].max(axis=1), txy[i].max(axis=1), txy[i].min(axis=1)))
     else:
-        steps = [one_step(k) for k in range(n)]
+        def one_step(k):
+            maps = stress_maps(x_steps[k], p_steps[k], tau_steps[k], x_map, depths,
+                               poisson_ratio=poisson_ratio, half_period=half_period,
+                               harmonics=harmonics, tolerance=tolerance)
+            return (summarize_maps(maps), maps.tau1.max(axis=1), maps.tau_xy.max(axis=1), maps.tau_xy.min(axis=1))
+
+        if workers > 1:
+            # the maps are matrix products and exponentials over 1e4 points: numpy releases the GIL there
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                steps = list(pool.map(one_step, range(n)))
+        else:
+            steps = [one_step(k) for k in range(n)]
     for k, (summary, tau1_row, hi_row, lo_row) in enumerate(steps):
         for name in per_step:
             per_step[name][k] = getattr(summary, name)

@@ -325,14 +325,17 @@ def test_figures_render_to_png(tmp_path):
 
 
 def test_cycle_stress_is_the_same_with_threads():
-    """The per-step maps run on a thread pool; the result is identical to the serial loop."""
+    """The maps run on a thread pool; the result is identical to the serial loop, on a shared sample grid
+    (groups of steps with different contact widths, so several groups) and with a grid per step."""
     x, p, tau = ehl_like_field(n=128)
-    scales = np.linspace(0.2, 1.0, 7)
+    widths = np.linspace(0.4, 1.0, 7)
+    ps = [np.interp(x / w, x, p) for w in widths]
+    taus = [np.interp(x / w, x, tau) for w in widths]
     angles = np.linspace(-0.3, 0.3, 7)
-    serial = cycle_stress(x, [s * p for s in scales], [s * tau for s in scales], angles, map_size=(30, 20), workers=1)
-    threaded = cycle_stress(x, [s * p for s in scales], [s * tau for s in scales], angles, map_size=(30, 20),
-                            workers=3)
-    for name, values in serial.as_dict().items():
-        np.testing.assert_array_equal(threaded.as_dict()[name], values)
+    for grids in (x, [x * (1.0 + 0.01 * k) for k in range(7)]):
+        serial = cycle_stress(grids, ps, taus, angles, map_size=(30, 20), workers=1)
+        threaded = cycle_stress(grids, ps, taus, angles, map_size=(30, 20), workers=3)
+        for name, values in serial.as_dict().items():
+            np.testing.assert_array_equal(threaded.as_dict()[name], values)
     with pytest.raises(ParameterError):
         cycle_stress(x, [p], None, [0.0], workers=0)
