@@ -154,11 +154,17 @@ class _LogHermiteTable:
         value = gt_integral(n, self.nodes)
         self.log_value = np.log(value)
         self.log_slope = -n * gt_integral(n - 1.0, self.nodes) / value * self.STEP
+        # the cubic Hermite of each interval as c0 + c1 t + c2 t^2 + c3 t^3 (t in [0, 1))
+        f0, f1 = self.log_value[:-1], self.log_value[1:]
+        d0, d1 = self.log_slope[:-1], self.log_slope[1:]
+        self._c0, self._c1 = f0.copy(), d0.copy()
+        self._c2 = 3.0 * (f1 - f0) - 2.0 * d0 - d1
+        self._c3 = 2.0 * (f0 - f1) + d0 + d1
 
     def __call__(self, lam):
         lam = np.asarray(lam, dtype=float)
         inside = (lam >= self.LOW) & (lam < self.HIGH)
-        if not np.all(inside):
+        if not inside.all():
             out = np.empty_like(lam)
             out[~inside] = gt_integral(self.n, lam[~inside])
             out[inside] = self(lam[inside])
@@ -173,7 +179,7 @@ class _LogHermiteTable:
         """
         lam = np.asarray(lam, dtype=float)
         inside = (lam >= self.LOW) & (lam < self.HIGH)
-        if not np.all(inside):
+        if not inside.all():
             value, slope = np.empty_like(lam), np.empty_like(lam)
             outside = ~inside
             value[outside] = gt_integral(self.n, lam[outside])
@@ -184,15 +190,12 @@ class _LogHermiteTable:
         return value, value * log_slope
 
     def _inside(self, lam):
-        position = (lam - self.LOW) / self.STEP
+        position = (lam - self.LOW) * (1.0 / self.STEP)
         index = np.minimum(position.astype(np.intp), self.nodes.size - 2)
         t = position - index
-        t2 = t * t
-        t3 = t2 * t
-        f0, f1 = self.log_value[index], self.log_value[index + 1]
-        d0, d1 = self.log_slope[index], self.log_slope[index + 1]
-        log_f = ((2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * d0 + (-2 * t3 + 3 * t2) * f1 + (t3 - t2) * d1)
-        dlog_f = ((6 * t2 - 6 * t) * (f0 - f1) + (3 * t2 - 4 * t + 1) * d0 + (3 * t2 - 2 * t) * d1) / self.STEP
+        c1, c2, c3 = self._c1[index], self._c2[index], self._c3[index]
+        log_f = self._c0[index] + t * (c1 + t * (c2 + t * c3))
+        dlog_f = (c1 + t * (2.0 * c2 + t * (3.0 * c3))) * (1.0 / self.STEP)
         return np.exp(log_f), dlog_f
 
 

@@ -549,7 +549,7 @@ def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, 
             stats["krylov"] = stats.get("krylov", 0) + its
             # Like the LU factors, the cycle of an older matrix is reused until GMRES slows down.
             workspace.cycle_stale = its > TWO_GRID_REFRESH_AFTER
-            if converged and np.all(np.isfinite(x)):
+            if converged and np.isfinite(x).all():
                 return x
             workspace.cycle_stale = True
         except np.linalg.LinAlgError:
@@ -570,15 +570,15 @@ def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, 
                                   workspace.max_krylov(matrix.size))
         workspace.krylov_iterations += its
         stats["krylov"] = stats.get("krylov", 0) + its
-        if converged and np.all(np.isfinite(x)):
+        if converged and np.isfinite(x).all():
             # A slowly converging GMRES marks the factors stale: the next Newton system is factorised.
             workspace.stale = its > workspace.refresh_after(matrix.size)
             return x
     A = matrix.dense()
-    if not np.all(np.isfinite(A)):
+    if not np.isfinite(A).all():
         raise np.linalg.LinAlgError("non-finite Newton matrix")
     factors, pivots, info = lapack.dgetrf(A, overwrite_a=True)
-    if info != 0 or not np.all(np.isfinite(np.diag(factors))):
+    if info != 0 or not np.isfinite(np.diag(factors)).all():
         raise np.linalg.LinAlgError(f"singular Newton matrix (dgetrf info {info})")
     lu = (factors, pivots)
     workspace.lu, workspace.size, workspace.stale = lu, matrix.size, False
@@ -651,7 +651,7 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
             step = _linear_solve(matrix, rhs, workspace, stats)
         except (ValueError, np.linalg.LinAlgError) as err:
             raise NewtonFailure(f"Newton linear solve failed: {err}", _failure_state(P, H0, ev, stats)) from None
-        if not np.all(np.isfinite(step)):
+        if not np.isfinite(step).all():
             raise NewtonFailure("non-finite Newton step", _failure_state(P, H0, ev, stats))
         dP = step[:n]
         dH0 = step[n] if load_mode else 0.0
@@ -663,7 +663,7 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
             H0_try = H0 + omega * dH0
             with np.errstate(over="ignore", invalid="ignore"):  # wild trial steps are rejected below
                 ev_try = system.evaluate(P_try, H0_try, op, jacobian=False)
-            if np.all(np.isfinite(ev_try.residual)) and ev_try.film.min() > system.film_limit:
+            if np.isfinite(ev_try.residual).all() and ev_try.film.min() > system.film_limit:
                 phi_t, load_t = merit_parts(ev_try, P_try, scale_c)
                 merit_t = float(np.sum(phi_t**2) / p_scale**2 + load_t**2)
                 if best is None or merit_t < best[0]:

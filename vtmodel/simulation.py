@@ -434,7 +434,7 @@ class _Recorder:
             self.last_forces = forces
         if time >= self.next_time * (1.0 - 1e-9) - 1e-15:
             self.record_state(time)
-            if not np.all(np.isfinite(self.q[-1])) or not np.all(np.isfinite(self.v[-1])):
+            if not (np.isfinite(self.q[-1]).all() and np.isfinite(self.v[-1]).all()):
                 self.failure = f"non-finite chain state at t = {time!r} s"
                 return False
         return True
