@@ -85,8 +85,9 @@ def main(argv=None):
               f"wind-up reversal h_min {base['h_reversal'] * 1e9:.2f} nm")
         other = base["wall"] - base["ehl_time"] - base["stress_time"]
         print(f"    where the time goes: transient EHL solves {base['ehl_time']:.2f} s "
-              f"({base['ehl_time'] / max(base['solves'], 1) * 1e3:.1f} ms each), stored fields and subsurface "
-              f"stress {base['stress_time']:.2f} s, chain and the rest {other:.2f} s")
+              f"({base['ehl_time'] / max(base['solves'], 1) * 1e3:.1f} ms each), stored fields and the end of the "
+              f"subsurface stress {base['stress_time']:.2f} s (its maps are made on a thread during the run), "
+              f"chain and the rest {other:.2f} s")
         if args.quick:
             continue
         fine = run(2 * nodes, 0.5 * DEFAULT_EHL_STEP_ANGLE)

@@ -74,8 +74,8 @@ __all__ = [
 ]
 
 #: durability functions of :mod:`contact.subsurface_cycle`, also reachable from here
-_CYCLE_NAMES = ("CycleStress", "StressMaps", "StressSummary", "cycle_stress", "default_map_region",
-                "principal_shear", "stress_maps", "summarize_maps", "von_mises_plane_strain")
+_CYCLE_NAMES = ("CycleStress", "CycleStressBuilder", "StressMaps", "StressSummary", "cycle_stress",
+                "default_map_region", "principal_shear", "stress_maps", "summarize_maps", "von_mises_plane_strain")
 
 
 def __getattr__(name):

@@ -35,6 +35,7 @@ from .validation import finite_array, in_range
 
 __all__ = [
     "CycleStress",
+    "CycleStressBuilder",
     "StressMaps",
     "StressSummary",
     "cycle_stress",
@@ -471,11 +472,6 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
     x_map = _axis("x_map", x_map, "m")
     depths = _axis("depths", depths, "m", non_negative=True)
     n = angles.size
-    per_step = {f.name: np.empty(n) for f in fields(StressSummary)}
-    p_max, load = np.empty(n), np.empty(n)
-    tau1_depth = np.zeros(depths.size)
-    txy_hi = np.full(depths.size, -np.inf)
-    txy_lo = np.full(depths.size, np.inf)
     workers = _workers(workers, n)
     shared = all(xs is x_steps[0] or np.array_equal(xs, x_steps[0]) for xs in x_steps)
     if shared:
@@ -483,21 +479,15 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
         for first in range(0, n, CYCLE_CHUNK):
             part = range(first, min(first + CYCLE_CHUNK, n))
             tau_part = None if tau_steps[0] is None else np.stack([tau_steps[k] for k in part])
-            sx, sy, txy = stress_fields_on_grid(x_steps[0], np.stack([p_steps[k] for k in part]), tau_part,
-                                                x_map, depths, half_period=half_period, harmonics=harmonics,
-                                                tolerance=tolerance, workers=workers)
-            tau1 = principal_shear(sx, sy, txy)
-            von_mises = von_mises_plane_strain(sx, sy, txy, poisson_ratio)
-            for i in range(len(part)):
-                maps = StressMaps(x=x_map, depth=depths, sigma_x=sx[i], sigma_y=sy[i], tau_xy=txy[i],
-                                  tau1=tau1[i], von_mises=von_mises[i])
-                steps.append((summarize_maps(maps), tau1[i].max(axis=1), txy[i].max(axis=1), txy[i].min(axis=1)))
+            steps += _block_records(x_steps[0], np.stack([p_steps[k] for k in part]), tau_part, x_map, depths,
+                                    poisson_ratio, dict(half_period=half_period, harmonics=harmonics,
+                                                        tolerance=tolerance, workers=workers))
     else:
         def one_step(k):
             maps = stress_maps(x_steps[k], p_steps[k], tau_steps[k], x_map, depths,
                                poisson_ratio=poisson_ratio, half_period=half_period,
                                harmonics=harmonics, tolerance=tolerance)
-            return (summarize_maps(maps), maps.tau1.max(axis=1), maps.tau_xy.max(axis=1), maps.tau_xy.min(axis=1))
+            return _record(maps)
 
         if workers > 1:
             # the maps are matrix products and exponentials over 1e4 points: numpy releases the GIL there
@@ -505,14 +495,99 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
                 steps = list(pool.map(one_step, range(n)))
         else:
             steps = [one_step(k) for k in range(n)]
-    for k, (summary, tau1_row, hi_row, lo_row) in enumerate(steps):
+    p_max = np.array([float(p_steps[k].max()) for k in range(n)])
+    load = np.array([float(np.trapezoid(p_steps[k], x_steps[k])) for k in range(n)])
+    return _assemble(angles, p_max, load, steps, x_map, depths)
+
+
+def _record(maps: StressMaps) -> tuple:
+    """What the cycle keeps of one step's maps: summary, per-depth tau1 max, tau_xy max and min, and whether a
+    maximum sits on the map's sides or bottom (the surface row is a real boundary, the others are not)."""
+    edge = False
+    for values in (maps.tau1, maps.von_mises, maps.tau_xy, -maps.tau_xy):
+        j, i = np.unravel_index(int(np.argmax(values)), values.shape)
+        if values[j, i] > 0.0 and (i == 0 or i == values.shape[1] - 1 or j == values.shape[0] - 1):
+            edge = True
+    return (summarize_maps(maps), maps.tau1.max(axis=1), maps.tau_xy.max(axis=1), maps.tau_xy.min(axis=1), edge)
+
+
+def _block_records(x, p, tau, x_map, depths, poisson_ratio, options) -> list:
+    """Records of a block of steps on one sample grid (all maps at once, :mod:`contact.subsurface_steps`)."""
+    sx, sy, txy = stress_fields_on_grid(x, p, tau, x_map, depths, **options)
+    tau1 = principal_shear(sx, sy, txy)
+    von_mises = von_mises_plane_strain(sx, sy, txy, poisson_ratio)
+    return [_record(StressMaps(x=x_map, depth=depths, sigma_x=sx[i], sigma_y=sy[i], tau_xy=txy[i], tau1=tau1[i],
+                               von_mises=von_mises[i]))
+            for i in range(p.shape[0])]
+
+
+def _assemble(angles, p_max, load, steps, x_map, depths) -> CycleStress:
+    n = len(steps)
+    per_step = {f.name: np.empty(n) for f in fields(StressSummary)}
+    tau1_depth = np.zeros(depths.size)
+    txy_hi = np.full(depths.size, -np.inf)
+    txy_lo = np.full(depths.size, np.inf)
+    for k, (summary, tau1_row, hi_row, lo_row, _) in enumerate(steps):
         for name in per_step:
             per_step[name][k] = getattr(summary, name)
-        p_max[k] = float(p_steps[k].max())
-        load[k] = float(np.trapezoid(p_steps[k], x_steps[k]))
         tau1_depth = np.maximum(tau1_depth, tau1_row)
         txy_hi = np.maximum(txy_hi, hi_row)
         txy_lo = np.minimum(txy_lo, lo_row)
-    return CycleStress(cam_angle=angles, p_max=p_max, load=load, **per_step, x=x_map, depth=depths,
+    return CycleStress(cam_angle=np.asarray(angles, dtype=float), p_max=np.asarray(p_max, dtype=float),
+                       load=np.asarray(load, dtype=float), **per_step, x=x_map, depth=depths,
                        tau1_max_at_depth=tau1_depth, tau_xy_max_at_depth=txy_hi,
                        tau_xy_min_at_depth=txy_lo, tau_xy_range_at_depth=txy_hi - txy_lo)
+
+
+class CycleStressBuilder:
+    """:func:`cycle_stress` built block by block, for steps that arrive during a run, on a map fixed in advance.
+
+    Parameters
+    ----------
+    x : array_like
+        Sample positions shared by every step [m].
+    x_map, depths : array_like
+        The map grid [m] (depths >= 0), fixed before the first step arrives.
+    poisson_ratio, tolerance :
+        As in :func:`cycle_stress`.
+
+    Blocks added with :meth:`add` are evaluated at once (one thread; the caller may run it on a thread
+    of its own).  :attr:`covers` tells whether the fixed map held every step's maxima inside it;
+    :meth:`result` gives the :class:`CycleStress` of all steps added, in order.
+    """
+
+    def __init__(self, x, x_map, depths, *, poisson_ratio=0.3, tolerance=1e-3):
+        self.x = finite_array("x", x, "m", ndim=1, min_size=2)
+        self.x_map = _axis("x_map", x_map, "m")
+        self.depths = _axis("depths", depths, "m", non_negative=True)
+        self.poisson_ratio = in_range("poisson_ratio", poisson_ratio, "-", 0.0, 0.5, high_inclusive=False)
+        self.tolerance = tolerance
+        self._angles, self._p_max, self._load, self._steps = [], [], [], []
+
+    def add(self, p, tau, cam_angles):
+        """Evaluate a block of steps: p, tau of shape (steps, x.size) [Pa] (tau may be None), angles [rad]."""
+        p = finite_array("p", p, "Pa", ndim=2)
+        angles = finite_array("cam_angles", cam_angles, "rad", ndim=1)
+        if angles.size != p.shape[0]:
+            raise ParameterError("cam_angles", f"{angles.size} angles", "rad", f"one per step ({p.shape[0]})")
+        self._steps += _block_records(self.x, p, tau, self.x_map, self.depths, self.poisson_ratio,
+                                      dict(tolerance=self.tolerance))
+        self._angles += list(angles)
+        self._p_max += list(p.max(axis=1))
+        self._load += list(np.trapezoid(p, self.x, axis=1))
+
+    @property
+    def steps(self) -> int:
+        """Steps added so far."""
+        return len(self._steps)
+
+    @property
+    def covers(self) -> bool:
+        """True if no step had a stress maximum on the map's sides or bottom (the surface row excepted)."""
+        return not any(record[4] for record in self._steps)
+
+    def result(self) -> CycleStress:
+        """The :class:`CycleStress` of the steps added (at least one)."""
+        if not self._steps:
+            raise ParameterError("steps", 0, "-", "at least one step added")
+        return _assemble(self._angles, self._p_max, self._load, self._steps, self.x_map, self.depths)

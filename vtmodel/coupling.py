@@ -70,6 +70,9 @@ thinner than fully flooded.
 from __future__ import annotations
 
 import math
+import os
+import queue
+import threading
 
 import numpy as np
 
@@ -77,6 +80,7 @@ from contact import validation as check
 from contact.ehl import TransientLineContact, moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
+from contact.subsurface_cycle import CycleStressBuilder
 
 from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
@@ -85,6 +89,10 @@ DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
 DEFAULT_STEP_GROWTH = 2.5
 DEFAULT_REVERSAL_STEP_WINDOW = math.radians(6.0)
 DEFAULT_FIELD_REVERSAL_WINDOW = math.radians(4.0)
+#: subsurface stress map of the stored steps: points along x and in depth
+STRESS_MAP_SIZE = (120, 60)
+#: stored steps per block handed to the stress thread
+STRESS_BLOCK = 32
 
 CHANNELS = {
     "ehl_active": "1",
@@ -152,8 +160,11 @@ class EhlContact(CamContactLaw):
         Newton tolerance of the transient EHL solves [-] (default 1e-4; against 1e-6 the minimum,
         nose and reversal films change by < 0.05 % at 40 % fewer iterations).
     stress_workers : int, optional
-        Threads for the subsurface stress maps after the run (default: the CPUs available, at
-        most 4; sweeps running one process per core pass 1).
+        Subsurface stress maps of the stored steps.  None (default): computed on a thread of their
+        own while the run goes on, in blocks of ``STRESS_BLOCK`` stored steps, when the process may
+        use two or more CPUs.  1: after the run, in the calling thread (sweeps running one process
+        per core pass 1).  The results are the same either way.  Other values set the threads of the
+        refitted maps (see :meth:`stored_fields`).
     scheme : str
         Time discretisation of the EHL: ``"bdf2"`` (default) or ``"euler"``.
     max_force_change : float
@@ -220,6 +231,13 @@ class EhlContact(CamContactLaw):
         self._last_solve = 0.0
         self._last_force = 0.0
         self._last_sample = self._quiet_sample(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
+        self._sampled = (None, ())
+        self._stop_stress_thread()
+        self._stress = None          # CycleStressBuilder on the planned map (made with the first stored field)
+        self._stress_sent = 0        # stored fields handed to it
+        self._stress_queue = None
+        self._stress_thread = None
+        self._stress_error = None
         self._ehl_steps = 0
 
     def setup(self, context):
@@ -233,8 +251,71 @@ class EhlContact(CamContactLaw):
                                             tolerance=self.newton_tolerance)
 
     def finish(self):
+        # the last stored fields go to the stress thread, which ends after them (it runs on while the
+        # results are assembled; stored_fields waits for it)
+        if self._stress_thread is not None:
+            self._send_stress(final=True)
+            self._stress_queue.put(None)
         if self.error is not None:
             raise self.error
+
+    # ---------------------------------------------------------------- subsurface stress during the run
+    def _stress_map(self):
+        """Map grid [m] fixed before the run: the EHL domain widened by the largest estimated Hertz semi-width b on
+        each side, depths 0 to 3 b (``STRESS_MAP_SIZE`` points).  If a stored step's stress maximum falls on the
+        map's sides or bottom, :meth:`stored_fields` maps all steps again on a grid fitted to the stored fields."""
+        half = self._domain[1]
+        b = half / self.domain_factor
+        nx, ny = STRESS_MAP_SIZE
+        return np.linspace(-half - b, half + b, nx), np.linspace(0.0, 3.0 * b, ny)
+
+    def _stress_in_background(self) -> bool:
+        if self.stress_workers == 1:
+            return False
+        try:
+            cpus = len(os.sched_getaffinity(0))
+        except AttributeError:  # not on every platform
+            cpus = os.cpu_count() or 1
+        return cpus >= 2
+
+    def _send_stress(self, final=False):
+        """Hand the stored fields not yet sent to the stress builder, in blocks of ``STRESS_BLOCK``."""
+        fields = self.fields
+        stored = len(fields["pressure"])
+        while stored - self._stress_sent >= (1 if final else STRESS_BLOCK):
+            part = slice(self._stress_sent, min(stored, self._stress_sent + STRESS_BLOCK))
+            block = (np.array(fields["pressure"][part]) + np.array(fields["p_asperity"][part]),
+                     np.array(fields["tau_viscous"][part]) + np.array(fields["tau_boundary"][part]),
+                     np.array(fields["cam_angle"][part]))
+            self._stress_sent = part.stop
+            if self._stress_queue is not None:
+                self._stress_queue.put(block)
+            else:
+                self._stress.add(*block)
+
+    def _start_stress(self):
+        x_map, depths = self._stress_map()
+        self._stress = CycleStressBuilder(self.field_x, x_map, depths,
+                                          poisson_ratio=self.params.tappet.material.poisson_ratio)
+        if self._stress_in_background():
+            self._stress_queue = queue.Queue()
+            self._stress_thread = threading.Thread(target=self._stress_worker, name="ehl-stress", daemon=True,
+                                                   args=(self._stress, self._stress_queue))
+            self._stress_thread.start()
+
+    def _stress_worker(self, builder, blocks):
+        while (block := blocks.get()) is not None:
+            if self._stress_error is None:
+                try:
+                    builder.add(*block)
+                except Exception as error:  # reported by stored_fields, in the caller's thread
+                    self._stress_error = error
+
+    def _stop_stress_thread(self):
+        thread = getattr(self, "_stress_thread", None)
+        if thread is not None and thread.is_alive():
+            self._stress_queue.put(None)
+            thread.join()
 
     def describe(self) -> dict:
         return {"name": self.name, "type": type(self).__name__, "nodes": self.nodes,
@@ -296,6 +377,7 @@ class EhlContact(CamContactLaw):
     def __getstate__(self):
         state = dict(self.__dict__)
         state["_mu_symbol"] = None  # an Exudyn symbolic variable does not pickle; it is made again on use
+        state["_stress_queue"] = state["_stress_thread"] = None  # threads do not pickle (and end with the run)
         return state
 
     @property
@@ -418,6 +500,10 @@ class EhlContact(CamContactLaw):
             self.fields["p_asperity"].append(np.array(solution.p_asperity))
             self.fields["tau_viscous"].append(np.array(solution.tau_viscous))
             self.fields["tau_boundary"].append(np.array(solution.tau_boundary))
+            if self._stress is None:
+                self._start_stress()
+            if self._stress_thread is not None:
+                self._send_stress()
 
     # ---------------------------------------------------------------- outside the window
     def _quiet_sample(self, h_min, h_central, radius, u, us, force, active=0.0):
@@ -444,16 +530,26 @@ class EhlContact(CamContactLaw):
         return dict(CHANNELS)
 
     def sample(self) -> tuple:
-        return tuple(float(self._last_sample[name]) for name in CHANNELS)
+        last = self._last_sample
+        if last is not self._sampled[0]:   # the tuple is rebuilt only when a new sample dict is made
+            self._sampled = (last, tuple(float(last[name]) for name in CHANNELS))
+        return self._sampled[1]
+
+    def _cycle_stress(self, out):
+        return _cycle_stress_of(self, out)
 
     def stored_fields(self, *, stress=True) -> tuple:
         """The stored EHL fields and their units: ``({name: array}, {name: unit})``.
 
         ``x`` [m]; per stored step ``time, cam_angle, pressure, film, p_asperity, tau_viscous, tau_boundary``;
         with ``stress`` the subsurface stress summary of every stored step in the tappet
-        (:func:`contact.subsurface.cycle_stress`, film + asperity pressure and total shear, tappet Poisson
-        ratio) as ``stress_*`` (per-step maxima and their positions, per-depth cycle quantities
-        ``stress_*_at_depth`` on ``stress_depth``, map abscissae ``stress_x``).  Positions of a step
+        (:class:`contact.subsurface_cycle.CycleStressBuilder`, film + asperity pressure and total shear,
+        tappet Poisson ratio) as ``stress_*`` (per-step maxima and their positions, per-depth cycle quantities
+        ``stress_*_at_depth`` on ``stress_depth``, map abscissae ``stress_x``).  The map is the one planned
+        before the run (:meth:`_stress_map`: the EHL domain widened by the largest estimated Hertz
+        semi-width b, depths to 3 b, 120 x 60); if any step's maximum sits on its sides or bottom, all
+        steps are mapped again on a map fitted to the stored fields
+        (:func:`contact.subsurface_cycle.cycle_stress` with ``default_map_region``).  Positions of a step
         without load are stored as 0.
         """
         if self.field_x is None:
@@ -464,13 +560,7 @@ class EhlContact(CamContactLaw):
         for key, values in self.fields.items():
             out[key] = np.asarray(values)
         if stress and out["time"].size:
-            from contact.subsurface import cycle_stress
-
-            total_p = out["pressure"] + out["p_asperity"]
-            total_tau = out["tau_viscous"] + out["tau_boundary"]
-            summary = cycle_stress(out["x"], total_p, total_tau, out["cam_angle"],
-                                   poisson_ratio=self.params.tappet.material.poisson_ratio, map_size=(120, 60),
-                                   workers=self.stress_workers)
+            summary = self._cycle_stress(out)
             for name, values in summary.as_dict().items():
                 if name == "cam_angle":
                     continue
@@ -482,6 +572,26 @@ class EhlContact(CamContactLaw):
                 units[key] = "m" if name in ("x", "depth") or name.endswith(("_x", "_depth")) else (
                     "N/m" if name == "load" else "Pa")
         return out, units
+
+
+def _cycle_stress_of(law, out):
+    """The stress summary of the stored fields ``out``: from the builder that mapped them during the run, or
+    (a maximum on the planned map's edge, or no builder) on a map fitted to the fields."""
+    if law._stress_thread is not None:
+        law._stop_stress_thread()
+        law._stress_thread = None
+    elif law._stress is not None:
+        law._send_stress(final=True)
+    if law._stress_error is not None:
+        raise law._stress_error
+    builder = law._stress
+    if builder is not None and builder.steps == out["time"].size and builder.covers:
+        return builder.result()
+    from contact.subsurface import cycle_stress
+
+    return cycle_stress(out["x"], out["pressure"] + out["p_asperity"], out["tau_viscous"] + out["tau_boundary"],
+                        out["cam_angle"], poisson_ratio=law.params.tappet.material.poisson_ratio,
+                        map_size=STRESS_MAP_SIZE, workers=law.stress_workers)
 
 
 def _factory(params, **options):

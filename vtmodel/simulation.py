@@ -346,13 +346,13 @@ class _Recorder:
         self.max_steps = None
         self.cam_lift = []
 
-    def _state(self):
+    def _state(self, accelerations=True):
+        """Chain coordinates, velocities and (if asked, else None) accelerations: fresh arrays Exudyn returns."""
         data = self.mbs.systemData
         n = self.model.size
         q = data.GetODE2Coordinates()
-        self._cam_coordinate = q[n] if self.chain.cam_node is not None else math.nan
-        return (np.array(q[:n]), np.array(data.GetODE2Coordinates_t()[:n]),
-                np.array(data.GetODE2Coordinates_tt()[:n]))
+        self._cam_coordinate = float(q[n]) if self.chain.cam_node is not None else math.nan
+        return q[:n], data.GetODE2Coordinates_t()[:n], data.GetODE2Coordinates_tt()[:n] if accelerations else None
 
     def _contact_arguments(self, time, q, v):
         theta, s, ds, d2s, radius, u, us = self.drive.kinematics(time)
@@ -360,10 +360,15 @@ class _Recorder:
         rate = self.drive.cam_speed * ds - v[self.model.tappet]
         return (time, theta, approach, rate, radius, u, us, self.model.cam_width)
 
-    def record_state(self, time):
+    def record_state(self, time, state=None):
+        """Store a sample at ``time`` (``state``: the (q, v) just read by the post-step hook, if any)."""
         if isinstance(self.q, np.ndarray):  # sensor samples so far (a final sample is added after them)
             self.q, self.v, self.a = list(self.q), list(self.v), list(self.a)
-        q, v, a = self._state()
+        if state is None:
+            q, v, a = self._state()
+        else:
+            q, v = state
+            a = self.mbs.systemData.GetODE2Coordinates_tt()[: self.model.size]
         if not self.law.needs_step_hook or not self.times:
             self.last_forces = self.law.evaluate(*self._contact_arguments(time, q, v))
         self.times.append(time)
@@ -425,15 +430,16 @@ class _Recorder:
             self.failure = (f"max_steps = {self.max_steps} accepted steps reached at t = {time!r} s (cam angle "
                             f"{self.drive.angle(time):.5f} rad): the integrator is crawling")
             return False
+        state = None
         if self.law.needs_step_hook:
-            q, v, _ = self._state()
+            q, v, _ = state = self._state(accelerations=False)
             forces = self.law.accept_step(*self._contact_arguments(time, q, v))
             if not all(math.isfinite(f) for f in forces):
                 self.failure = f"contact law accept_step returned {forces!r} at t = {time!r} s"
                 return False
             self.last_forces = forces
         if time >= self.next_time * (1.0 - 1e-9) - 1e-15:
-            self.record_state(time)
+            self.record_state(time, None if state is None else state[:2])
             if not (np.isfinite(self.q[-1]).all() and np.isfinite(self.v[-1]).all()):
                 self.failure = f"non-finite chain state at t = {time!r} s"
                 return False

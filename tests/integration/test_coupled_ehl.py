@@ -216,3 +216,38 @@ def test_ehl_step_is_fine_near_the_reversals_only(rated):
                 {"separation_load_fraction": 0.0}):
         with pytest.raises(ParameterError):
             RecordingEhl(params, **bad)
+
+
+def test_stress_during_the_run_equals_stress_after_it_and_a_map_cutting_the_contact_is_refitted():
+    """The stored steps' stress maps are computed on a thread while the run goes on (default) or after it
+    (stress_workers=1, as in sweep workers): the same blocks on the same planned map give identical results.
+    When a step's maximum falls on the planned map's sides or bottom the maps are made again on a map fitted
+    to the stored fields (contact.subsurface_cycle.default_map_region)."""
+    from contact.subsurface_cycle import default_map_region
+
+    class CuttingMap(EhlContact):
+        def _stress_map(self):
+            x_map, depths = super()._stress_map()
+            return x_map[x_map >= 0.0], depths     # cuts through every contact
+
+    params = engines.get()
+    coarse = dict(nodes=96, ehl_step_angle=math.radians(1.0))
+    runs = {}
+    for key, law in (("thread", EhlContact(params, **coarse)), ("after", EhlContact(params, stress_workers=1,
+                                                                                          **coarse)),
+                     ("cut", CuttingMap(params, **coarse))):
+        runs[key] = (law, vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=law, revolutions=1.0).fields)
+    law, fields = runs["thread"]
+    half = law._domain[1]
+    assert fields["stress_x"][0] == pytest.approx(-half * (1.0 + 1.0 / law.domain_factor), rel=1e-12)
+    assert fields["stress_depth"][-1] == pytest.approx(3.0 * half / law.domain_factor, rel=1e-12)
+    assert law._stress_thread is None
+    after = runs["after"][1]
+    for name in fields:
+        if name.startswith("stress_"):
+            np.testing.assert_array_equal(fields[name], after[name], err_msg=name)
+    cut = runs["cut"][1]
+    p = cut["pressure"] + cut["p_asperity"]
+    fitted_x, fitted_depths = default_map_region([cut["x"]] * len(p), list(p), (120, 60))
+    np.testing.assert_allclose(cut["stress_x"], fitted_x, rtol=1e-12)
+    np.testing.assert_allclose(cut["stress_depth"], fitted_depths, rtol=1e-12)

@@ -134,3 +134,38 @@ def test_summary_takes_the_larger_refined_peak_of_two():
     assert summary.tau1_max == pytest.approx(1.01, abs=1e-9)
     assert summary.tau1_x == pytest.approx(0.525, abs=1e-9)
     assert summary.tau1_depth == pytest.approx(0.525, abs=1e-9)
+
+
+# ----------------------------------------------------------------- the builder (steps arriving during a run)
+
+
+def test_builder_in_blocks_matches_cycle_stress_and_flags_a_map_that_cuts_the_contact():
+    from contact.subsurface_cycle import CycleStressBuilder
+
+    x, p, tau = steps_of_a_cam_event(count=7)
+    angles = np.linspace(-0.3, 0.3, 7)
+    x_map = np.linspace(-2.0 * B, 1.5 * B, 41)
+    depths = np.linspace(0.0, 2.5 * B, 21)
+    builder = CycleStressBuilder(x, x_map, depths)
+    for part in (slice(0, 3), slice(3, 4), slice(4, 7)):
+        builder.add(p[part], tau[part], angles[part])
+    assert builder.steps == 7 and builder.covers
+    built = builder.result()
+    whole = cycle_stress(x, p, tau, angles, x_map=x_map, depths=depths)
+    np.testing.assert_array_equal(built.cam_angle, angles)
+    np.testing.assert_allclose(built.p_max, whole.p_max, rtol=1e-15)
+    np.testing.assert_allclose(built.load, whole.load, rtol=1e-12)
+    # blocks group the steps differently (shared L per group), each step within its own budget
+    budget = 2e-3 * np.maximum(np.abs(p).max(axis=1), np.abs(tau).max(axis=1))
+    for name in ("tau1_max", "von_mises_max", "tau_xy_max", "tau_xy_min"):
+        assert np.all(np.abs(getattr(built, name) - getattr(whole, name)) <= budget)
+    assert np.max(np.abs(built.tau_xy_range_at_depth - whole.tau_xy_range_at_depth)) <= 2 * budget.max()
+
+    half_map = CycleStressBuilder(x, np.linspace(0.0, 1.5 * B, 21), depths)   # cuts through every contact
+    half_map.add(p[:2], tau[:2], angles[:2])
+    assert not half_map.covers
+    with pytest.raises(ParameterError) as info:
+        half_map.add(p[:2], tau[:2], angles[:1])
+    assert info.value.field == "cam_angles"
+    with pytest.raises(ParameterError):
+        CycleStressBuilder(x, x_map, depths).result()
