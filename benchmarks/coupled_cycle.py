@@ -86,7 +86,8 @@ def main(argv=None):
         other = base["wall"] - base["ehl_time"] - base["stress_time"]
         print(f"    where the time goes: transient EHL solves {base['ehl_time']:.2f} s "
               f"({base['ehl_time'] / max(base['solves'], 1) * 1e3:.1f} ms each), stored fields and the end of the "
-              f"subsurface stress {base['stress_time']:.2f} s (its maps are made on a thread during the run), "
+              f"subsurface stress {base['stress_time']:.2f} s (maps made alongside the run, in a forked process on "
+              f"Linux), "
               f"chain and the rest {other:.2f} s")
         if args.quick:
             continue

@@ -23,6 +23,7 @@ class ParameterError(ValveTrainError, ValueError):
         self.value = value
         self.unit = unit
         self.allowed = allowed
+        self.detail = detail
         unit_text = f" [{unit}]" if unit else ""
         message = f"{field} = {value!r}{unit_text} is invalid"
         if allowed:
@@ -30,6 +31,9 @@ class ParameterError(ValveTrainError, ValueError):
         if detail:
             message += f" ({detail})"
         super().__init__(message)
+
+    def __reduce__(self):  # pickles (to and from worker processes) with its fields, not the message alone
+        return type(self), (self.field, self.value, self.unit, self.allowed, self.detail)
 
 
 class ContactSolverError(ValveTrainError, RuntimeError):
@@ -43,6 +47,9 @@ class ContactSolverError(ValveTrainError, RuntimeError):
         self.inputs = dict(inputs or {})
         self.state = dict(state or {})
         super().__init__(message)
+
+    def __reduce__(self):
+        return type(self), (self.args[0],), {"inputs": self.inputs, "state": self.state}
 
 
 class SimulationError(ValveTrainError, RuntimeError):

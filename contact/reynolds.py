@@ -297,8 +297,11 @@ class ReynoldsSystem:
         # (the parabolic-cylinder form overflows for lambda < ~-50).
         h = np.maximum(H * self.scales.film, -2.0 * FILM_LIMIT * self.surfaces.roughness)
         near = h < ASPERITY_LAMBDA_CUTOFF * self.surfaces.roughness
+        e_red = self.scales.reduced_modulus
+        if near.all():  # the usual case inside the contact: no gather and scatter
+            value, slope = asperity_pressure_with_derivative(h, self.surfaces, e_red)
+            return value / self.scales.pressure, slope * (self.scales.film / self.scales.pressure)
         if near.any():
-            e_red = self.scales.reduced_modulus
             value, slope = asperity_pressure_with_derivative(h[near], self.surfaces, e_red)
             pa[near] = value / self.scales.pressure
             dpa[near] = slope * self.scales.film / self.scales.pressure
@@ -628,7 +631,6 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
 
     ev = system.evaluate(P, H0, op)
     res_value = np.inf
-    matrix = None
     for iteration in range(1, max_iterations + 1):
         diagonal = np.abs(_jacobian_diagonal(system, ev))
         # local scaling c_i = 1/|J_ii|, bounded to 1e12 times the smallest scaling
@@ -640,9 +642,9 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
         if not np.isfinite(res_value):
             raise NewtonFailure("non-finite residual", _failure_state(P, H0, ev, stats))
         active = ~interior | (P <= -scale_c * ev.residual)
-        matrix = _NewtonMatrix(system, ev, scale_c, active, load_scale, load_mode)
         if (res_value <= tolerance and iteration > 1) or res_value <= 0.01 * tolerance:
             break
+        matrix = _NewtonMatrix(system, ev, scale_c, active, load_scale, load_mode)
         rhs = -scale_c * ev.residual
         rhs[matrix.rows] = -P[matrix.rows]
         if load_mode:
@@ -679,8 +681,11 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
     else:
         raise NewtonFailure(f"no convergence in {max_iterations} iterations (residual {res_value:.3g})",
                             _failure_state(P, H0, ev, stats))
-    value = _stiffness(system, matrix, workspace, stats) if stiffness else None
-    return NewtonResult(P, H0, ev, iteration, res_value, active=matrix.active & (P <= 0.0), stiffness=value)
+    value = None
+    if stiffness:  # the Newton matrix at the solution (not needed otherwise)
+        value = _stiffness(system, _NewtonMatrix(system, ev, scale_c, active, load_scale, load_mode), workspace,
+                           stats)
+    return NewtonResult(P, H0, ev, iteration, res_value, active=active & (P <= 0.0), stiffness=value)
 
 
 def _stiffness(system: ReynoldsSystem, matrix: _NewtonMatrix, workspace: Workspace, stats: dict) -> float:

@@ -70,9 +70,6 @@ thinner than fully flooded.
 from __future__ import annotations
 
 import math
-import os
-import queue
-import threading
 
 import numpy as np
 
@@ -80,10 +77,10 @@ from contact import validation as check
 from contact.ehl import TransientLineContact, moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
-from contact.subsurface_cycle import CycleStressBuilder
 
 from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
+from .stress_stream import StressStream, stream_mode
 
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
 DEFAULT_STEP_GROWTH = 2.5
@@ -232,12 +229,10 @@ class EhlContact(CamContactLaw):
         self._last_force = 0.0
         self._last_sample = self._quiet_sample(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
         self._sampled = (None, ())
-        self._stop_stress_thread()
-        self._stress = None          # CycleStressBuilder on the planned map (made with the first stored field)
+        if getattr(self, "_stress", None) is not None:
+            self._stress.abort()     # a run that ended without stored_fields
+        self._stress = None          # StressStream on the planned map (made with the first stored field)
         self._stress_sent = 0        # stored fields handed to it
-        self._stress_queue = None
-        self._stress_thread = None
-        self._stress_error = None
         self._ehl_steps = 0
 
     def setup(self, context):
@@ -251,11 +246,11 @@ class EhlContact(CamContactLaw):
                                             tolerance=self.newton_tolerance)
 
     def finish(self):
-        # the last stored fields go to the stress thread, which ends after them (it runs on while the
-        # results are assembled; stored_fields waits for it)
-        if self._stress_thread is not None:
+        # the last stored fields go to the stress worker, which maps them while the results are assembled
+        # (stored_fields waits for it)
+        if self._stress is not None and self._stress.mode != "serial":
             self._send_stress(final=True)
-            self._stress_queue.put(None)
+            self._stress.close()
         if self.error is not None:
             raise self.error
 
@@ -269,53 +264,22 @@ class EhlContact(CamContactLaw):
         nx, ny = STRESS_MAP_SIZE
         return np.linspace(-half - b, half + b, nx), np.linspace(0.0, 3.0 * b, ny)
 
-    def _stress_in_background(self) -> bool:
-        if self.stress_workers == 1:
-            return False
-        try:
-            cpus = len(os.sched_getaffinity(0))
-        except AttributeError:  # not on every platform
-            cpus = os.cpu_count() or 1
-        return cpus >= 2
-
     def _send_stress(self, final=False):
-        """Hand the stored fields not yet sent to the stress builder, in blocks of ``STRESS_BLOCK``."""
+        """Hand the stored fields not yet sent to the stress stream, in blocks of ``STRESS_BLOCK``."""
         fields = self.fields
         stored = len(fields["pressure"])
         while stored - self._stress_sent >= (1 if final else STRESS_BLOCK):
             part = slice(self._stress_sent, min(stored, self._stress_sent + STRESS_BLOCK))
-            block = (np.array(fields["pressure"][part]) + np.array(fields["p_asperity"][part]),
-                     np.array(fields["tau_viscous"][part]) + np.array(fields["tau_boundary"][part]),
-                     np.array(fields["cam_angle"][part]))
+            self._stress.add(np.array(fields["pressure"][part]) + np.array(fields["p_asperity"][part]),
+                             np.array(fields["tau_viscous"][part]) + np.array(fields["tau_boundary"][part]),
+                             np.array(fields["cam_angle"][part]))
             self._stress_sent = part.stop
-            if self._stress_queue is not None:
-                self._stress_queue.put(block)
-            else:
-                self._stress.add(*block)
 
     def _start_stress(self):
         x_map, depths = self._stress_map()
-        self._stress = CycleStressBuilder(self.field_x, x_map, depths,
-                                          poisson_ratio=self.params.tappet.material.poisson_ratio)
-        if self._stress_in_background():
-            self._stress_queue = queue.Queue()
-            self._stress_thread = threading.Thread(target=self._stress_worker, name="ehl-stress", daemon=True,
-                                                   args=(self._stress, self._stress_queue))
-            self._stress_thread.start()
-
-    def _stress_worker(self, builder, blocks):
-        while (block := blocks.get()) is not None:
-            if self._stress_error is None:
-                try:
-                    builder.add(*block)
-                except Exception as error:  # reported by stored_fields, in the caller's thread
-                    self._stress_error = error
-
-    def _stop_stress_thread(self):
-        thread = getattr(self, "_stress_thread", None)
-        if thread is not None and thread.is_alive():
-            self._stress_queue.put(None)
-            thread.join()
+        self._stress = StressStream(self.field_x, x_map, depths,
+                                    poisson_ratio=self.params.tappet.material.poisson_ratio,
+                                    mode=stream_mode(self.stress_workers))
 
     def describe(self) -> dict:
         return {"name": self.name, "type": type(self).__name__, "nodes": self.nodes,
@@ -377,7 +341,7 @@ class EhlContact(CamContactLaw):
     def __getstate__(self):
         state = dict(self.__dict__)
         state["_mu_symbol"] = None  # an Exudyn symbolic variable does not pickle; it is made again on use
-        state["_stress_queue"] = state["_stress_thread"] = None  # threads do not pickle (and end with the run)
+        state["_stress"] = None  # its worker belongs to the run (and does not pickle)
         return state
 
     @property
@@ -502,7 +466,7 @@ class EhlContact(CamContactLaw):
             self.fields["tau_boundary"].append(np.array(solution.tau_boundary))
             if self._stress is None:
                 self._start_stress()
-            if self._stress_thread is not None:
+            if self._stress.mode != "serial":
                 self._send_stress()
 
     # ---------------------------------------------------------------- outside the window
@@ -575,16 +539,12 @@ class EhlContact(CamContactLaw):
 
 
 def _cycle_stress_of(law, out):
-    """The stress summary of the stored fields ``out``: from the builder that mapped them during the run, or
-    (a maximum on the planned map's edge, or no builder) on a map fitted to the fields."""
-    if law._stress_thread is not None:
-        law._stop_stress_thread()
-        law._stress_thread = None
-    elif law._stress is not None:
+    """The stress summary of the stored fields ``out``: from the stream that mapped them during the run, or
+    (a maximum on the planned map's edge, or no stream) on a map fitted to the fields."""
+    builder = None
+    if law._stress is not None:
         law._send_stress(final=True)
-    if law._stress_error is not None:
-        raise law._stress_error
-    builder = law._stress
+        builder = law._stress.builder()
     if builder is not None and builder.steps == out["time"].size and builder.covers:
         return builder.result()
     from contact.subsurface import cycle_stress

@@ -5,6 +5,7 @@ rated speed with a coarse EHL step (256 nodes, 0.5 deg steps), as ``scenarios/gx
 """
 
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -219,8 +220,9 @@ def test_ehl_step_is_fine_near_the_reversals_only(rated):
 
 
 def test_stress_during_the_run_equals_stress_after_it_and_a_map_cutting_the_contact_is_refitted():
-    """The stored steps' stress maps are computed on a thread while the run goes on (default) or after it
-    (stress_workers=1, as in sweep workers): the same blocks on the same planned map give identical results.
+    """The stored steps' stress maps are computed by a forked process (Linux; elsewhere a thread) while the run
+    goes on (default) or after it (stress_workers=1, as in sweep workers): the same blocks on the same planned
+    map give identical results.
     When a step's maximum falls on the planned map's sides or bottom the maps are made again on a map fitted
     to the stored fields (contact.subsurface_cycle.default_map_region)."""
     from contact.subsurface_cycle import default_map_region
@@ -241,7 +243,8 @@ def test_stress_during_the_run_equals_stress_after_it_and_a_map_cutting_the_cont
     half = law._domain[1]
     assert fields["stress_x"][0] == pytest.approx(-half * (1.0 + 1.0 / law.domain_factor), rel=1e-12)
     assert fields["stress_depth"][-1] == pytest.approx(3.0 * half / law.domain_factor, rel=1e-12)
-    assert law._stress_thread is None
+    assert law._stress.mode == ("process" if sys.platform.startswith("linux") else "thread")
+    assert runs["after"][0]._stress.mode == "serial"
     after = runs["after"][1]
     for name in fields:
         if name.startswith("stress_"):

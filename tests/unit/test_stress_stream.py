@@ -1,0 +1,94 @@
+"""vtmodel.stress_stream: the stored steps' stress maps alongside the run, in a forked process, a thread or
+after the run; every mode maps the same blocks and must give identical results."""
+
+import pickle
+import sys
+import threading
+
+import numpy as np
+import pytest
+
+from contact.errors import ContactSolverError, ParameterError
+from vtmodel.stress_stream import StressStream, stream_mode
+
+B = 1e-4
+P_H = 1e9
+
+
+def blocks():
+    x = np.linspace(-3.0 * B, 1.6 * B, 128)
+    p = np.array([P_H * w * np.sqrt(np.clip(1 - (x / (w * B)) ** 2, 0, None)) for w in (0.5, 0.7, 0.9, 1.0)])
+    tau = 0.05 * p + 2e6
+    angles = np.linspace(-0.2, 0.2, 4)
+    return x, [(p[:3], tau[:3], angles[:3]), (p[3:], tau[3:], angles[3:])]
+
+
+def run(mode, parts=None):
+    x, default_parts = blocks()
+    stream = StressStream(x, np.linspace(-1.5 * B, 1.5 * B, 31), np.linspace(0.0, 2.0 * B, 13),
+                          poisson_ratio=0.3, mode=mode)
+    for block in parts or default_parts:
+        stream.add(*block)
+    return stream.builder()
+
+
+def test_every_mode_gives_the_same_maps():
+    serial = run("serial").result().as_dict()
+    assert serial["tau1_max"].shape == (4,) and np.all(serial["tau1_max"] > 0.2 * P_H * 0.5)
+    for mode in ("thread", "process") if sys.platform.startswith("linux") else ("thread",):
+        other = run(mode).result().as_dict()
+        for name, values in serial.items():
+            np.testing.assert_array_equal(other[name], values, err_msg=f"{mode}: {name}")
+
+
+@pytest.mark.parametrize("mode", ["serial", "thread"] + (["process"] if sys.platform.startswith("linux") else []))
+def test_a_bad_block_raises_its_error_in_the_caller(mode):
+    x, parts = blocks()
+    p, tau, angles = parts[0]
+    with pytest.raises(ParameterError) as info:
+        run(mode, [(p, tau, angles[:2])])
+    assert info.value.field == "cam_angles"
+
+
+def test_the_mode_follows_the_workers_the_platform_and_the_threads():
+    assert stream_mode(1) == "serial"
+    cpus = len(__import__("os").sched_getaffinity(0)) if hasattr(__import__("os"), "sched_getaffinity") else 1
+    if cpus < 2:
+        assert stream_mode(None) == "serial"
+        return
+    expected = "process" if sys.platform.startswith("linux") else "thread"
+    assert stream_mode(None) == expected
+    release = threading.Event()
+    worker = threading.Thread(target=release.wait)   # a non-daemon thread at work: forking is not safe
+    worker.start()
+    try:
+        assert stream_mode(None) == "thread"
+    finally:
+        release.set()
+        worker.join()
+
+
+def test_a_closed_stream_refuses_blocks_and_an_aborted_one_ends_its_worker():
+    x, parts = blocks()
+    for mode in ("thread", "process") if sys.platform.startswith("linux") else ("thread",):
+        stream = StressStream(x, np.linspace(-B, B, 11), np.linspace(0.0, B, 5), poisson_ratio=0.3, mode=mode)
+        stream.add(*parts[0])
+        stream.abort()
+        if mode == "process":
+            assert not stream._process.is_alive()
+        else:
+            stream._thread.join(timeout=10.0)
+            assert not stream._thread.is_alive()
+        with pytest.raises(RuntimeError):
+            stream.add(*parts[1])
+    with pytest.raises(ValueError):
+        StressStream(x, np.linspace(-B, B, 11), np.linspace(0.0, B, 5), poisson_ratio=0.3, mode="gpu")
+
+
+def test_project_errors_survive_pickling_with_their_fields():
+    """Errors cross process boundaries (the stress process, sweep workers) intact."""
+    error = pickle.loads(pickle.dumps(ParameterError("nodes", 7, "-", ">= 32", "grid")))
+    assert (error.field, error.value, error.unit, error.allowed, error.detail) == ("nodes", 7, "-", ">= 32", "grid")
+    assert str(error) == str(ParameterError("nodes", 7, "-", ">= 32", "grid"))
+    failure = pickle.loads(pickle.dumps(ContactSolverError("no convergence", inputs={"dt": 1e-5}, state={"k": 3})))
+    assert str(failure) == "no convergence" and failure.inputs == {"dt": 1e-5} and failure.state == {"k": 3}

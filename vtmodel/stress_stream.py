@@ -1,0 +1,184 @@
+"""Subsurface stress maps of the stored EHL steps, computed alongside the coupled run.
+
+The EHL law (:class:`vtmodel.coupling.EhlContact`) stores a field every few EHL steps; the stress maps of
+those fields (:class:`contact.subsurface_cycle.CycleStressBuilder`) need nothing from the rest of the run, so
+they are handed over in blocks while the run goes on:
+
+* ``"process"``: to a forked child process on Linux, where it uses the second core without sharing the
+  interpreter lock with the run (measured: a thread doing the same work slowed the EHL solves by 10 %, a
+  process by nothing);
+* ``"thread"``: to a thread, where fork is not available or not safe (macOS, Windows; daemonic
+  processes; other non-daemon threads alive, whose locks a forked child would inherit locked);
+* ``"serial"``: kept, and mapped when the builder is asked for (one process per core, as in sweep
+  workers, or a single CPU).
+
+Every mode maps the same blocks, so the results are identical.  The child is a daemon, it only runs numpy
+code, and it is ended when the stream is aborted or garbage-collected.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import sys
+import threading
+import warnings
+import weakref
+
+from contact.subsurface_cycle import CycleStressBuilder
+
+__all__ = ["StressStream", "stream_mode"]
+
+
+def stream_mode(workers) -> str:
+    """``"serial"`` for ``workers == 1`` or a single available CPU; else ``"process"`` where a child can be
+    forked (Linux, outside daemonic processes such as multiprocessing pool workers), else ``"thread"``."""
+    if workers == 1:
+        return "serial"
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on every platform
+        cpus = os.cpu_count() or 1
+    if cpus < 2:
+        return "serial"
+    others = [t for t in threading.enumerate() if t is not threading.current_thread()]
+    if (sys.platform.startswith("linux") and not multiprocessing.current_process().daemon
+            and all(t.daemon for t in others)):
+        # forking copies only the calling thread: with other working threads alive (a threaded scheduler,
+        # a thread pool) a lock they hold would stay locked in the child; daemon helpers (a progress bar's
+        # monitor) are left to the parent
+        return "process"
+    return "thread"
+
+
+def _child(connection, builder):
+    """Child process: map every block received, then send back the builder (or the error)."""
+    try:
+        while (block := connection.recv()) is not None:
+            builder.add(*block)
+        connection.send(("ok", builder))
+    except Exception as error:  # noqa: BLE001 -- reported to the parent, which raises it
+        try:
+            connection.send(("error", error))
+        except Exception:  # noqa: BLE001 -- an exception that does not pickle
+            connection.send(("error", RuntimeError(repr(error))))
+    finally:
+        connection.close()
+
+
+class StressStream:
+    """Blocks of stored steps -> :class:`~contact.subsurface_cycle.CycleStressBuilder`, alongside the run.
+
+    Parameters
+    ----------
+    x, x_map, depths, poisson_ratio :
+        As in :class:`~contact.subsurface_cycle.CycleStressBuilder` (the map is fixed here).
+    mode : str
+        ``"process"``, ``"thread"`` or ``"serial"`` (see :func:`stream_mode`).
+    """
+
+    def __init__(self, x, x_map, depths, *, poisson_ratio, mode):
+        if mode not in ("process", "thread", "serial"):
+            raise ValueError(f"mode {mode!r}: one of 'process', 'thread', 'serial'")
+        self.mode = mode
+        self._builder = CycleStressBuilder(x, x_map, depths, poisson_ratio=poisson_ratio)
+        self._error = None
+        self._closed = False
+        self._done = None
+        if mode == "process":
+            context = multiprocessing.get_context("fork")
+            self._connection, child_end = context.Pipe()
+            self._process = context.Process(target=_child, args=(child_end, self._builder), daemon=True,
+                                            name="ehl-stress")
+            with warnings.catch_warnings():  # Python >= 3.12 warns on fork with (daemon) threads alive
+                warnings.filterwarnings("ignore", message=".*multi-threaded.*fork", category=DeprecationWarning)
+                self._process.start()
+            child_end.close()
+            self._finalizer = weakref.finalize(self, _end_process, self._process)
+        elif mode == "thread":
+            self._blocks = []
+            self._ready = threading.Condition()
+            self._thread = threading.Thread(target=self._work, name="ehl-stress", daemon=True)
+            self._thread.start()
+
+    # ------------------------------------------------------------------ feeding
+    def add(self, p, tau, cam_angles):
+        """Hand over a block: p, tau (steps, nodes) [Pa], cam angles [rad]."""
+        if self._closed:
+            raise RuntimeError("stress stream already closed")
+        if self.mode == "process":
+            self._connection.send((p, tau, cam_angles))
+        elif self.mode == "thread":
+            with self._ready:
+                self._blocks.append((p, tau, cam_angles))
+                self._ready.notify()
+        else:
+            self._builder.add(p, tau, cam_angles)
+
+    def close(self):
+        """No more blocks (the worker finishes the ones it has)."""
+        if self._closed:
+            return
+        self._closed = True
+        if self.mode == "process":
+            self._connection.send(None)
+        elif self.mode == "thread":
+            with self._ready:
+                self._blocks.append(None)
+                self._ready.notify()
+
+    def builder(self) -> CycleStressBuilder:
+        """The builder with every block mapped (waits for the worker; raises its error)."""
+        self.close()
+        if self._done is None:
+            if self.mode == "process":
+                status, payload = self._connection.recv()
+                self._connection.close()
+                self._process.join()
+                self._finalizer.detach()
+                if status == "error":
+                    raise payload
+                self._done = payload
+            elif self.mode == "thread":
+                self._thread.join()
+                if self._error is not None:
+                    raise self._error
+                self._done = self._builder
+            else:
+                self._done = self._builder
+        return self._done
+
+    def abort(self):
+        """Stop the worker without waiting for its result."""
+        self._closed = True
+        if self.mode == "process":
+            self._finalizer()
+        elif self.mode == "thread":
+            with self._ready:
+                self._blocks.clear()
+                self._blocks.append(None)
+                self._ready.notify()
+
+    # ------------------------------------------------------------------ thread worker
+    def _work(self):
+        while True:
+            with self._ready:
+                while not self._blocks:
+                    self._ready.wait()
+                block = self._blocks.pop(0)
+            if block is None:
+                return
+            if self._error is None:
+                try:
+                    self._builder.add(*block)
+                except Exception as error:  # noqa: BLE001 -- raised by builder(), in the caller's thread
+                    self._error = error
+
+    def __getstate__(self):
+        raise TypeError("a StressStream belongs to one run and does not pickle")
+
+
+def _end_process(process):
+    if process.is_alive():
+        process.terminate()
+    process.join(timeout=5.0)
