@@ -1,4 +1,5 @@
-"""Benchmark: a 200 x 100 subsurface stress map from a 512-node EHL field (target < 50 ms).
+"""Benchmark: a 200 x 100 subsurface stress map from a 512-node EHL field (target < 50 ms), and the stress of a
+cycle of stored EHL steps, step by step against all steps at once.
 
 Prints the measured times and the harmonic plan; never asserts a timing.
 
@@ -62,6 +63,32 @@ def main(argv=None):
     print(f"  stress_maps + summary (tau1, von Mises, tau_xy extrema): {with_summary:.1f} ms")
     print(f"  tau1 max {summary.tau1_max / p_hertz:.3f} p_H at x = {summary.tau1_x / b:+.3f} b, "
           f"y = {summary.tau1_depth / b:.3f} b")
+    cycle(np, b, p_hertz, args.tolerance)
+
+
+def cycle(np, b, p_hertz, tolerance, steps=143):
+    """143 EHL-like steps of 256 nodes (contact widths 0.3 b to 1.2 b) on one 120 x 60 map, as the coupled run of
+    the paper's engine stores them: the per-step maps against contact.subsurface_steps (one thread)."""
+    from contact.subsurface_cycle import cycle_stress, default_map_region, stress_maps, summarize_maps
+
+    x = np.linspace(-4 * b, 1.5 * b, 256)
+    widths = np.linspace(0.3, 1.2, steps)
+    p = np.array([p_hertz * np.sqrt(w) * np.sqrt(np.clip(1 - (x / (w * b)) ** 2, 0, None)) for w in widths])
+    tau = 0.05 * p + 2e6
+    angles = np.linspace(-0.5, 0.5, steps)
+    x_map, depths = default_map_region([x] * steps, list(p), (120, 60))
+    start = time.perf_counter()
+    per_step = [summarize_maps(stress_maps(x, p[k], tau[k], x_map, depths, tolerance=tolerance))
+                for k in range(steps)]
+    loop = time.perf_counter() - start
+    start = time.perf_counter()
+    together = cycle_stress(x, p, tau, angles, x_map=x_map, depths=depths, tolerance=tolerance, workers=1)
+    batch = time.perf_counter() - start
+    difference = max(abs(s.tau1_max - t) for s, t in zip(per_step, together.tau1_max, strict=True))
+    print(f"cycle of {steps} steps (256 nodes) on a 120 x 60 map, one thread:")
+    print(f"  step by step {loop * 1e3:.0f} ms ({loop / steps * 1e3:.2f} ms a step), all at once "
+          f"{batch * 1e3:.0f} ms ({batch / steps * 1e3:.2f} ms a step); largest tau1_max difference "
+          f"{difference / p_hertz:.1e} p_H (budget {tolerance:g} p_ref each)")
 
 
 if __name__ == "__main__":

@@ -18,9 +18,11 @@ the cam event) and are mapped on one grid, the steps can share much more:
 Each step therefore meets the same error budget as in the per-step
 evaluation, 0.5 ``tolerance`` max(|p|, |tau|) each for the images and the
 truncation (the results differ from the per-step ones by less than the sum of
-the two budgets; the tests check this).  The saving is in the overheads: for
-143 EHL steps of 256 nodes on a 120 x 60 map the per-step loop took 7 ms a
-step, this 1.5 ms (see ``benchmarks/stress.py``).
+the two budgets; the tests check this).  The saving is in the overheads, on one
+thread: for the 143 stored steps of a coupled revolution of the paper's engine
+(256 nodes, 120 x 60 map) 7.1 ms a step step by step, 2.9 ms a step here; for
+the synthetic cycle of ``benchmarks/stress.py`` (widths 0.3 b to 1.2 b, so more
+groups) 8.6 and 4.4 ms.
 """
 
 from __future__ import annotations
