@@ -475,6 +475,11 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
     workers = _workers(workers, n)
     shared = all(xs is x_steps[0] or np.array_equal(xs, x_steps[0]) for xs in x_steps)
     if shared:
+        for name, values in (("p", p_steps), ("tau", tau_steps)):
+            for k, row in enumerate(values):
+                if row is not None and row.shape != x_steps[0].shape:
+                    raise ParameterError(f"{name}[{k}]", f"array of shape {row.shape}", "Pa",
+                                         f"the shape of x, {x_steps[0].shape}")
         steps = []
         for first in range(0, n, CYCLE_CHUNK):
             part = range(first, min(first + CYCLE_CHUNK, n))

@@ -233,6 +233,7 @@ class EhlContact(CamContactLaw):
             self._stress.abort()     # a run that ended without stored_fields
         self._stress = None          # StressStream on the planned map (made with the first stored field)
         self._stress_sent = 0        # stored fields handed to it
+        self._stress_result = None   # the CycleStress of the stored fields, once made (kept when pickled)
         self._ehl_steps = 0
 
     def setup(self, context):
@@ -248,11 +249,12 @@ class EhlContact(CamContactLaw):
     def finish(self):
         # the last stored fields go to the stress worker, which maps them while the results are assembled
         # (stored_fields waits for it)
-        if self._stress is not None and self._stress.mode != "serial":
-            self._send_stress(final=True)
-            self._stress.close()
         if self.error is not None:
+            self.abort()
             raise self.error
+        if self._stress is not None and self._stress.mode != "serial" and not self._stress.closed:
+            self._send_stress(final=True)   # never raises: a worker's failure is reported by its builder()
+            self._stress.close()
 
     # ---------------------------------------------------------------- subsurface stress during the run
     def _stress_map(self):
@@ -262,7 +264,12 @@ class EhlContact(CamContactLaw):
         half = self._domain[1]
         b = half / self.domain_factor
         nx, ny = STRESS_MAP_SIZE
-        return np.linspace(-half - b, half + b, nx), np.linspace(0.0, 3.0 * b, ny)
+        x_map = np.linspace(-half - b, half + b, nx)
+        spacing = x_map[1] - x_map[0]
+        if np.min(np.abs(np.abs(x_map) - half)) < 1e-6 * spacing:
+            # no surface point on the ends of the EHL grid, where the shear jumps (log-singular sigma_x)
+            x_map = x_map + 0.5 * spacing
+        return x_map, np.linspace(0.0, 3.0 * b, ny)
 
     def _send_stress(self, final=False):
         """Hand the stored fields not yet sent to the stress stream, in blocks of ``STRESS_BLOCK``."""
@@ -277,9 +284,18 @@ class EhlContact(CamContactLaw):
 
     def _start_stress(self):
         x_map, depths = self._stress_map()
-        self._stress = StressStream(self.field_x, x_map, depths,
-                                    poisson_ratio=self.params.tappet.material.poisson_ratio,
-                                    mode=stream_mode(self.stress_workers))
+        mode = stream_mode(self.stress_workers)
+        try:
+            self._stress = StressStream(self.field_x, x_map, depths,
+                                        poisson_ratio=self.params.tappet.material.poisson_ratio, mode=mode)
+        except OSError:  # no process could be started: map after the run instead
+            self._stress = StressStream(self.field_x, x_map, depths,
+                                        poisson_ratio=self.params.tappet.material.poisson_ratio, mode="serial")
+
+    def abort(self):
+        """End the stress worker of a run that failed (no stored_fields will follow)."""
+        if self._stress is not None:
+            self._stress.abort()
 
     def describe(self) -> dict:
         return {"name": self.name, "type": type(self).__name__, "nodes": self.nodes,
@@ -541,17 +557,25 @@ class EhlContact(CamContactLaw):
 def _cycle_stress_of(law, out):
     """The stress summary of the stored fields ``out``: from the stream that mapped them during the run, or
     (a maximum on the planned map's edge, or no stream) on a map fitted to the fields."""
+    if law._stress_result is not None and law._stress_result.cam_angle.size == out["time"].size:
+        return law._stress_result
     builder = None
     if law._stress is not None:
-        law._send_stress(final=True)
-        builder = law._stress.builder()
+        try:
+            law._send_stress(final=True)
+            builder = law._stress.builder()
+        except Exception:  # noqa: BLE001 -- the planned map failed: the fitted one below raises a real problem
+            builder = None
     if builder is not None and builder.steps == out["time"].size and builder.covers:
-        return builder.result()
+        law._stress_result = builder.result()
+        return law._stress_result
     from contact.subsurface import cycle_stress
 
-    return cycle_stress(out["x"], out["pressure"] + out["p_asperity"], out["tau_viscous"] + out["tau_boundary"],
-                        out["cam_angle"], poisson_ratio=law.params.tappet.material.poisson_ratio,
-                        map_size=STRESS_MAP_SIZE, workers=law.stress_workers)
+    law._stress_result = cycle_stress(out["x"], out["pressure"] + out["p_asperity"],
+                                      out["tau_viscous"] + out["tau_boundary"], out["cam_angle"],
+                                      poisson_ratio=law.params.tappet.material.poisson_ratio,
+                                      map_size=STRESS_MAP_SIZE, workers=law.stress_workers)
+    return law._stress_result
 
 
 def _factory(params, **options):

@@ -221,66 +221,83 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         if in_cpp:
             recorder.collect_sensors()
     except SimulationError:
+        _abort(law)
         raise
     except RuntimeError as error:  # Exudyn reports solver aborts as RuntimeError
+        _abort(law)
         raise SimulationError(f"Exudyn {integrator} aborted: {error}") from error
+    except BaseException:  # KeyboardInterrupt and the like
+        _abort(law)
+        raise
     finally:
         law.finish()
     wall = clock.perf_counter() - wall
-    if chain.failure:
-        raise SimulationError(chain.failure[0])
-    if recorder.failure:
-        raise SimulationError(recorder.failure)
-    if not success:
-        raise SimulationError(f"Exudyn {integrator} did not reach the end time {end_time:g} s "
-                              f"(stopped at {recorder.last_time:g} s)")
-    if recorder.last_time < end_time * (1.0 - 1e-9):
-        raise SimulationError(f"simulation stopped at t = {recorder.last_time:g} s before {end_time:g} s")
-    if recorder.times[-1] < recorder.last_time:
-        recorder.record_state(recorder.last_time)
-    statistics = {"wall_time": wall, "steps": int(recorder.steps), "time_step": step,
-                  "highest_natural_frequency": omega_max, "end_time": end_time,
-                  "cam_contact": "symbolic (C++)" if chain.cam_node is not None else "Python user function",
-                  "recording": "Exudyn sensors" if in_cpp else "Python post-step hook",
-                  "cam_drive_error": None}
-    metadata = {
-        "engine": params.name,
-        "engine_speed_rpm": float(engine_speed_rpm),
-        "cam_speed": omega,
-        "revolutions": revolutions,
-        "start_angle": start_angle,
-        "contact_law": law.describe(),
-        "integrator": {"name": integrator, "exudyn_solver": str(solver_type), "time_step": step,
-                       "steps": steps, "step_angle": step_angle, "output_angle": output_angle,
-                       "tolerance": tolerance if integrator == "dopri5" else None, "step_fraction": fraction,
-                       "minimum_step_size": settings.timeIntegration.minimumStepSize,
-                       "discontinuous_iteration_tolerance": settings.timeIntegration.discontinuous.iterationTolerance},
-        "statistics": statistics,
-        "separation_threshold": separation_threshold,
-        "float_threshold": float_threshold,
-        "parameters": params.to_dict(),
-        "chain": {**_chain_description(model),
-                  "cam_coordinate": model.size if chain.cam_node is not None else None,
-                  "cam_coordinate_note": "the driven cam coordinate (symbolic cam contact) follows the bodies' "
-                                         "coordinates in Exudyn's solution file"},
-        "geometry": _geometry(params, table),
-        "solution_file": str(solution_file) if solution_file is not None else None,
-        "versions": package_versions(),
-        "git_revision": git_revision(),
-        "units_note": "SI: m, s, kg, N, rad",
-    }
-    results = recorder.results(params, metadata, separation_threshold, float_threshold)
-    if chain.cam_node is not None:
-        # the driven cam coordinate against the cam lift at every sample
-        drive_error = float(np.max(np.abs(np.asarray(recorder.cam_lift) - results.cam_lift)))
-        allowed = CAM_DRIVE_TOLERANCE * (1.0 if integrator == "dopri5" else 10.0)
-        if not drive_error <= allowed:
-            raise SimulationError(f"the driven cam coordinate left the cam lift by {drive_error:.3g} m (allowed "
-                                  f"{allowed:g} m with {integrator}): tighten the tolerance or the step")
-        results.metadata["statistics"]["cam_drive_error"] = drive_error
-    if hasattr(law, "stored_fields"):  # distributions the contact law kept (EHL fields, stress summary)
-        results.attach_fields(*law.stored_fields())
-    return results
+    try:
+        if chain.failure:
+            raise SimulationError(chain.failure[0])
+        if recorder.failure:
+            raise SimulationError(recorder.failure)
+        if not success:
+            raise SimulationError(f"Exudyn {integrator} did not reach the end time {end_time:g} s "
+                                  f"(stopped at {recorder.last_time:g} s)")
+        if recorder.last_time < end_time * (1.0 - 1e-9):
+            raise SimulationError(f"simulation stopped at t = {recorder.last_time:g} s before {end_time:g} s")
+        if recorder.times[-1] < recorder.last_time:
+            recorder.record_state(recorder.last_time)
+        statistics = {"wall_time": wall, "steps": int(recorder.steps), "time_step": step,
+                      "highest_natural_frequency": omega_max, "end_time": end_time,
+                      "cam_contact": "symbolic (C++)" if chain.cam_node is not None else "Python user function",
+                      "recording": "Exudyn sensors" if in_cpp else "Python post-step hook",
+                      "cam_drive_error": None}
+        metadata = {
+            "engine": params.name,
+            "engine_speed_rpm": float(engine_speed_rpm),
+            "cam_speed": omega,
+            "revolutions": revolutions,
+            "start_angle": start_angle,
+            "contact_law": law.describe(),
+            "integrator": {"name": integrator, "exudyn_solver": str(solver_type), "time_step": step,
+                           "steps": steps, "step_angle": step_angle, "output_angle": output_angle,
+                           "tolerance": tolerance if integrator == "dopri5" else None, "step_fraction": fraction,
+                           "minimum_step_size": settings.timeIntegration.minimumStepSize,
+                           "discontinuous_iteration_tolerance":
+                               settings.timeIntegration.discontinuous.iterationTolerance},
+            "statistics": statistics,
+            "separation_threshold": separation_threshold,
+            "float_threshold": float_threshold,
+            "parameters": params.to_dict(),
+            "chain": {**_chain_description(model),
+                      "cam_coordinate": model.size if chain.cam_node is not None else None,
+                      "cam_coordinate_note": "the driven cam coordinate (symbolic cam contact) follows the bodies' "
+                                             "coordinates in Exudyn's solution file"},
+            "geometry": _geometry(params, table),
+            "solution_file": str(solution_file) if solution_file is not None else None,
+            "versions": package_versions(),
+            "git_revision": git_revision(),
+            "units_note": "SI: m, s, kg, N, rad",
+        }
+        results = recorder.results(params, metadata, separation_threshold, float_threshold)
+        if chain.cam_node is not None:
+            # the driven cam coordinate against the cam lift at every sample
+            drive_error = float(np.max(np.abs(np.asarray(recorder.cam_lift) - results.cam_lift)))
+            allowed = CAM_DRIVE_TOLERANCE * (1.0 if integrator == "dopri5" else 10.0)
+            if not drive_error <= allowed:
+                raise SimulationError(f"the driven cam coordinate left the cam lift by {drive_error:.3g} m (allowed "
+                                      f"{allowed:g} m with {integrator}): tighten the tolerance or the step")
+            results.metadata["statistics"]["cam_drive_error"] = drive_error
+        if hasattr(law, "stored_fields"):  # distributions the contact law kept (EHL fields, stress summary)
+            results.attach_fields(*law.stored_fields())
+        return results
+    except BaseException:
+        _abort(law)
+        raise
+
+
+def _abort(law):
+    """A law with a worker of its own (the EHL law's stress maps) ends it when the run fails."""
+    abort = getattr(law, "abort", None)
+    if abort is not None:
+        abort()
 
 
 def _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file, lift, verbose):

@@ -51,17 +51,25 @@ def stream_mode(workers) -> str:
     return "thread"
 
 
-def _child(connection, builder):
-    """Child process: map every block received, then send back the builder (or the error)."""
+def _child(connection, parent_end, builder):
+    """Child process: map every block received until the end mark, then send back the builder (or the first
+    error).  The parent's end of the pipe is closed here first, so that the child sees end-of-file and exits
+    if the parent dies."""
+    parent_end.close()
+    error = None
     try:
         while (block := connection.recv()) is not None:
-            builder.add(*block)
-        connection.send(("ok", builder))
-    except Exception as error:  # noqa: BLE001 -- reported to the parent, which raises it
+            if error is None:
+                try:
+                    builder.add(*block)
+                except Exception as failure:  # noqa: BLE001 -- reported to the parent when it asks
+                    error = failure
         try:
-            connection.send(("error", error))
-        except Exception:  # noqa: BLE001 -- an exception that does not pickle
+            connection.send(("ok", builder) if error is None else ("error", error))
+        except (TypeError, AttributeError, ValueError):  # an exception that does not pickle
             connection.send(("error", RuntimeError(repr(error))))
+    except (EOFError, OSError):  # the parent went away
+        pass
     finally:
         connection.close()
 
@@ -83,13 +91,14 @@ class StressStream:
         self.mode = mode
         self._builder = CycleStressBuilder(x, x_map, depths, poisson_ratio=poisson_ratio)
         self._error = None
+        self._broken = None
         self._closed = False
         self._done = None
         if mode == "process":
             context = multiprocessing.get_context("fork")
             self._connection, child_end = context.Pipe()
-            self._process = context.Process(target=_child, args=(child_end, self._builder), daemon=True,
-                                            name="ehl-stress")
+            self._process = context.Process(target=_child, args=(child_end, self._connection, self._builder),
+                                            daemon=True, name="ehl-stress")
             with warnings.catch_warnings():  # Python >= 3.12 warns on fork with (daemon) threads alive
                 warnings.filterwarnings("ignore", message=".*multi-threaded.*fork", category=DeprecationWarning)
                 self._process.start()
@@ -102,12 +111,21 @@ class StressStream:
             self._thread.start()
 
     # ------------------------------------------------------------------ feeding
+    @property
+    def closed(self) -> bool:
+        """True once closed or aborted (no more blocks are taken)."""
+        return self._closed
+
     def add(self, p, tau, cam_angles):
         """Hand over a block: p, tau (steps, nodes) [Pa], cam angles [rad]."""
         if self._closed:
             raise RuntimeError("stress stream already closed")
         if self.mode == "process":
-            self._connection.send((p, tau, cam_angles))
+            if self._broken is None:
+                try:
+                    self._connection.send((p, tau, cam_angles))
+                except OSError as error:  # the child died: builder() reports it
+                    self._broken = error
         elif self.mode == "thread":
             with self._ready:
                 self._blocks.append((p, tau, cam_angles))
@@ -121,7 +139,11 @@ class StressStream:
             return
         self._closed = True
         if self.mode == "process":
-            self._connection.send(None)
+            if self._broken is None:
+                try:
+                    self._connection.send(None)
+                except OSError as error:
+                    self._broken = error
         elif self.mode == "thread":
             with self._ready:
                 self._blocks.append(None)
@@ -132,20 +154,27 @@ class StressStream:
         self.close()
         if self._done is None:
             if self.mode == "process":
-                status, payload = self._connection.recv()
+                try:
+                    if self._broken is not None:
+                        raise self._broken
+                    status, payload = self._connection.recv()
+                except (EOFError, OSError) as error:
+                    self._finalizer()
+                    raise RuntimeError(f"the stress process ended without its result ({error!r})") from None
                 self._connection.close()
                 self._process.join()
                 self._finalizer.detach()
                 if status == "error":
+                    self._done = payload
                     raise payload
                 self._done = payload
             elif self.mode == "thread":
                 self._thread.join()
-                if self._error is not None:
-                    raise self._error
-                self._done = self._builder
+                self._done = self._error if self._error is not None else self._builder
             else:
                 self._done = self._builder
+        if isinstance(self._done, BaseException):
+            raise self._done
         return self._done
 
     def abort(self):
@@ -153,11 +182,13 @@ class StressStream:
         self._closed = True
         if self.mode == "process":
             self._finalizer()
+            self._connection.close()
         elif self.mode == "thread":
             with self._ready:
                 self._blocks.clear()
                 self._blocks.append(None)
                 self._ready.notify()
+            self._thread.join()
 
     # ------------------------------------------------------------------ thread worker
     def _work(self):

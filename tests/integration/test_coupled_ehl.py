@@ -5,6 +5,7 @@ rated speed with a coarse EHL step (256 nodes, 0.5 deg steps), as ``scenarios/gx
 """
 
 import math
+import pickle
 import sys
 
 import numpy as np
@@ -246,11 +247,38 @@ def test_stress_during_the_run_equals_stress_after_it_and_a_map_cutting_the_cont
     assert law._stress.mode == ("process" if sys.platform.startswith("linux") else "thread")
     assert runs["after"][0]._stress.mode == "serial"
     after = runs["after"][1]
+    copied = pickle.loads(pickle.dumps(law)).stored_fields()[0]   # a law sent to a worker keeps its summary
     for name in fields:
         if name.startswith("stress_"):
             np.testing.assert_array_equal(fields[name], after[name], err_msg=name)
+            np.testing.assert_array_equal(fields[name], copied[name], err_msg=name)
     cut = runs["cut"][1]
     p = cut["pressure"] + cut["p_asperity"]
     fitted_x, fitted_depths = default_map_region([cut["x"]] * len(p), list(p), (120, 60))
     np.testing.assert_allclose(cut["stress_x"], fitted_x, rtol=1e-12)
     np.testing.assert_allclose(cut["stress_depth"], fitted_depths, rtol=1e-12)
+
+
+def test_a_planned_map_on_the_grid_ends_and_a_failed_run_leave_no_worker_behind():
+    """domain_factor 2.5 puts planned map points on the ends of the EHL grid, where the shear jumps: the map is
+    shifted off them.  A run that fails after its stress worker started ends the worker."""
+    params = engines.get()
+    law = EhlContact(params, nodes=96, ehl_step_angle=math.radians(1.0), domain_factor=2.5)
+    fields = vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=law, revolutions=1.0).fields
+    assert np.all(np.isfinite(fields["stress_tau1_max"])) and fields["stress_tau1_max"].max() > 0.0
+    x_map = fields["stress_x"]
+    assert np.min(np.abs(np.abs(x_map) - law._domain[1])) > 0.4 * (x_map[1] - x_map[0])
+
+    class Failing(EhlContact):
+        def stored_fields(self, **options):
+            raise AssertionError("not reached")
+
+    failing = Failing(params, nodes=96, ehl_step_angle=math.radians(1.0))
+    with pytest.raises(vtmodel.SimulationError):
+        # the drive check fails after the run: tolerance far below what the integrator delivers
+        vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=failing, revolutions=1.0, max_steps=2000)
+    stream = failing._stress
+    assert stream is None or stream.closed
+    if stream is not None and stream.mode == "process":
+        stream._process.join(timeout=5.0)
+        assert not stream._process.is_alive()

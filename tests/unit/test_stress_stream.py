@@ -92,3 +92,47 @@ def test_project_errors_survive_pickling_with_their_fields():
     assert str(error) == str(ParameterError("nodes", 7, "-", ">= 32", "grid"))
     failure = pickle.loads(pickle.dumps(ContactSolverError("no convergence", inputs={"dt": 1e-5}, state={"k": 3})))
     assert str(failure) == "no convergence" and failure.inputs == {"dt": 1e-5} and failure.state == {"k": 3}
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked stress process on Linux only")
+def test_an_error_in_an_early_block_reaches_the_caller_and_the_child_survives_later_blocks():
+    """The child keeps taking blocks after a failed one (no broken pipe in the run), and reports the first error."""
+    x, parts = blocks()
+    p, tau, angles = parts[0]
+    with pytest.raises(ParameterError) as info:
+        run("process", [(p, tau, angles[:2]), parts[1], parts[0]])
+    assert info.value.field == "cam_angles"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked stress process on Linux only")
+def test_the_child_exits_when_its_parent_dies():
+    """The child holds no copy of the parent's end of the pipe, so it sees end-of-file and exits."""
+    import os
+    import subprocess
+    import textwrap
+    import time
+
+    script = textwrap.dedent(f"""
+        import sys, numpy as np
+        sys.path.insert(0, {os.getcwd()!r})
+        from vtmodel.stress_stream import StressStream
+        x = np.linspace(-3e-4, 1.6e-4, 64)
+        stream = StressStream(x, np.linspace(-1e-4, 1e-4, 11), np.linspace(0.0, 1e-4, 5), poisson_ratio=0.3,
+                              mode="process")
+        print(stream._process.pid, flush=True)
+        import time; time.sleep(60)
+    """)
+    parent = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    child = int(parent.stdout.readline())
+    parent.kill()
+    parent.wait()
+    parent.stdout.close()
+    for _ in range(100):
+        try:
+            os.kill(child, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    else:
+        os.kill(child, 9)
+        pytest.fail("the stress process outlived its parent")
