@@ -70,6 +70,7 @@ thinner than fully flooded.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
@@ -516,7 +517,29 @@ class EhlContact(CamContactLaw):
         return self._sampled[1]
 
     def _cycle_stress(self, out):
-        return _cycle_stress_of(self, out)
+        """The stress summary of the stored fields ``out``: from the stream that mapped them during the run, or
+        (a maximum on the planned map's edge, a failed stream, or none) on a map fitted to the fields."""
+        if self._stress_result is not None and self._stress_result.cam_angle.size == out["time"].size:
+            return self._stress_result
+        builder = None
+        if self._stress is not None:
+            try:
+                self._send_stress(final=True)
+                builder = self._stress.builder()
+            except Exception as error:  # noqa: BLE001 -- mapped again below, which raises a real input problem
+                warnings.warn(f"the stress maps made during the run failed ({error!r}); mapping the stored "
+                              "fields again", RuntimeWarning, stacklevel=3)
+                builder = None
+        if builder is not None and builder.steps == out["time"].size and builder.covers:
+            self._stress_result = builder.result()
+            return self._stress_result
+        from contact.subsurface import cycle_stress
+
+        self._stress_result = cycle_stress(out["x"], out["pressure"] + out["p_asperity"],
+                                           out["tau_viscous"] + out["tau_boundary"], out["cam_angle"],
+                                           poisson_ratio=self.params.tappet.material.poisson_ratio,
+                                           map_size=STRESS_MAP_SIZE, workers=self.stress_workers)
+        return self._stress_result
 
     def stored_fields(self, *, stress=True) -> tuple:
         """The stored EHL fields and their units: ``({name: array}, {name: unit})``.
@@ -552,30 +575,6 @@ class EhlContact(CamContactLaw):
                 units[key] = "m" if name in ("x", "depth") or name.endswith(("_x", "_depth")) else (
                     "N/m" if name == "load" else "Pa")
         return out, units
-
-
-def _cycle_stress_of(law, out):
-    """The stress summary of the stored fields ``out``: from the stream that mapped them during the run, or
-    (a maximum on the planned map's edge, or no stream) on a map fitted to the fields."""
-    if law._stress_result is not None and law._stress_result.cam_angle.size == out["time"].size:
-        return law._stress_result
-    builder = None
-    if law._stress is not None:
-        try:
-            law._send_stress(final=True)
-            builder = law._stress.builder()
-        except Exception:  # noqa: BLE001 -- the planned map failed: the fitted one below raises a real problem
-            builder = None
-    if builder is not None and builder.steps == out["time"].size and builder.covers:
-        law._stress_result = builder.result()
-        return law._stress_result
-    from contact.subsurface import cycle_stress
-
-    law._stress_result = cycle_stress(out["x"], out["pressure"] + out["p_asperity"],
-                                      out["tau_viscous"] + out["tau_boundary"], out["cam_angle"],
-                                      poisson_ratio=law.params.tappet.material.poisson_ratio,
-                                      map_size=STRESS_MAP_SIZE, workers=law.stress_workers)
-    return law._stress_result
 
 
 def _factory(params, **options):

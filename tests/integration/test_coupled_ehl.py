@@ -282,3 +282,19 @@ def test_a_planned_map_on_the_grid_ends_and_a_failed_run_leave_no_worker_behind(
     if stream is not None and stream.mode == "process":
         stream._process.join(timeout=5.0)
         assert not stream._process.is_alive()
+
+
+def test_a_failing_stress_stream_warns_and_the_fields_are_mapped_again():
+    """A planned map with surface points on the EHL grid ends (where the shear jumps) makes the stream's maps fail:
+    the run warns and maps the stored fields on a fitted map instead of losing them."""
+
+    class EndMap(EhlContact):
+        def _stress_map(self):
+            half = self._domain[1]
+            return np.linspace(-half, half, 41), np.linspace(0.0, half, 11)
+
+    params = engines.get()
+    law = EndMap(params, nodes=96, ehl_step_angle=math.radians(1.0))
+    with pytest.warns(RuntimeWarning, match="stress maps made during the run failed"):
+        fields = vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=law, revolutions=1.0).fields
+    assert fields["stress_x"].size == 120 and np.all(np.isfinite(fields["stress_tau1_max"]))
