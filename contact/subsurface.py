@@ -383,34 +383,47 @@ def _depth_blocks(counts):
     return blocks
 
 
-def _series_on_grid(setup, xi, depths, counts):
-    """Harmonic sums on the tensor grid xi (Nx) x depths (Ny > 0): array (3, Nx, Ny).
+def _grid_sums(coefficients, L, xi, depths, counts):
+    """Harmonic sums of S coefficient sets (S, 4, K) on the tensor grid xi (Nx) x depths (Ny > 0):
+    array (S, 3, Nx, Ny).
 
     Depth rows are grouped into blocks whose harmonic count is less than twice
     that of each row (deep rows need few harmonics); each block is two matrix
-    products per chunk of harmonics, chunks bounding the memory of the trig tables.
+    products per chunk of harmonics (all sets at once), chunks bounding the memory
+    of the trig tables.  The per-harmonic forms are those of :func:`_harmonic_terms`.
     """
-    L = setup.plan.half_period
-    out = np.zeros((3, xi.size, depths.size))
+    sets = coefficients.shape[0]
+    out = np.zeros((sets, 3, xi.size, depths.size))
     if depths.size == 0 or xi.size == 0:
         return out
     k_max = int(counts.max())
     chunk = max(_HARMONIC_CHUNK, 2 ** 21 // max(xi.size, 1))
-    blocks = _depth_blocks(counts)
     for k0 in range(0, k_max, chunk):
         k1 = min(k0 + chunk, k_max)
         cos, sin = _cos_sin_table(xi, np.pi / L, k0 + 1, k1 - k0)
-        for rows, K in blocks:
+        for rows, K in _depth_blocks(counts):
             if K <= k0:
                 break
             kk = min(K, k1)
-            alpha = np.arange(k0 + 1, kk + 1) * (np.pi / L)
-            rhs_cos, rhs_sin = _harmonic_terms(setup.coefficients[:, k0:kk], alpha, depths[rows], None)
-            block = cos[:, :kk - k0] @ rhs_cos + sin[:, :kk - k0] @ rhs_sin
-            n = rows.size
-            for component in range(3):
-                out[component][:, rows] += block[:, component * n:(component + 1) * n]
+            m = kk - k0
+            s = np.multiply.outer(np.arange(k0 + 1, kk + 1) * (np.pi / L), depths[rows])   # (m, r)
+            e0 = np.exp(-s)
+            e1 = s * e0
+            a, b, c, d = (coefficients[:, i, k0:kk][:, :, None] for i in range(4))      # (S, m, 1)
+            rhs_cos = np.stack([(2 * d - a) * e0 + (a - d) * e1, -a * e0 + (d - a) * e1,
+                                -c * e0 + (b + c) * e1], axis=1)                       # (S, 3, m, r)
+            rhs_sin = np.stack([(-b - 2 * c) * e0 + (b + c) * e1, -b * e0 - (b + c) * e1,
+                                -d * e0 + (d - a) * e1], axis=1)
+            # (Nx, m) @ (m, S 3 r)
+            block = (cos[:, :m] @ np.moveaxis(rhs_cos, 2, 0).reshape(m, -1)
+                     + sin[:, :m] @ np.moveaxis(rhs_sin, 2, 0).reshape(m, -1))
+            out[:, :, :, rows] += np.moveaxis(block.reshape(xi.size, sets, 3, rows.size), 0, 2)
     return out
+
+
+def _series_on_grid(setup, xi, depths, counts):
+    """Harmonic sums of one load on the tensor grid xi (Nx) x depths (Ny > 0): array (3, Nx, Ny)."""
+    return _grid_sums(setup.coefficients[None], setup.plan.half_period, xi, depths, counts)[0]
 
 
 def _series_scattered(setup, xi, depth, counts):

@@ -38,9 +38,8 @@ from .subsurface import (
     _HARMONICS_PER_CELL,
     _IMAGE_ERROR_CONSTANT,
     _PERIOD_EXTENT_FACTOR,
-    _cos_sin_table,
-    _depth_blocks,
     _fourier_coefficients,
+    _grid_sums,
     _loads,
 )
 from .validation import finite_array, in_range, positive
@@ -208,39 +207,6 @@ def _surface_rows(x, p, tau, x_map):
     return np.stack([sigma_x, -p_s, -tau_s], axis=1)
 
 
-def _series_block(plan, steps, xi, depths, blocks):
-    """Harmonic sums (len(steps), 3, nx, ny) for a block of steps on the tensor grid xi x depths (> 0)."""
-    L = plan.half_period
-    out = np.zeros((len(steps), 3, xi.size, depths.size))
-    k_max = int(plan.counts.max()) if plan.counts.size else 0
-    chunk = max(512, 2 ** 21 // max(xi.size, 1))
-    coeff = plan.coefficients[steps]
-    for k0 in range(0, k_max, chunk):
-        k1 = min(k0 + chunk, k_max)
-        cos, sin = _cos_sin_table(xi, np.pi / L, k0 + 1, k1 - k0)
-        for rows, K in blocks:
-            if K <= k0:
-                break
-            kk = min(K, k1)
-            alpha = np.arange(k0 + 1, kk + 1) * (np.pi / L)
-            s = np.multiply.outer(alpha, depths[rows])          # (k, r)
-            e0 = np.exp(-s)
-            e1 = s * e0
-            a, b, c, d = (coeff[:, i, k0:kk][:, :, None] for i in range(4))   # (S, k, 1)
-            # the forms of contact.subsurface._harmonic_terms, with the step as a leading axis
-            rhs_cos = np.stack([(2 * d - a) * e0 + (a - d) * e1, -a * e0 + (d - a) * e1,
-                                -c * e0 + (b + c) * e1], axis=1)             # (S, 3, k, r)
-            rhs_sin = np.stack([(-b - 2 * c) * e0 + (b + c) * e1, -b * e0 - (b + c) * e1,
-                                -d * e0 + (d - a) * e1], axis=1)
-            m = kk - k0
-            # (nx, k) @ (k, S 3 r)
-            rc = np.moveaxis(rhs_cos, 2, 0).reshape(m, -1)
-            rs = np.moveaxis(rhs_sin, 2, 0).reshape(m, -1)
-            block = (cos[:, :m] @ rc + sin[:, :m] @ rs).reshape(xi.size, len(steps), 3, rows.size)
-            out[:, :, :, rows] += np.moveaxis(block, 0, 2)
-    return out
-
-
 def stress_fields_on_grid(x, p, tau, x_map, depths, *, half_period=None, harmonics=None, tolerance=1e-3,
                           step_block=STEP_BLOCK, workers=1):
     """sigma_x, sigma_y, tau_xy of many load steps on one tensor grid, by the harmonic method.
@@ -323,10 +289,10 @@ def stress_fields_on_grid(x, p, tau, x_map, depths, *, half_period=None, harmoni
             L, centre = plan.half_period, plan.centre
             strip_p = np.stack(uniform_strip_stress(X, Y, centre - L, centre + L, 1.0, 0.0))   # (3, ny, nx)
             strip_t = np.stack(uniform_strip_stress(X, Y, centre - L, centre + L, 0.0, 1.0))
-            blocks = _depth_blocks(plan.counts)
             for first in range(0, members.size, step_block):
                 steps = np.arange(first, min(first + step_block, members.size))
-                series = _series_block(plan, steps, x_map - centre, interior, blocks)      # (S, 3, nx, ny)
+                series = _grid_sums(plan.coefficients[steps], L, x_map - centre, interior,
+                                    plan.counts)                                             # (S, 3, nx, ny)
                 fields = (np.swapaxes(series, 2, 3)
                           + plan.mean_p[steps, None, None, None] * strip_p[None]
                           + plan.mean_tau[steps, None, None, None] * strip_t[None])      # (S, 3, ny, nx)
