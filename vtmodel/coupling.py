@@ -305,6 +305,7 @@ class EhlContact(CamContactLaw):
                 "window_load_fraction": self.window_load_fraction, "domain_factor": self.domain_factor,
                 "separation_gap": self.separation_gap, "separation_load_fraction": self.separation_load_fraction,
                 "newton_tolerance": self.newton_tolerance, "stress_workers": self.stress_workers,
+                "stress_maps": None if getattr(self, "_stress", None) is None else self._stress.mode,
                 "dry_law": self.dry.describe(),
                 "window": list(getattr(self, "_window", (None, None))),
                 "domain": list(getattr(self, "_domain", (None, None))),

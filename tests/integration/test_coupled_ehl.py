@@ -246,6 +246,7 @@ def test_stress_during_the_run_equals_stress_after_it_and_a_map_cutting_the_cont
     assert fields["stress_depth"][-1] == pytest.approx(3.0 * half / law.domain_factor, rel=1e-12)
     assert law._stress.mode == ("process" if sys.platform.startswith("linux") else "thread")
     assert runs["after"][0]._stress.mode == "serial"
+    assert law.describe()["stress_maps"] == law._stress.mode   # recorded in the results' contact-law description
     after = runs["after"][1]
     copied = pickle.loads(pickle.dumps(law)).stored_fields()[0]   # a law sent to a worker keeps its summary
     for name in fields:
