@@ -215,6 +215,35 @@ def _fourier_coefficients(x, f_stack, centre, L, uses_fft, k_count):
     return F.real / L, -F.imag / L
 
 
+def _half_period(x, wanted, explicit, reach_x):
+    """(L, whether the coefficients come from one FFT, the mean sample spacing).
+
+    L is ``explicit`` if given, else ``wanted`` rounded up to a whole (FFT-friendly) number of sample cells
+    on a uniform grid; it must exceed half the span of the samples and the reach ``reach_x`` of the field
+    points about the middle of the samples.
+    """
+    centre = 0.5 * (x[0] + x[-1])
+    span = 0.5 * (x[-1] - x[0])
+    dx = np.diff(x)
+    spacing = float(dx.mean())
+    uniform = bool(np.all(np.abs(dx - spacing) <= 1e-9 * spacing))
+    if explicit is None:
+        L = wanted
+        uses_fft = uniform
+        if uniform:
+            L = 0.5 * scipy.fft.next_fast_len(int(np.ceil(2.0 * L / spacing)), real=False) * spacing
+    else:
+        L = explicit
+        cells = 2.0 * L / spacing
+        uses_fft = uniform and abs(cells - round(cells)) <= 1e-9 * cells
+    if not L > span:
+        raise ParameterError("half_period", L, "m", f"> {span:g} (half the span of x)")
+    if not L > reach_x:
+        raise ParameterError("half_period", L, "m",
+                             f"> {reach_x:g} (largest |X - x_c| of the field points, x_c = {centre:g})")
+    return L, uses_fft, spacing
+
+
 def _setup(x, p, tau, X, Y, half_period, harmonics, tolerance):
     x, p, tau = _loads(x, p, tau)
     tol = in_range("tolerance", tolerance, "-", 1e-12, 0.5, low_inclusive=True)
@@ -228,26 +257,11 @@ def _setup(x, p, tau, X, Y, half_period, harmonics, tolerance):
     image_weight = _IMAGE_ERROR_CONSTANT * (load_p * depth_max + load_tau * (reach_x + depth_max))
     budget = 0.5 * tol * p_ref
 
-    dx = np.diff(x)
-    spacing = float(dx.mean())
-    uniform = bool(np.all(np.abs(dx - spacing) <= 1e-9 * spacing))
-    if half_period is None:
-        L = _PERIOD_EXTENT_FACTOR * max(span, reach_x, depth_max)
-        if budget > 0.0:
-            L = max(L, np.sqrt(image_weight / budget))
-        uses_fft = uniform
-        if uniform:
-            cells = scipy.fft.next_fast_len(int(np.ceil(2.0 * L / spacing)), real=False)
-            L = 0.5 * cells * spacing
-    else:
-        L = positive("half_period", half_period, "m")
-        cells_exact = 2.0 * L / spacing
-        uses_fft = uniform and abs(cells_exact - round(cells_exact)) <= 1e-9 * cells_exact
-    if not L > span:
-        raise ParameterError("half_period", L, "m", f"> {span:g} (half the span of x)")
-    if not L > reach_x:
-        raise ParameterError("half_period", L, "m",
-                             f"> {reach_x:g} (largest |X - x_c| of the field points, x_c = {centre:g})")
+    wanted = _PERIOD_EXTENT_FACTOR * max(span, reach_x, depth_max)
+    if budget > 0.0:
+        wanted = max(wanted, np.sqrt(image_weight / budget))
+    explicit = None if half_period is None else positive("half_period", half_period, "m")
+    L, uses_fft, spacing = _half_period(x, wanted, explicit, reach_x)
     image_error = image_weight / L ** 2
 
     k_cap = int(np.ceil(_HARMONICS_PER_CELL * 2.0 * L / spacing))

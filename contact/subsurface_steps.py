@@ -30,7 +30,6 @@ from __future__ import annotations
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-import scipy.fft
 
 from .errors import ParameterError
 from .hertz_stress import uniform_strip_stress
@@ -40,6 +39,7 @@ from .subsurface import (
     _PERIOD_EXTENT_FACTOR,
     _fourier_coefficients,
     _grid_sums,
+    _half_period,
     _loads,
 )
 from .validation import finite_array, in_range, positive
@@ -98,26 +98,9 @@ class _StepPlan:
     def __init__(self, x, p, tau, x_map, depths, half_period, harmonics, tolerance):
         n_steps = p.shape[0]
         self.centre = centre = 0.5 * (x[0] + x[-1])
-        span = 0.5 * (x[-1] - x[0])
-        reach_x = float(np.max(np.abs(x_map - centre)))
         own, image_weight, self.budget = _own_periods(x, p, tau, x_map, depths, tolerance)
-        dx = np.diff(x)
-        spacing = float(dx.mean())
-        uniform = bool(np.all(np.abs(dx - spacing) <= 1e-9 * spacing))
-        if half_period is None:
-            L = float(own.max())
-            uses_fft = uniform
-            if uniform:
-                L = 0.5 * scipy.fft.next_fast_len(int(np.ceil(2.0 * L / spacing)), real=False) * spacing
-        else:
-            L = half_period
-            cells = 2.0 * L / spacing
-            uses_fft = uniform and abs(cells - round(cells)) <= 1e-9 * cells
-        if not L > span:
-            raise ParameterError("half_period", L, "m", f"> {span:g} (half the span of x)")
-        if not L > reach_x:
-            raise ParameterError("half_period", L, "m",
-                                 f"> {reach_x:g} (largest |X - x_c| of the field points, x_c = {centre:g})")
+        L, uses_fft, spacing = _half_period(x, float(own.max()), half_period,
+                                            float(np.max(np.abs(x_map - centre))))
         self.half_period = L
         self.image_error = image_weight / L ** 2
         k_cap = int(np.ceil(_HARMONICS_PER_CELL * 2.0 * L / spacing)) if harmonics is None else int(harmonics)
