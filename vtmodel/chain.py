@@ -32,7 +32,7 @@ contact, stem stiffness)- valve -(spring, seat)- ground.
 The valve mass includes one third of the spring mass.  The valve spring force is
 F0 + k_s (z_v - z_rest), with z_rest = -F0 / k_seat the seated rest position, so
 that at rest the valve sits on its seat with the installed load F0 on the seat.
-Gravity is neglected (weights are < 0.5 N against a 55 N preload).  Contacts are
+The follower side's weight is a constant force (see :func:`build_chain_model`).  Contacts are
 unilateral penalty elements: force = max(0, k closure + c d(closure)/dt) while
 closed, zero while open (no tension).
 """
@@ -47,6 +47,7 @@ import numpy as np
 from contact.errors import ParameterError
 
 from .cam import derived
+from .symbolic_drive import CAM_MASS, TRACKING_RATE
 
 TWO_PI = 2.0 * math.pi
 BORE_FRICTION_VELOCITY = 1.0e-3
@@ -418,11 +419,14 @@ class ExudynChain:
     nodes : list of int  Node1D numbers, one per body (same order as ``model.bodies``).
     markers : list of int
     cam_connector : int  Object number of the cam-tappet element.
-    connectors : dict  ``{element name: object number}``.
+    connectors : dict  ``{element name: object number}`` of the contacts (``tip_contact``, ``seat_contact``,
+        ``cam_contact``).
+    linear_elements : int  The ObjectGenericODE2 of the linear springs, preload and weights (and the cam
+        coordinate's tracking terms).
     failure : list  Messages of non-finite forces met inside user functions (empty = fine).
     symbolic : list  Exudyn symbolic user functions in use (kept alive here, as Exudyn requires).
     cam_node : int or None  Node1D of the driven cam coordinate (symbolic cam contact), else None;
-        its ODE2 coordinate comes after the chain's.
+        its ODE2 coordinate comes after the chain's; its drive is the load ``cam_drive``.
     cam_drive : vtmodel.symbolic_drive.PiecewisePolynomial or None  The tracking acceleration that drives it.
     cam_frictionless : bool  The symbolic cam law has no friction (its force is the normal force).
     """
@@ -438,6 +442,7 @@ class ExudynChain:
     cam_node: int | None = None
     cam_drive: object = None
     cam_frictionless: bool = False
+    linear_elements: int | None = None
 
 
 class CamDrive:
@@ -476,10 +481,11 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
                         initial_velocities=None, symbolic_contacts=True, symbolic_cam=None) -> ExudynChain:
     """Add the chain to the Exudyn system ``mbs`` (not yet assembled).
 
-    Bodies become ``Node1D`` + ``ObjectMass1D``; linear springs become C++
-    ``CoordinateSpringDamper`` items; the unilateral contacts and the cam-tappet
-    contact become ``CoordinateSpringDamper`` items with Python spring-force user
-    functions.  The cam lift enters only through the cam-tappet user function
+    Bodies become ``Node1D`` + ``ObjectMass1D``; the linear springs, the spring
+    preload and the weights become one ``ObjectGenericODE2`` over the mass points
+    (K q + D q' = f, :func:`linear_element_matrices`); the unilateral contacts and
+    the cam-tappet contact become ``CoordinateSpringDamper`` items with spring-force
+    user functions (symbolic, in C++, or Python).  The cam lift enters only through the cam-tappet user function
     (approach = s(theta(t)) - cam clearance - z_tappet), so explicit integrators
     see it (a lift prescribed by a constraint is ignored by Exudyn's explicit
     solvers).
@@ -510,24 +516,21 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
     ground_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
     nodes, markers = [], []
     for index, body in enumerate(model.bodies):
-        node = mbs.AddNode(items.Node1D(name=body.name, referenceCoordinates=[0.0],
-                                        initialCoordinates=[float(q0[index])],
-                                        initialVelocities=[float(v0[index])],
-                                        visualization={"show": False}))
-        mbs.AddObject(items.ObjectMass1D(name=body.name + "_mass", nodeNumber=node, mass=body.mass,
-                                         visualization={"show": False, "graphicsData": []}))
+        node, marker = _add_mass_point(mbs, items, body.name, body.mass, q0[index], v0[index])
         nodes.append(node)
-        markers.append(mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=0)))
+        markers.append(marker)
+    symbolic_cam_on = _symbolic_cam_possible(law, drive, symbolic_cam)
+    cam_node = cam_marker = None
+    if symbolic_cam_on:
+        s0, ds0, _ = drive.table(drive.start_angle)
+        cam_node, cam_marker = _add_mass_point(mbs, items, "cam", CAM_MASS, s0, drive.cam_speed * ds0)
+    linear = _add_linear_elements(mbs, items, model, nodes + ([cam_node] if symbolic_cam_on else []),
+                                  drive.cam_speed if symbolic_cam_on else None)
 
     def marker_of(index):
         return ground_marker if index < 0 else markers[index]
 
     connectors = {}
-    for spring in model.springs:
-        # Exudyn: f = k (q_m1 - q_m0 - offset) + c (v_m1 - v_m0), -f on marker 1, +f on marker 0
-        connectors[spring.name] = mbs.AddObject(items.CoordinateSpringDamper(
-            name=spring.name, markerNumbers=[marker_of(spring.upper), marker_of(spring.lower)],
-            stiffness=spring.stiffness, damping=spring.damping, offset=spring.offset))
     failure = []
     symbolic = []
     for contact in model.contacts:
@@ -537,23 +540,82 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
             springForceUserFunction=python_function))
         if symbolic_contacts:
             symbolic.append(_make_symbolic(mbs, connectors[contact.name], contact))
-    cam_node = cam_drive = None
+    cam_tracking = None
     frictionless = False
-    if _symbolic_cam_possible(law, drive, symbolic_cam):
-        cam_connector, cam_node, cam_drive, frictionless = _add_symbolic_cam(
-            mbs, model, law, drive, markers[model.tappet], ground_marker, symbolic)
+    if symbolic_cam_on:
+        cam_connector, cam_tracking, frictionless = _add_symbolic_cam(mbs, model, law, drive, markers[model.tappet],
+                                                                      cam_marker, symbolic)
     else:
         cam_connector = mbs.AddObject(items.CoordinateSpringDamper(
             name="cam_contact", markerNumbers=[markers[model.tappet], ground_marker],
             springForceUserFunction=_cam_user_function(model, law, drive, failure)))
     connectors["cam_contact"] = cam_connector
-    for index, weight in enumerate(model.weights):
-        if weight != 0.0:
-            mbs.AddLoad(items.LoadCoordinate(name=model.bodies[index].name + "_weight", markerNumber=markers[index],
-                                             load=float(weight)))
     return ExudynChain(model=model, nodes=nodes, markers=markers, ground_marker=ground_marker,
                        cam_connector=cam_connector, connectors=connectors, failure=failure, symbolic=symbolic,
-                       cam_node=cam_node, cam_drive=cam_drive, cam_frictionless=frictionless)
+                       cam_node=cam_node, cam_drive=cam_tracking, cam_frictionless=frictionless,
+                       linear_elements=linear)
+
+
+def _add_mass_point(mbs, items, name, mass, position, velocity):
+    """A Node1D with its ObjectMass1D; returns (node, coordinate marker)."""
+    node = mbs.AddNode(items.Node1D(name=name, referenceCoordinates=[0.0], initialCoordinates=[float(position)],
+                                    initialVelocities=[float(velocity)], visualization={"show": False}))
+    mbs.AddObject(items.ObjectMass1D(name=name + "_mass", nodeNumber=node, mass=float(mass),
+                                     visualization={"show": False, "graphicsData": []}))
+    return node, mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+
+
+def linear_element_matrices(model: ChainModel, cam_speed=None):
+    """Stiffness, damping and constant force of the chain's linear elements: K q + D q' = f.
+
+    The linear springs (pushrod halves, valve spring with its preload offset), the weights, and,
+    with ``cam_speed`` given, the tracking terms of the driven cam coordinate (last row,
+    :mod:`vtmodel.symbolic_drive`: M w^2 q + 2 M w q' with w = TRACKING_RATE omega).  Returns
+    (K [N/m], D [N s/m], f [N]) over the body coordinates (and the cam coordinate).
+    """
+    size = model.size + (1 if cam_speed is not None else 0)
+    stiffness, damping, force = np.zeros((size, size)), np.zeros((size, size)), np.zeros(size)
+
+    def add(matrix, i, j, value):
+        if i >= 0:
+            matrix[i, i] += value
+        if j >= 0:
+            matrix[j, j] += value
+        if i >= 0 and j >= 0:
+            matrix[i, j] -= value
+            matrix[j, i] -= value
+
+    for spring in model.springs:
+        # compressive force k (q_lower - q_upper - offset) + c (v_lower - v_upper): -f on lower, +f on upper
+        add(stiffness, spring.lower, spring.upper, spring.stiffness)
+        add(damping, spring.lower, spring.upper, spring.damping)
+        if spring.lower >= 0:
+            force[spring.lower] += spring.stiffness * spring.offset
+        if spring.upper >= 0:
+            force[spring.upper] -= spring.stiffness * spring.offset
+    if model.weights:
+        force[:model.size] += np.asarray(model.weights, dtype=float)
+    if cam_speed is not None:
+        rate = TRACKING_RATE * cam_speed
+        stiffness[-1, -1] = CAM_MASS * rate * rate
+        damping[-1, -1] = 2.0 * CAM_MASS * rate
+    return stiffness, damping, force
+
+
+def _add_linear_elements(mbs, items, model: ChainModel, nodes, cam_speed):
+    """All linear elements as one ObjectGenericODE2 over the mass points (K q + D q' = f, no mass of its own).
+
+    One item instead of a CoordinateSpringDamper per spring and a load per weight: Exudyn's cost per
+    item and integrator stage is what the dry run spends most of its time on (measured: 10 % of a
+    revolution at 3600 rpm).
+    """
+    import exudyn as exu
+
+    stiffness, damping, force = linear_element_matrices(model, cam_speed)
+    return mbs.AddObject(items.ObjectGenericODE2(
+        name="linear_elements", nodeNumbers=list(nodes), massMatrix=exu.MatrixContainer(),
+        stiffnessMatrix=stiffness, dampingMatrix=damping, forceVector=[float(value) for value in force],
+        visualization=items.VObjectGenericODE2(show=False)))
 
 
 def _symbolic_cam_possible(law, drive: CamDrive, demanded) -> bool:
@@ -574,39 +636,30 @@ def _symbolic_cam_possible(law, drive: CamDrive, demanded) -> bool:
     return not reasons
 
 
-def _add_symbolic_cam(mbs, model: ChainModel, law, drive: CamDrive, tappet_marker, ground_marker, keep: list):
-    """The driven cam coordinate and the symbolic cam-tappet element (:mod:`vtmodel.symbolic_drive`).
+def _add_symbolic_cam(mbs, model: ChainModel, law, drive: CamDrive, tappet_marker, cam_marker, keep: list):
+    """The drive load of the cam coordinate and the symbolic cam-tappet element (:mod:`vtmodel.symbolic_drive`).
 
-    Returns (cam connector object, cam node, PiecewisePolynomial of the drive, whether the law is frictionless).
+    The cam coordinate's tracking terms are in the linear elements (:func:`linear_element_matrices`).
+    Returns (cam connector object, PiecewisePolynomial of the drive, whether the law is frictionless).
     """
     import exudyn as exu
     import exudyn.itemInterface as items
     from exudyn.utilities import CreateSymbolicUserFunction
 
-    from .symbolic_drive import CAM_MASS, TRACKING_RATE, drive_acceleration, fit_piecewise, symbolic_wrapped_angle
+    from .symbolic_drive import drive_acceleration, fit_piecewise, symbolic_wrapped_angle
 
     esym = exu.symbolic
     cam = drive.cam
     omega, start = drive.cam_speed, drive.start_angle
-    s0, ds0, _ = drive.table(start)
-    node = mbs.AddNode(items.Node1D(name="cam", referenceCoordinates=[0.0], initialCoordinates=[float(s0)],
-                                    initialVelocities=[float(omega * ds0)], visualization={"show": False}))
-    mbs.AddObject(items.ObjectMass1D(name="cam_mass", nodeNumber=node, mass=CAM_MASS,
-                                     visualization={"show": False, "graphicsData": []}))
-    cam_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
-    # the drive: spring-force user function on ground -> cam (deltaL = q_cam, -f acts on the cam)
-    drive = mbs.AddObject(items.CoordinateSpringDamper(
-        name="cam_drive", markerNumbers=[ground_marker, cam_marker], springForceUserFunction=0))
-    rate = TRACKING_RATE * omega
     tracking = drive_acceleration(cam)
+    # M omega^2 g(theta(t)) on the cam coordinate; -M w^2 q - 2 M w q' come from the linear elements
+    load = mbs.AddLoad(items.LoadCoordinate(name="cam_drive", markerNumber=cam_marker, load=0.0, loadUserFunction=0))
 
-    def drive_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, offset):  # noqa: N803
-        # M (omega^2 g(theta) - w^2 q - 2 w v) on the cam, returned as -f
-        return (tracking.symbolic(esym, symbolic_wrapped_angle(esym, t, omega, start), -CAM_MASS * omega * omega)
-                + deltaL * (CAM_MASS * rate * rate) + deltaL_t * (2.0 * CAM_MASS * rate))
+    def drive_load(mbs, t, load):
+        return tracking.symbolic(esym, symbolic_wrapped_angle(esym, t, omega, start), CAM_MASS * omega * omega)
 
-    function = CreateSymbolicUserFunction(mbs, drive_force, "springForceUserFunction", drive)
-    mbs.SetObjectParameter(drive, "springForceUserFunction", function)
+    function = CreateSymbolicUserFunction(mbs, drive_load, "loadUserFunction", load)
+    mbs.SetLoadParameter(load, "loadUserFunction", function)
     keep.append(function)
     connector = mbs.AddObject(items.CoordinateSpringDamper(
         name="cam_contact", markerNumbers=[tappet_marker, cam_marker], springForceUserFunction=0))
@@ -630,7 +683,7 @@ def _add_symbolic_cam(mbs, model: ChainModel, law, drive: CamDrive, tappet_marke
     function = CreateSymbolicUserFunction(mbs, contact_force, "springForceUserFunction", connector)
     mbs.SetObjectParameter(connector, "springForceUserFunction", function)
     keep.append(function)
-    return connector, node, tracking, frictionless
+    return connector, tracking, frictionless
 
 
 def _unilateral_user_function(stiffness: float, damping: float, clearance: float):

@@ -98,3 +98,33 @@ def test_exudyn_assembly_has_one_node_per_body_and_contact_forces_match_the_plai
     exudyn_force = mbs.GetObjectOutput(chain.connectors["tip_contact"], exu.OutputVariableType.Force)
     assert float(exudyn_force) == pytest.approx(model.contact_force(tip, q, np.zeros(4)), rel=1e-12)
     assert model.contact_force(tip, q, np.zeros(4)) > 0.0
+
+
+@pytest.mark.parametrize("name", engines.available())
+def test_linear_elements_give_the_spring_and_weight_forces_of_the_plain_model(name):
+    """The one ObjectGenericODE2 (f - K q - D v) against the element-by-element sum of the plain model
+    with every contact open and no cam force, at random states: equal to round-off (1e-9 of the largest term)."""
+    from vtmodel.chain import linear_element_matrices
+
+    model = build_chain_model(engines.get(name))
+    stiffness, damping, force = linear_element_matrices(model)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = rng.uniform(-1e-3, 1e-3, model.size)
+        v = rng.uniform(-1.0, 1.0, model.size)
+        q[model.valve] = 1.0  # the valve lifted far off its seat and off its driver: tip and seat contacts open
+        assert all(model.contact_force(contact, q, v) == 0.0 for contact in model.contacts)
+        expected = model.generalized_forces(q, v, cam_force=0.0)
+        actual = force - stiffness @ q - damping @ v
+        scale = np.abs(stiffness @ q).max() + np.abs(damping @ v).max() + np.abs(force).max()
+        np.testing.assert_allclose(actual, expected, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(stiffness, model.stiffness_matrix(0.0, closed={c.name: False for c in model.contacts}),
+                               rtol=1e-15, atol=0)
+    # the driven cam coordinate's tracking terms: M w^2 and 2 M w, uncoupled from the chain
+    from vtmodel.symbolic_drive import CAM_MASS, TRACKING_RATE
+
+    omega = 188.5
+    stiffness, damping, force = linear_element_matrices(model, omega)
+    assert stiffness[-1, -1] == pytest.approx(CAM_MASS * (TRACKING_RATE * omega) ** 2, rel=1e-15)
+    assert damping[-1, -1] == pytest.approx(2.0 * CAM_MASS * TRACKING_RATE * omega, rel=1e-15)
+    assert not stiffness[-1, :-1].any() and not damping[:-1, -1].any() and force[-1] == 0.0
