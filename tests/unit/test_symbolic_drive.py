@@ -86,7 +86,7 @@ def test_drive_function_is_the_tracking_combination():
 
 @pytest.mark.parametrize("name", ["gx160_ohv", "ohc_bucket"])
 def test_hertz_inversion_matches_newton(name):
-    """Fixed-point inversion vs HertzContact's Newton solution: 1e-8 relative from 1e-13 to 3e-4 m."""
+    """Fixed-point inversion vs HertzContact's Newton solution: 1e-10 relative from 1e-13 to 3e-4 m (measured 2e-11)."""
     law = HertzContact.from_parameters(engines.get(name))
     approach = np.logspace(-13, -3.5, 400)
     newton = np.array([law.elastic_force(a) for a in approach])
@@ -96,7 +96,7 @@ def test_hertz_inversion_matches_newton(name):
     for a in approach:
         delta.SetValue(float(a))
         recorded.append(expression.Evaluate())
-    assert np.max(np.abs(np.array(recorded) / newton - 1.0)) < 1e-8
+    assert np.max(np.abs(np.array(recorded) / newton - 1.0)) < 1e-10
 
 
 def test_symbolic_hertz_force_matches_evaluate():
