@@ -87,9 +87,11 @@ def mechanical_energy(params, results):
 @pytest.mark.validation
 def test_undamped_free_vibration_conserves_energy():
     """Tolerance: drift below 5e-4 of the energy over 40 ms with ~25 contact impacts (default DOPRI5, rtol 1e-7,
-    step bound 2 / omega_max), and below 5e-6 at rtol 1e-9 (the integrator converges).
+    step bound 2 / omega_max), and below 2e-6 at rtol 1e-10 (the integrator converges).
 
-    Measured 3.6e-4 at the default (5.4e-5 with a 0.02 deg step bound), 2.3e-5 at rtol 1e-8, 1.2e-6 at rtol 1e-9.
+    Measured 3.6e-4 at the default (5.4e-5 with a 0.02 deg step bound), 2.3e-5 at rtol 1e-8, 3e-7 to 4e-7 at
+    rtol 1e-10.  At rtol 1e-9 the drift scatters from 0.9e-6 to 5.6e-6 with where the steps fall against the
+    contact kinks (rtol 0.8e-9 to 1.2e-9, or a 1e-11 change of the Hertz force), too close to a 5e-6 bound.
     """
     params = _undamped(engines.get())
     # on the base circle the cam is a fixed flat: throw the tappet side up into the lash and the valve
@@ -103,10 +105,10 @@ def test_undamped_free_vibration_conserves_energy():
     drift = np.max(np.abs(energy - energy[0])) / energy[0]
     assert drift < 5e-4, f"energy drift {drift:.2e}"
     tight = vtmodel.simulate(params, engine_speed_rpm=600.0, revolutions=0.12, gravity=0.0,
-                             initial_velocities=start_velocity, tolerance=1e-9)
+                             initial_velocities=start_velocity, tolerance=1e-10)
     energy = mechanical_energy(params, tight)
     drift = np.max(np.abs(energy - energy[0])) / energy[0]
-    assert drift < 5e-6, f"energy drift {drift:.2e} at rtol 1e-9"
+    assert drift < 2e-6, f"energy drift {drift:.2e} at rtol 1e-10"
 
 
 def quasi_static_float_speed(params):
