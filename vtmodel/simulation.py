@@ -200,7 +200,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         import exudyn.itemInterface as items
 
         recorder.add_sensors(exu, items)
-        mbs.SetPostStepUserFunction(recorder.count_step)
+        if recorder.max_steps is not None:  # else the steps are read from the solver afterwards (no Python per step)
+            mbs.SetPostStepUserFunction(recorder.count_step)
     else:
         mbs.SetPostStepUserFunction(recorder.post_step)
     mbs.Assemble()
@@ -217,8 +218,10 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     try:
         if not in_cpp:
             recorder.record_state(0.0)
-        success = mbs.SolveDynamic(settings, solverType=solver_type)
+        success = mbs.SolveDynamic(settings, solverType=solver_type, storeSolver=True)
         if in_cpp:
+            if recorder.max_steps is None:
+                recorder.read_solver(mbs)
             recorder.collect_sensors()
     except SimulationError:
         _abort(law)
@@ -419,6 +422,12 @@ class _Recorder:
             return False
         return True
 
+    def read_solver(self, mbs):
+        """Accepted steps and the time reached, from Exudyn's solver (when no post-step hook counted them)."""
+        iteration = mbs.sys["dynamicSolver"].it
+        self.steps = int(iteration.currentStepIndex)
+        self.last_time = float(iteration.currentTime)
+
     def collect_sensors(self):
         """Move the sensors' samples into the recorder (after the run)."""
         n = self.model.size
@@ -584,7 +593,16 @@ def package_versions() -> dict:
 
 
 def git_revision() -> dict:
-    """Git commit of the source tree and whether it had local changes (None outside git)."""
+    """Git commit of the source tree and whether it had local changes (None outside git).
+
+    Looked up once per process (two git calls cost about 10 ms, a seventh of a dry revolution): a
+    process runs the code it imported, which the first look-up describes at least as well as a later one.
+    """
+    return dict(_git_revision())
+
+
+@functools.lru_cache(maxsize=1)
+def _git_revision() -> tuple:
     root = Path(__file__).resolve().parent.parent
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True,
@@ -592,5 +610,5 @@ def git_revision() -> dict:
         status = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
                                 capture_output=True, text=True, timeout=10, check=True).stdout
     except (OSError, subprocess.SubprocessError):
-        return {"commit": None, "dirty": None}
-    return {"commit": commit, "dirty": bool(status.strip())}
+        return (("commit", None), ("dirty", None))
+    return (("commit", commit), ("dirty", bool(status.strip())))
