@@ -65,7 +65,7 @@ CAM_MASS = 1.0e15
 TRACKING_RATE = 20.0
 """Natural frequency of the cam coordinate's tracking of the lift, in cam speeds [-]."""
 HERTZ_ITERATIONS = 8
-"""Fixed-point iterations of the symbolic Hertz inversion (error below 1e-9 relative)."""
+"""Fixed-point iterations of the symbolic Hertz inversion (2e-11 relative against Newton)."""
 
 
 class PiecewisePolynomial:
