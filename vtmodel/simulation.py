@@ -29,7 +29,8 @@ Integrators (``integrator=``)
 ``"generalized_alpha"``
     Exudyn's implicit Generalized-alpha (spectral radius 0.9), fixed step as rk44,
     with ``minimumStepSize = 1e-12`` and ``discontinuous.iterationTolerance = 100``
-    (Exudyn's defaults, 1e-8 and 1, abort at the first seat impact) and a numerical
+    (Exudyn's defaults, 1e-8 and 1, abort at the first seat impact), full Newton
+    (the modified Newton left the cam force 1.6e-2 of its peak off, rms) and a numerical
     Jacobian of the user-function connectors.
 
 The cam angle is theta(t) = start_angle + omega t with start_angle = -pi (the base
@@ -322,7 +323,10 @@ def _settings(exu, integrator, end_time, steps, output_period, tolerance, soluti
         ti.absoluteTolerance = tolerance * lift
     if integrator == "generalized_alpha":
         ti.generalizedAlpha.spectralRadius = 0.9
-        ti.newton.useModifiedNewton = True
+        # full Newton: with the modified Newton (Jacobian kept across iterations) the same tolerances left the
+        # cam force 1.6e-2 of its peak off the converged solution (rms over a revolution at 3600 rpm; 3.2e-3 with
+        # full Newton, equal to that at 1e-13), at half the cost
+        ti.newton.useModifiedNewton = False
         ti.newton.relativeTolerance = 1e-8
         ti.newton.absoluteTolerance = 1e-10
         ti.adaptiveStep = True

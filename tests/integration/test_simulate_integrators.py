@@ -70,3 +70,23 @@ def test_other_integrators_complete_and_agree(reference, integrator):
     assert results.valve_lift.max() == pytest.approx(reference.valve_lift.max(), rel=0.01)
     assert results.valve_seating_velocity == pytest.approx(reference.valve_seating_velocity, rel=0.02)
     assert results.time[-1] == pytest.approx(reference.time[-1], rel=1e-9)
+
+
+def test_fixed_step_integrators_converge_their_newton_and_steps():
+    """rk44 and generalized-alpha at their default fixed step against a fine DOPRI5 run (0.01 deg step bound, a
+    sample every 0.002 deg), at each run's samples: cam force rms below 1.5e-3 and valve velocity rms below 1e-4
+    of the peaks.
+
+    Measured: rk44 2.3e-4 and 2.0e-5; generalized-alpha 3.6e-4 and 2.1e-5 with full Newton, 5.4e-3 and 6.0e-4 with
+    Exudyn's modified Newton at the same tolerances (the setting before; this test fails with it).
+    """
+    import numpy as np
+
+    fine = vtmodel.simulate(engines.get(), **WINDOW, step_angle=math.radians(0.01), output_angle=math.radians(0.002))
+    peak_force, peak_velocity = fine.cam_contact_force.max(), np.abs(fine.valve_velocity).max()
+    for integrator in ("rk44", "generalized_alpha"):
+        results = vtmodel.simulate(engines.get(), integrator=integrator, **WINDOW)
+        force = results.cam_contact_force - np.interp(results.time, fine.time, fine.cam_contact_force)
+        velocity = results.valve_velocity - np.interp(results.time, fine.time, fine.valve_velocity)
+        assert np.sqrt(np.mean(force ** 2)) < 1.5e-3 * peak_force, integrator
+        assert np.sqrt(np.mean(velocity ** 2)) < 1e-4 * peak_velocity, integrator
