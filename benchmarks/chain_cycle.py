@@ -23,7 +23,7 @@ Rows:
   0.02 deg           the default with the step bound of the first version (0.02 deg of cam)
   dopri5 loose       DOPRI5 with the step bound 3/omega_max (stability limit 3.3) and tolerance 1e-6
   rk44 fast          explicit RK4, fixed step 2.5/omega_max (4 stages a step, no error control)
-  galpha fast        implicit generalized-alpha, fixed step 2/omega_max (cheaper per step, less accurate)
+  galpha fast        implicit generalized-alpha (full Newton), fixed step 2/omega_max (less accurate)
 
 Timing never decides a test.
 
