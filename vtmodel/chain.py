@@ -54,6 +54,17 @@ BORE_FRICTION_VELOCITY = 1.0e-3
 """Velocity scale of the tanh-regularised Coulomb friction in the tappet bore [m/s]."""
 
 
+def _add_element(matrix, i: int, j: int, value: float) -> None:
+    """Add a two-node element of coefficient ``value`` between coordinates i and j (-1: ground) to ``matrix``."""
+    if i >= 0:
+        matrix[i, i] += value
+    if j >= 0:
+        matrix[j, j] += value
+    if i >= 0 and j >= 0:
+        matrix[i, j] -= value
+        matrix[j, i] -= value
+
+
 def _series(first: float, second: float) -> float:
     """Series combination 1 / (1/a + 1/b) (0 if either is 0)."""
     if first <= 0.0 or second <= 0.0:
@@ -228,24 +239,13 @@ class ChainModel:
             ``{contact name: bool}``; contacts not named are taken as closed.
         """
         closed = closed or {}
-        size = self.size
-        matrix = np.zeros((size, size))
-
-        def add(i, j, k):
-            if i >= 0:
-                matrix[i, i] += k
-            if j >= 0:
-                matrix[j, j] += k
-            if i >= 0 and j >= 0:
-                matrix[i, j] -= k
-                matrix[j, i] -= k
-
+        matrix = np.zeros((self.size, self.size))
         for spring in self.springs:
-            add(spring.lower, spring.upper, spring.stiffness)
+            _add_element(matrix, spring.lower, spring.upper, spring.stiffness)
         for contact in self.contacts:
             if closed.get(contact.name, True):
-                add(contact.driver, contact.driven, contact.stiffness)
-        add(-1, self.tappet, cam_stiffness)
+                _add_element(matrix, contact.driver, contact.driven, contact.stiffness)
+        _add_element(matrix, -1, self.tappet, cam_stiffness)
         return matrix
 
     def highest_natural_frequency(self, cam_stiffness: float) -> float:
@@ -575,20 +575,10 @@ def linear_element_matrices(model: ChainModel, cam_speed=None):
     """
     size = model.size + (1 if cam_speed is not None else 0)
     stiffness, damping, force = np.zeros((size, size)), np.zeros((size, size)), np.zeros(size)
-
-    def add(matrix, i, j, value):
-        if i >= 0:
-            matrix[i, i] += value
-        if j >= 0:
-            matrix[j, j] += value
-        if i >= 0 and j >= 0:
-            matrix[i, j] -= value
-            matrix[j, i] -= value
-
     for spring in model.springs:
         # compressive force k (q_lower - q_upper - offset) + c (v_lower - v_upper): -f on lower, +f on upper
-        add(stiffness, spring.lower, spring.upper, spring.stiffness)
-        add(damping, spring.lower, spring.upper, spring.damping)
+        _add_element(stiffness, spring.lower, spring.upper, spring.stiffness)
+        _add_element(damping, spring.lower, spring.upper, spring.damping)
         if spring.lower >= 0:
             force[spring.lower] += spring.stiffness * spring.offset
         if spring.upper >= 0:
