@@ -325,7 +325,7 @@ def _settings(exu, integrator, end_time, steps, output_period, tolerance, soluti
         ti.generalizedAlpha.spectralRadius = 0.9
         # full Newton: with the modified Newton (Jacobian kept across iterations) the same tolerances left the
         # cam force 1.6e-2 of its peak off the converged solution (rms over a revolution at 3600 rpm; 3.2e-3 with
-        # full Newton, equal to that at 1e-13), at half the cost
+        # full Newton, equal to that at 1e-13); full Newton costs 2.2x
         ti.newton.useModifiedNewton = False
         ti.newton.relativeTolerance = 1e-8
         ti.newton.absoluteTolerance = 1e-10

@@ -263,7 +263,7 @@ def symbolic_hertz_force(esym, law, approach, approach_rate, iterations=HERTZ_IT
     scaled = approach * scale
     z = esym.pow(scaled / (esym.pow(scaled, 0.1) + 1.0), 1.0 / 9.0)
     for _ in range(iterations):
-        z = esym.pow(approach * scale / (z + 1.0), 1.0 / 9.0)
+        z = esym.pow(scaled / (z + 1.0), 1.0 / 9.0)
     elastic = esym.pow(z * ck, 10.0)
     total = elastic + law.damping * approach_rate
     return esym.IfThenElse(approach > zero, esym.max(total, zero), zero)
