@@ -426,7 +426,7 @@ class ExudynChain:
     failure : list  Messages of non-finite forces met inside user functions (empty = fine).
     symbolic : list  Exudyn symbolic user functions in use (kept alive here, as Exudyn requires).
     cam_node : int or None  Node1D of the driven cam coordinate (symbolic cam contact), else None;
-        its ODE2 coordinate comes after the chain's; its drive is the load ``cam_drive``.
+        its ODE2 coordinate comes after the chain's; it is driven by the Exudyn load named "cam_drive".
     cam_drive : vtmodel.symbolic_drive.PiecewisePolynomial or None  The tracking acceleration that drives it.
     cam_frictionless : bool  The symbolic cam law has no friction (its force is the normal force).
     """
