@@ -1,0 +1,41 @@
+"""Unit tests of vtmodel.atomic: replacement is all or nothing, temporaries never linger after an error."""
+
+import pytest
+
+from vtmodel.atomic import atomic_write, atomic_write_bytes, atomic_write_text, remove_stale_temporaries
+
+
+def test_text_bytes_and_path_modes_replace_the_target(tmp_path):
+    target = tmp_path / "a.json"
+    atomic_write_text(target, "one")
+    assert target.read_text() == "one"
+    atomic_write_bytes(target, b"two")
+    assert target.read_bytes() == b"two"
+    with atomic_write(target) as tmp:
+        assert tmp.parent == tmp_path and tmp.suffix == ".json" and tmp.name.startswith(".")
+        tmp.write_text("three")
+    assert target.read_text() == "three"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.json"]
+
+
+def test_an_error_inside_the_block_keeps_the_old_file_and_removes_the_temporary(tmp_path):
+    target = tmp_path / "a.txt"
+    target.write_text("old")
+    with pytest.raises(RuntimeError, match="boom"), atomic_write(target, "w") as handle:
+        handle.write("half")
+        raise RuntimeError("boom")
+    assert target.read_text() == "old"
+    with pytest.raises(FileNotFoundError, match="nothing was written"), atomic_write(target):
+        pass
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]
+    with pytest.raises(ValueError, match="mode"), atomic_write(target, "a"):
+        pass
+
+
+def test_stale_temporaries_of_a_killed_writer_are_recognised(tmp_path):
+    (tmp_path / f".run.{'ab' * 16}.tmp.h5").write_bytes(b"x")
+    (tmp_path / ".run.notatoken.tmp.h5").write_bytes(b"keep")
+    (tmp_path / "run.h5").write_bytes(b"keep")
+    removed = remove_stale_temporaries(tmp_path, "run")
+    assert [p.name for p in removed] == [f".run.{'ab' * 16}.tmp.h5"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".run.notatoken.tmp.h5", "run.h5"]
