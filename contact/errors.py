@@ -54,3 +54,23 @@ class ContactSolverError(ValveTrainError, RuntimeError):
 
 class SimulationError(ValveTrainError, RuntimeError):
     """The multibody simulation failed (integrator abort, non-finite state, ...)."""
+
+
+class ResultsFileError(ValveTrainError, ValueError):
+    """A results file (or a file that belongs to it, such as its solution file) cannot be used.
+
+    Raised for a missing, empty, truncated, damaged, foreign or inconsistent file; ``path``
+    names the file and ``problem`` says what is wrong with it.
+    """
+
+    def __init__(self, path, problem: str):
+        self.path = str(path)
+        self.problem = str(problem)
+        super().__init__(f"{self.path}: {self.problem}")
+
+    def __reduce__(self):
+        return type(self), (self.path, self.problem)
+
+
+class SolutionFileError(ResultsFileError):
+    """An Exudyn solution file is malformed, damaged or does not belong to its results file."""

@@ -1,9 +1,12 @@
 """Offline replay of a run with Exudyn: the solution viewer on a desktop, or raytraced frames headless.
 
 A run writes Exudyn's solution file with ``simulate(..., solution_file=path)``; its
-:class:`~vtmodel.results.Results` carry, in ``metadata``, the path of that file, the
-chain (bodies and their scale to physical motion) and the geometry (cam profile
-table, base radius, rocker arms).  The replay builds a *display-only* Exudyn
+:class:`~vtmodel.results.Results` carry, in ``metadata``, that file's name, SHA-256 and the
+run id also written in its header, the chain (bodies and their scale to physical motion)
+and the geometry (cam profile table, base radius, rocker arms).  Save the results beside
+the solution file: the replay looks for the solution file only there, by its file name,
+reads it with the project's own parser (:mod:`vtmodel.solution_file`: nothing in a data
+file is evaluated) and refuses a pair whose run ids or checksum do not match.  The replay builds a *display-only* Exudyn
 system from those: one ``Node1D`` per body and an ``ObjectGround`` whose
 graphics user function draws, at the state of Exudyn's Visualization
 configuration, the cam as its real profile rotated to the current cam angle
@@ -24,11 +27,15 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 
-from contact.errors import ParameterError
+from contact.errors import ParameterError, ResultsFileError, SolutionFileError
+
+from .parameters import LASH_LOCATIONS, LAYOUTS
+from .solution_file import is_run_id, read_solution_file
 
 # drawing dimensions [m] of the parts whose size the parameters do not give (representative, GX160 class)
 TAPPET_SIZE = (0.020, 0.030)
@@ -160,9 +167,7 @@ def build_replay_system(results):
     import exudyn.itemInterface as items
 
     metadata = results.metadata if hasattr(results, "metadata") else results
-    for key in ("chain", "geometry", "cam_speed", "start_angle"):
-        if key not in metadata:
-            raise ParameterError(f"results.metadata[{key!r}]", None, "", "present (a file written by simulate)")
+    _checked_metadata(metadata, getattr(results, "source", None) or "the results")
     system_container = exu.SystemContainer()
     mbs = system_container.AddSystem()
     for body in metadata["chain"]["bodies"]:
@@ -197,15 +202,110 @@ def build_replay_system(results):
     return system_container, mbs
 
 
-def load_solution(results):
-    """Exudyn's solution dictionary of a run (``exudyn.utilities.LoadSolutionFile``)."""
-    from exudyn.utilities import LoadSolutionFile
+def solution_path(results, solution_file=None) -> Path:
+    """The solution file of ``results``: beside its results file, by the file name in its metadata.
 
-    path = results.metadata.get("solution_file")
-    if not path or not Path(path).exists():
-        raise ParameterError("results.metadata['solution_file']", path, "",
-                             "an existing Exudyn solution file (run simulate(..., solution_file=...))")
-    return LoadSolutionFile(path, safeMode=True, verbose=False)
+    Only the last component of ``metadata['solution_file']`` is used, in the folder of the
+    file the results were read from (``results.source``): no folder, absolute or parent
+    path from a data file is followed.  ``solution_file`` (from the caller, not from a file)
+    names it explicitly, e.g. for results still in memory.
+    """
+    if solution_file is not None:
+        return Path(solution_file)
+    source = getattr(results, "source", None)
+    recorded = results.metadata.get("solution_file")
+    if source is None:
+        raise ParameterError("results", "results in memory", "",
+                             "results read with load_results (the solution file is looked up beside that file), "
+                             "or pass solution_file=")
+    if not isinstance(recorded, str) or not recorded:
+        raise SolutionFileError(source, "its metadata name no solution file (run simulate(..., solution_file=...) "
+                                        "and save the results beside it)")
+    name = re.split(r"[\\/]", recorded)[-1]
+    if name in ("", ".", "..") or "\0" in name or ":" in name:
+        raise SolutionFileError(source, f"the solution file name {recorded!r} in its metadata is not a plain file "
+                                        "name")
+    return Path(source).parent / name
+
+
+def load_solution(results, solution_file=None) -> dict:
+    """The solution of a run as Exudyn's solution dictionary, read and checked by the project's own parser.
+
+    The file (see :func:`solution_path`) is parsed by :func:`vtmodel.solution_file.read_solution_file`
+    (nothing in it is evaluated), and must belong to ``results``: the same run id in its
+    header as ``metadata['run_id']``, the SHA-256 recorded in ``metadata['solution_sha256']``
+    and one coordinate per replayed body.
+
+    Returns
+    -------
+    dict  ``data`` (rows: time [s], coordinates), ``columnsExported``, ``nColumns``, ``nRows``.
+
+    Raises
+    ------
+    SolutionFileError  A malformed or damaged file, or a pair of files from different runs.
+    """
+    path = solution_path(results, solution_file)
+    solution = read_solution_file(path)
+    owner = getattr(results, "source", None) or "the results"
+    run_id = results.metadata.get("run_id")
+    if not is_run_id(run_id):
+        raise SolutionFileError(owner, "carries no run id (written by an older valvetrain): its solution file "
+                                       "cannot be matched to it; run it again to replay it")
+    if solution.run_id != run_id:
+        raise SolutionFileError(path, f"belongs to run {solution.run_id}, not to the run {run_id} of {owner}: "
+                                      "a mismatched pair (files from different runs, or a run interrupted between "
+                                      "writing its solution and its results); refusing to replay it")
+    if solution.sha256 != results.metadata.get("solution_sha256"):
+        raise SolutionFileError(path, f"its SHA-256 differs from the one {owner} recorded: the solution file was "
+                                      "changed or damaged after the run; refusing to replay it")
+    chain = _checked_metadata(results.metadata, owner)["chain"]
+    expected = len(chain["bodies"]) + (1 if chain.get("cam_coordinate") is not None else 0)
+    columns = solution.columns_exported
+    if columns[0] != expected or any(columns[3:]):
+        raise SolutionFileError(path, f"exports {columns[0]} ODE2 coordinates and {sum(columns[3:])} others; "
+                                      f"the replayed train has {expected} ODE2 coordinates and no others")
+    return solution.as_exudyn()
+
+
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _checked_metadata(metadata, owner) -> dict:
+    """The metadata entries the replay draws from, checked for type and finiteness (ResultsFileError)."""
+
+    def fail(problem):
+        raise ResultsFileError(owner, f"cannot be replayed: {problem}")
+
+    for key in ("chain", "geometry", "cam_speed", "start_angle"):
+        if key not in metadata:
+            fail(f"its metadata have no {key!r} (a file written by simulate has)")
+    chain, geometry = metadata["chain"], metadata["geometry"]
+    if not isinstance(chain, dict) or not isinstance(chain.get("bodies"), list) or not 1 <= len(chain["bodies"]) <= 8:
+        fail("metadata['chain']['bodies'] is not a list of 1 to 8 bodies")
+    for body in chain["bodies"]:
+        if not (isinstance(body, dict) and isinstance(body.get("name"), str) and _number(body.get("scale"))
+                and _number(body.get("mass_referred"))):
+            fail(f"a chain body {body!r} is not a name with a finite scale and referred mass")
+    if chain.get("cam_coordinate") is not None and not isinstance(chain["cam_coordinate"], int):
+        fail("metadata['chain']['cam_coordinate'] is not an integer or None")
+    if not isinstance(geometry, dict):
+        fail("metadata['geometry'] is not a dict")
+    for key in ("base_radius", "lash"):
+        if not _number(geometry.get(key)):
+            fail(f"metadata['geometry'][{key!r}] is not a finite number")
+    for key in ("pushrod_arm", "valve_arm"):
+        if geometry.get(key) is not None and not _number(geometry[key]):
+            fail(f"metadata['geometry'][{key!r}] is not a finite number or None")
+    tables = [geometry.get(k) for k in ("profile_angle", "profile_lift", "profile_slope")]
+    if not all(isinstance(t, list) and 2 <= len(t) <= 100_000 and len(t) == len(tables[0]) and all(map(_number, t))
+               for t in tables):
+        fail("the cam profile tables in metadata['geometry'] are not lists of finite numbers of one length")
+    if geometry.get("layout") not in LAYOUTS or geometry.get("lash_location") not in LASH_LOCATIONS:
+        fail("metadata['geometry'] layout or lash_location is not a known value")
+    if not (_number(metadata["cam_speed"]) and _number(metadata["start_angle"])):
+        fail("metadata cam_speed or start_angle is not a finite number")
+    return metadata
 
 
 def _set_row(mbs, solution, row):
@@ -217,18 +317,19 @@ def _set_row(mbs, solution, row):
         mbs.systemData.SetTime(float(solution["data"][row][0]), configuration)
 
 
-def render_frames(results, directory, *, frames=24, size=(480, 360), gif=None, mp4=None, fps=12):
+def render_frames(results, directory, *, frames=24, size=(480, 360), gif=None, mp4=None, fps=12, solution_file=None):
     """Render ``frames`` evenly spaced solution rows headless (software raytracer) to PNG files.
 
     Parameters
     ----------
-    results : Results  (with a solution file, see :func:`load_solution`)
+    results : Results  (read with :func:`~vtmodel.results.load_results`, its solution file beside it)
     directory : str or Path  Where ``frame_0000.png`` ... are written.
     frames : int  Number of frames (>= 1).
     size : (int, int)  Width, height [pixel].
     gif : str or Path, optional  Also write an animated GIF (Pillow).
     mp4 : str or Path, optional  Also write an MP4 (needs ffmpeg through matplotlib; ParameterError otherwise).
     fps : float  Frame rate of the GIF/MP4 [1/s].
+    solution_file : str or Path, optional  The solution file, named by the caller (see :func:`solution_path`).
 
     Returns
     -------
@@ -239,7 +340,7 @@ def render_frames(results, directory, *, frames=24, size=(480, 360), gif=None, m
     frames = int(frames)
     if frames < 1:
         raise ParameterError("frames", frames, "-", ">= 1")
-    solution = load_solution(results)
+    solution = load_solution(results, solution_file)
     system_container, mbs = build_replay_system(results)
     system_container.visualizationSettings.view0.window.renderWindowSize = [int(size[0]), int(size[1])]
     directory = Path(directory)
@@ -271,15 +372,16 @@ def _write_mp4(paths, target, fps):
                     "-pix_fmt", "yuv420p", str(target)], check=True)
 
 
-def view(results):
-    """Open Exudyn's ``SolutionViewer`` on the run (needs a display and tkinter)."""
+def view(results, solution_file=None):
+    """Open Exudyn's ``SolutionViewer`` on the run (needs a display and tkinter; solution file as in
+    :func:`load_solution`)."""
     import os
 
+    solution = load_solution(results, solution_file)
     if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY") and os.name != "nt":
         raise ParameterError("DISPLAY", None, "", "a desktop display (use render_frames headless)")
     from exudyn.interactive import SolutionViewer
 
-    solution = load_solution(results)
     system_container, mbs = build_replay_system(results)
     SolutionViewer(mbs, solution, title=f"{results.metadata.get('engine', '')} valve train")
 

@@ -28,13 +28,16 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
 
-from contact.errors import ParameterError, SimulationError
+from contact.errors import ParameterError, ResultsFileError, SimulationError
 
-FORMAT = "valvetrain-results"
-FORMAT_VERSION = 1
+from .results_file import FORMAT, FORMAT_VERSION, read_results_file, write_results_file
+
+__all__ = ["EVENT_KINDS", "FORMAT", "FORMAT_VERSION", "REQUIRED", "Results", "ResultsFileError", "SeparationEvent",
+           "detect_events", "load_results"]
 
 REQUIRED = ("time", "cam_angle", "cam_lift", "tappet_lift", "tappet_velocity", "valve_lift", "valve_velocity",
             "cam_contact_force", "seat_force")
@@ -100,22 +103,18 @@ class Results:
         missing = [name for name in REQUIRED if name not in channels]
         if missing:
             raise ParameterError("Results.channels", sorted(channels), "", "must include " + ", ".join(missing))
-        size = channels["time"].shape
-        for name, values in channels.items():
-            if values.ndim != 1 or values.shape != size:
-                raise ParameterError(f"Results.channels[{name!r}]", f"shape {values.shape}", "",
-                                     f"a 1-D array of {size[0]} samples like 'time'")
-            if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
-                bad = int(np.flatnonzero(~np.isfinite(values))[0])
-                raise SimulationError(f"channel {name!r} has a non-finite value at sample {bad} "
-                                      f"(t = {channels['time'][bad]!r} s)")
+        for name in channels:
             if name not in units:
                 raise ParameterError(f"Results.units[{name!r}]", None, "", "a unit string for every channel")
+        _check_channels(channels)
         self._channels = channels
         self.units = {name: str(units[name]) for name in channels}
         self.events = list(events)
+        _check_events(self.events)
         self.metadata = dict(metadata or {})
         self.fields, self.field_units = _check_fields(fields or {}, field_units or {})
+        self.source = None
+        """The file these results were read from (set by :func:`load_results`; None in memory)."""
 
     def attach_fields(self, fields: dict, units: dict) -> None:
         """Set the stored distributions (validated: finite, a unit each, one row per stored step)."""
@@ -181,53 +180,84 @@ class Results:
     # --- files --------------------------------------------------------------------
 
     def save(self, path) -> None:
-        """Write an HDF5 file: one dataset per channel (attribute ``unit``), events, provenance."""
-        import h5py
+        """Write an HDF5 file atomically (see :mod:`vtmodel.results_file` for the layout and its checksums).
 
-        with h5py.File(path, "w") as handle:
-            handle.attrs["format"] = FORMAT
-            handle.attrs["format_version"] = FORMAT_VERSION
-            handle.attrs["metadata_json"] = json.dumps(_json_normal(self.metadata), sort_keys=True)
-            group = handle.create_group("channels")
-            group.attrs["order"] = json.dumps(list(self.channel_names))
-            for name, values in self._channels.items():
-                dataset = group.create_dataset(name, data=values)
-                dataset.attrs["unit"] = self.units[name]
-            if self.fields:
-                stored = handle.create_group("fields")
-                stored.attrs["description"] = ("EHL fields at stored EHL steps: x [m] shared; per stored step "
-                                               "time, cam_angle and one row per step of each distribution")
-                for name, values in self.fields.items():
-                    dataset = stored.create_dataset(name, data=values, compression="gzip" if values.ndim > 1 else None)
-                    dataset.attrs["unit"] = self.field_units[name]
-            events = handle.create_group("events")
-            events.attrs["json"] = json.dumps([asdict(event) for event in self.events])
-            events.attrs["description"] = ("separation events: kind, start/end cam angle [rad], start/end time [s], "
-                                           "max_gap [m], ended")
+        The channels, fields and events are checked again first (they are mutable arrays):
+        a non-finite value, a non-numeric channel or a time that does not increase raises
+        SimulationError/ParameterError and nothing is written.  The file is written beside
+        ``path`` under a temporary name, synced and moved onto ``path``: an interrupted save
+        leaves the previous file (or none) in place, never a partial one.
+        """
+        target = Path(path)
+        if target.is_dir():
+            raise ParameterError("Results.save path", str(path), "", "a file name, not a folder")
+        if not target.parent.is_dir():
+            raise ParameterError("Results.save path", str(path), "", "a file in an existing folder")
+        _check_channels(self._channels)
+        _check_events(self.events)
+        _check_fields(self.fields, self.field_units)
+        try:
+            metadata_json = json.dumps(_json_normal(self.metadata), sort_keys=True, allow_nan=False)
+        except ValueError as error:
+            raise ParameterError("Results.metadata", "a NaN or infinite number", "",
+                                 "finite numbers (or None) only", str(error)) from error
+        write_results_file(target, metadata_json=metadata_json, channels=self._channels, units=self.units,
+                           fields=self.fields, field_units=self.field_units,
+                           events=[asdict(event) for event in self.events], run_id=self.metadata.get("run_id"))
 
 
 def load_results(path) -> Results:
-    """Read a file written by :meth:`Results.save` (no Exudyn needed)."""
-    import h5py
+    """Read a file written by :meth:`Results.save` (no Exudyn needed).
 
-    with h5py.File(path, "r") as handle:
-        if handle.attrs.get("format") != FORMAT:
-            raise ParameterError("results file format", handle.attrs.get("format"), "", f"{FORMAT!r}")
-        version = int(handle.attrs["format_version"])
-        if version > FORMAT_VERSION:
-            raise ParameterError("results file format_version", version, "", f"<= {FORMAT_VERSION}")
-        metadata = json.loads(handle.attrs["metadata_json"])
-        group = handle["channels"]
-        order = json.loads(group.attrs["order"])
-        channels = {name: group[name][()] for name in order}
-        units = {name: _text(group[name].attrs["unit"]) for name in order}
-        events = [SeparationEvent(**item) for item in json.loads(handle["events"].attrs["json"])]
-        fields, field_units = {}, {}
-        if "fields" in handle:
-            for name, dataset in handle["fields"].items():
-                fields[name] = dataset[()]
-                field_units[name] = _text(dataset.attrs["unit"])
-    return Results(channels, units, events, metadata, fields, field_units)
+    Raises
+    ------
+    ResultsFileError
+        For every reason the file cannot be used (missing, empty, truncated, not HDF5,
+        another program's file, a wrong schema, bad JSON, non-numeric, oversized or
+        damaged datasets, non-finite values); the message names the file and the problem.
+    """
+    parts = read_results_file(path)
+    try:
+        events = [SeparationEvent(**item) for item in parts["events"]]
+        results = Results(parts["channels"], parts["units"], events, parts["metadata"], parts["fields"],
+                          parts["field_units"])
+    except (ParameterError, SimulationError, TypeError) as error:
+        raise ResultsFileError(path, f"its contents are not valid results ({error})") from error
+    results.source = Path(path)
+    return results
+
+
+def _check_channels(channels: dict) -> None:
+    """Channels: numeric 1-D arrays of one length, finite, ``time`` strictly increasing."""
+    size = channels["time"].shape
+    for name, values in channels.items():
+        if values.ndim != 1 or values.shape != size:
+            raise ParameterError(f"Results.channels[{name!r}]", f"shape {values.shape}", "",
+                                 f"a 1-D array of {size[0]} samples like 'time'")
+        if values.dtype.kind not in "fiub":
+            raise ParameterError(f"Results.channels[{name!r}]", f"dtype {values.dtype}", "",
+                                 "real numbers (float, integer or boolean)")
+        if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
+            bad = int(np.flatnonzero(~np.isfinite(values))[0])
+            raise SimulationError(f"channel {name!r} has a non-finite value at sample {bad} "
+                                  f"(t = {channels['time'][bad]!r} s)")
+    time = channels["time"]
+    if time.size > 1 and not np.all(np.diff(time) > 0.0):
+        bad = int(np.flatnonzero(~(np.diff(time) > 0.0))[0]) + 1
+        raise SimulationError(f"channel 'time' does not increase at sample {bad} "
+                              f"({time[bad - 1]!r} s then {time[bad]!r} s)")
+
+
+def _check_events(events) -> None:
+    for event in events:
+        if not isinstance(event, SeparationEvent):
+            raise ParameterError("Results.events", type(event).__name__, "", "SeparationEvent objects")
+        if event.kind not in EVENT_KINDS:
+            raise ParameterError("SeparationEvent.kind", event.kind, "", ", ".join(EVENT_KINDS))
+        numbers = (event.start_angle, event.end_angle, event.start_time, event.end_time, event.max_gap)
+        if not all(isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool) and
+                   math.isfinite(v) for v in numbers):
+            raise SimulationError(f"separation event {event} has a non-finite or non-numeric value")
 
 
 def _check_fields(fields: dict, units: dict):
@@ -239,6 +269,9 @@ def _check_fields(fields: dict, units: dict):
     for name, values in out.items():
         if name not in units:
             raise ParameterError(f"Results.field_units[{name!r}]", None, "", "a unit string for every field")
+        if values.dtype.kind not in "fiub" or values.ndim < 1:
+            raise ParameterError(f"Results.fields[{name!r}]", f"dtype {values.dtype}, shape {values.shape}", "",
+                                 "an array of real numbers")
         if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
             raise SimulationError(f"field {name!r} has non-finite values")
         per_step = name not in ("x", "stress_x", "stress_depth") and not name.endswith("_at_depth")
@@ -246,10 +279,6 @@ def _check_fields(fields: dict, units: dict):
             raise ParameterError(f"Results.fields[{name!r}]", f"shape {values.shape}", "",
                                  f"{rows} rows, one per stored step like 'time'")
     return out, {name: str(units[name]) for name in out}
-
-
-def _text(value) -> str:
-    return value.decode() if isinstance(value, bytes) else str(value)
 
 
 def _json_normal(value):

@@ -55,6 +55,7 @@ from .cam import derived
 from .chain import CamDrive, add_chain_to_exudyn, build_chain_model, cam_table
 from .contact_laws import ContactContext, make_contact_law
 from .results import Results, detect_events
+from .solution_file import SolutionTarget, new_run_id
 
 INTEGRATORS = ("dopri5", "rk44", "generalized_alpha")
 DEFAULT_STEP_ANGLE = math.radians(1.0)
@@ -106,7 +107,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     tolerance : float
         Relative tolerance of ``"dopri5"`` [-] (default 1e-7).
     solution_file : str or Path, optional
-        Write Exudyn's solution file there (for :mod:`vtmodel.replay`).
+        Write Exudyn's solution file there (for :mod:`vtmodel.replay`), atomically once the run has
+        succeeded, with the run id in its header (:mod:`vtmodel.solution_file`).
     separation_threshold : float
         Gap that counts as a separation in the event detection [m] (default 1 um).
     float_threshold : float
@@ -207,7 +209,9 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         mbs.SetPostStepUserFunction(recorder.post_step)
     mbs.Assemble()
 
-    settings = _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file,
+    run_id = new_run_id()
+    solution = SolutionTarget(solution_file, run_id) if solution_file is not None else None
+    settings = _settings(exu, integrator, end_time, steps, output_period, tolerance, solution,
                          _max_lift(params.cam.law), verbose)
     settings.solution.sensors.writePeriod = output_period
     _apply_overrides(settings.timeIntegration, exudyn_settings or {})
@@ -225,13 +229,13 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                 recorder.read_solver(mbs)
             recorder.collect_sensors()
     except SimulationError:
-        _abort(law)
+        _abort(law, solution)
         raise
     except RuntimeError as error:  # Exudyn reports solver aborts as RuntimeError
-        _abort(law)
+        _abort(law, solution)
         raise SimulationError(f"Exudyn {integrator} aborted: {error}") from error
     except BaseException:  # KeyboardInterrupt and the like
-        _abort(law)
+        _abort(law, solution)
         raise
     finally:
         law.finish()
@@ -275,7 +279,9 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                       "cam_coordinate_note": "the driven cam coordinate (symbolic cam contact) follows the bodies' "
                                              "coordinates in Exudyn's solution file"},
             "geometry": _geometry(params, table),
-            "solution_file": str(solution_file) if solution_file is not None else None,
+            "run_id": run_id,
+            "solution_file": None,  # the file name and its SHA-256 once the complete file is in place
+            "solution_sha256": None,
             "versions": package_versions(),
             "git_revision": git_revision(),
             "units_note": "SI: m, s, kg, N, rad",
@@ -291,20 +297,25 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
             results.metadata["statistics"]["cam_drive_error"] = drive_error
         if hasattr(law, "stored_fields"):  # distributions the contact law kept (EHL fields, stress summary)
             results.attach_fields(*law.stored_fields())
+        if solution is not None:
+            results.metadata.update(solution.commit())
         return results
     except BaseException:
-        _abort(law)
+        _abort(law, solution)
         raise
 
 
-def _abort(law):
-    """A law with a worker of its own (the EHL law's stress maps) ends it when the run fails."""
+def _abort(law, solution=None):
+    """A law with a worker of its own (the EHL law's stress maps) ends it when the run fails; the temporary
+    solution file goes."""
+    if solution is not None:
+        solution.discard()
     abort = getattr(law, "abort", None)
     if abort is not None:
         abort()
 
 
-def _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file, lift, verbose):
+def _settings(exu, integrator, end_time, steps, output_period, tolerance, solution, lift, verbose):
     settings = exu.SimulationSettings()
     ti = settings.timeIntegration
     ti.endTime = end_time
@@ -330,10 +341,10 @@ def _settings(exu, integrator, end_time, steps, output_period, tolerance, soluti
         ti.newton.relativeTolerance = 1e-8
         ti.newton.absoluteTolerance = 1e-10
         ti.adaptiveStep = True
-    settings.solution.file.write = solution_file is not None
-    if solution_file is not None:
-        Path(solution_file).parent.mkdir(parents=True, exist_ok=True)
-        settings.solution.file.name = str(solution_file)
+    settings.solution.file.write = solution is not None
+    if solution is not None:  # Exudyn writes a temporary file, moved into place when the run succeeded
+        settings.solution.file.name = str(solution.temporary)
+        settings.solution.file.information = solution.information
         settings.solution.file.writePeriod = output_period
         settings.solution.file.binary = True
     settings.show.computationTime = False

@@ -17,7 +17,7 @@ def run(tmp_path_factory):
     results = vtmodel.simulate(engines.get(), engine_speed_rpm=3600.0, revolutions=0.5,
                                solution_file=folder / "solution.sol", output_angle=math.radians(1.0))
     results.save(folder / "run.h5")
-    return folder, results
+    return folder, vtmodel.load_results(folder / "run.h5")
 
 
 def test_solution_file_is_written_and_loadable(run):

@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from contact.errors import ParameterError, SimulationError
+from contact.errors import ParameterError, ResultsFileError, SimulationError
 from vtmodel.results import REQUIRED, Results, SeparationEvent, detect_events, load_results
 
 
@@ -71,7 +71,7 @@ def test_load_rejects_foreign_files(tmp_path):
     path = tmp_path / "other.h5"
     with h5py.File(path, "w") as handle:
         handle.attrs["format"] = "something-else"
-    with pytest.raises(ParameterError, match="format"):
+    with pytest.raises(ResultsFileError, match="format"):
         load_results(path)
 
 
