@@ -107,3 +107,299 @@ def test_seating_velocity_is_interpolated_at_the_landing():
     channels["valve_velocity"] = -0.5 - 10.0 * time
     results = Results(channels, units)
     assert results.valve_seating_velocity == pytest.approx(-0.5 - 10.0 * 0.002, rel=1e-9)
+
+
+# --- integrity of results files ------------------------------------------------------------------------------
+
+
+def saved(tmp_path, n=2000, name="r.h5", **metadata):
+    channels, units = synthetic(n)
+    results = Results(channels, units, [SeparationEvent("valve_float", -0.1, 0.2, 0.001, 0.003, 1e-4, True)],
+                      {"run_id": "ab" * 16, **metadata},
+                      fields={"x": np.linspace(0, 1e-3, 64), "time": np.arange(3.0), "pressure": np.ones((3, 64))},
+                      field_units={"x": "m", "time": "s", "pressure": "Pa"})
+    path = tmp_path / name
+    results.save(path)
+    return results, path
+
+
+def test_results_file_error_is_the_named_error_of_the_api():
+    import pickle
+
+    import vtmodel
+    import vtmodel.results
+    from contact.errors import ValveTrainError
+
+    assert vtmodel.ResultsFileError is vtmodel.results.ResultsFileError is ResultsFileError
+    assert issubclass(ResultsFileError, ValveTrainError)
+    error = pickle.loads(pickle.dumps(ResultsFileError("a.h5", "is empty")))
+    assert (error.path, error.problem, str(error)) == ("a.h5", "is empty", "a.h5: is empty")
+
+
+def test_every_dataset_carries_a_fletcher32_checksum(tmp_path):
+    import h5py
+
+    _, path = saved(tmp_path)
+    with h5py.File(path) as handle:
+        datasets = []
+        handle.visititems(lambda name, node: datasets.append(node) if isinstance(node, h5py.Dataset) else None)
+        assert len(datasets) == len(REQUIRED) + 3
+        assert all(d.fletcher32 and d.chunks for d in datasets)
+        assert handle.attrs["run_id"] == "ab" * 16 and len(handle.attrs["header_sha256"]) == 64
+
+
+def rewrite(path, change):
+    import h5py
+
+    with h5py.File(path, "a") as handle:
+        change(handle)
+
+
+def huge_channel(handle):
+    del handle["channels/valve_lift"]
+    handle["channels"].create_dataset("valve_lift", shape=(3_750_000_000,), dtype="f8", chunks=(1 << 16,),
+                                      fletcher32=True)  # 30 GB declared, no chunk written
+
+
+def string_channel(handle):
+    del handle["channels/valve_lift"]
+    handle["channels"].create_dataset("valve_lift", data=np.array([b"a"] * 2000))
+    handle["channels/valve_lift"].attrs["unit"] = "m"
+
+
+def two_d_channel(handle):
+    del handle["channels/valve_lift"]
+    handle["channels"].create_dataset("valve_lift", data=np.zeros((2000, 2)), fletcher32=True)
+
+
+def nan_channel(handle):
+    handle["channels/valve_lift"][5] = np.nan
+
+
+def unchecked_channel(handle):
+    del handle["channels/valve_lift"]
+    handle["channels"].create_dataset("valve_lift", data=np.zeros(2000))
+
+
+@pytest.mark.parametrize("change, problem", [
+    (lambda h: h.attrs.__setitem__("metadata_json", "{bad json"), "not valid JSON"),
+    (lambda h: h.attrs.__setitem__("metadata_json", "[1, 2]"), "not a dict"),
+    (lambda h: h.attrs.__setitem__("metadata_json", '{"run_id": "' + "ab" * 16 + '", "x": 2}'), "checksum"),
+    (lambda h: h.attrs.__setitem__("format_version", 99), "not supported"),
+    (lambda h: h.attrs.__setitem__("format_version", "one"), "not an integer"),
+    (lambda h: h.__delitem__("channels"), "no group 'channels'"),
+    (lambda h: h.__delitem__("events"), "no group 'events'"),
+    (lambda h: h["channels"].attrs.__setitem__("order", '["time", "nothere"]'), "missing"),
+    (lambda h: h["events"].attrs.__setitem__("json", '[{"kind": 1}]'), "event 0"),
+    (lambda h: h.attrs.__delitem__("header_sha256"), "header_sha256"),
+    (huge_channel, "declares shape"),
+    (string_channel, "not numbers"),
+    (two_d_channel, "dimensions"),
+    (nan_channel, "non-finite"),
+    (unchecked_channel, "no Fletcher32"),
+])
+def test_a_damaged_or_inconsistent_file_gets_the_named_error(tmp_path, change, problem):
+    _, path = saved(tmp_path)
+    rewrite(path, change)
+    with pytest.raises(ResultsFileError, match=problem) as caught:
+        load_results(path)
+    assert str(path) in str(caught.value)
+
+
+def test_small_file_declaring_a_huge_dataset_is_refused_before_reading(tmp_path, monkeypatch):
+    import h5py
+
+    _, path = saved(tmp_path)
+    rewrite(path, huge_channel)
+    assert path.stat().st_size < 1_000_000
+    read = []
+    monkeypatch.setattr(h5py.Dataset, "__getitem__", lambda self, key: read.append(self.name) or np.zeros(1))
+    with pytest.raises(ResultsFileError, match="more than a"):
+        load_results(path)
+    assert "/channels/valve_lift" not in read
+
+
+@pytest.mark.parametrize("content, problem", [
+    (None, "no such file"),
+    (b"", "empty"),
+    (b"time,valve_lift\n0,0\n", "not an HDF5 file"),
+])
+def test_missing_empty_and_foreign_files_get_the_named_error(tmp_path, content, problem):
+    path = tmp_path / "r.h5"
+    if content is not None:
+        path.write_bytes(content)
+    with pytest.raises(ResultsFileError, match=problem):
+        load_results(path)
+    with pytest.raises(ResultsFileError, match="folder"):
+        load_results(tmp_path)
+
+
+def test_another_programs_hdf5_file_gets_the_named_error(tmp_path):
+    import h5py
+
+    path = tmp_path / "other.h5"
+    with h5py.File(path, "w") as handle:
+        handle["data"] = np.arange(10.0)
+    with pytest.raises(ResultsFileError, match="not a valvetrain results file"):
+        load_results(path)
+
+
+def test_every_truncation_gets_the_named_error(tmp_path):
+    _, path = saved(tmp_path)
+    content = path.read_bytes()
+    cut = tmp_path / "cut.h5"
+    for length in np.linspace(1, len(content) - 1, 40).astype(int):
+        cut.write_bytes(content[:length])
+        with pytest.raises(ResultsFileError, match=r"cut\.h5"):
+            load_results(cut)
+
+
+def test_flipped_bytes_raise_or_change_nothing(tmp_path):
+    """2000 flipped bytes anywhere: the checksums catch them, or the flips hit unused bytes (then equal)."""
+    original, path = saved(tmp_path, n=20000)
+    content = np.frombuffer(path.read_bytes(), dtype=np.uint8)
+    rng = np.random.default_rng(2024)
+    damaged = tmp_path / "damaged.h5"
+    caught = 0
+    for _ in range(12):
+        copy = content.copy()
+        positions = rng.choice(copy.size, size=2000, replace=False)
+        copy[positions] ^= rng.integers(1, 256, size=2000, dtype=np.uint8)
+        damaged.write_bytes(copy.tobytes())
+        try:
+            loaded = load_results(damaged)
+        except ResultsFileError:
+            caught += 1
+        else:
+            assert loaded == original
+    assert caught == 12
+    channel_bytes = content.copy()  # a single flipped byte inside the channel data is caught as well
+    channel_bytes[content.size // 2] ^= 0x01
+    damaged.write_bytes(channel_bytes.tobytes())
+    with pytest.raises(ResultsFileError):
+        load_results(damaged)
+
+
+def test_nothing_non_finite_or_impossible_reaches_a_file(tmp_path):
+    results, path = saved(tmp_path)
+    before = path.read_bytes()
+    results.valve_lift[3] = np.inf  # arrays are mutable after the checks of the constructor
+    with pytest.raises(SimulationError, match="valve_lift"):
+        results.save(path)
+    results.valve_lift[3] = 0.0
+    results.time[7] = results.time[6]
+    with pytest.raises(SimulationError, match="does not increase"):
+        results.save(path)
+    results.time[7] = 0.5 * (results.time[6] + results.time[8])
+    results.metadata["bad"] = float("nan")
+    with pytest.raises(ParameterError, match="metadata"):
+        results.save(path)
+    del results.metadata["bad"]
+    results.events.append(SeparationEvent("valve_float", 0.0, float("nan"), 0.0, 0.0, 0.0))
+    with pytest.raises(SimulationError, match="non-finite"):
+        results.save(path)
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.h5"]
+    channels, units = synthetic()
+    channels["valve_lift"] = np.array(["a"] * 50)
+    with pytest.raises(ParameterError, match="real numbers"):
+        Results(channels, units)
+
+
+def test_save_into_a_folder_or_a_missing_folder_is_refused(tmp_path):
+    results, _ = saved(tmp_path)
+    with pytest.raises(ParameterError, match="not a folder"):
+        results.save(tmp_path)
+    with pytest.raises(ParameterError, match="existing folder"):
+        results.save(tmp_path / "no" / "r.h5")
+
+
+def test_an_error_during_save_keeps_the_old_file(tmp_path, monkeypatch):
+    import h5py
+
+    results, path = saved(tmp_path)
+    before = path.read_bytes()
+
+    def broken(self, *args, **kwargs):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(h5py.Group, "create_dataset", broken)
+    with pytest.raises(OSError, match="disk full"):
+        results.save(path)
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.h5"]
+
+
+def test_version_1_files_without_checksums_still_load(tmp_path):
+    import json
+
+    import h5py
+
+    channels, units = synthetic()
+    path = tmp_path / "v1.h5"
+    with h5py.File(path, "w") as handle:  # the layout of format version 1
+        handle.attrs["format"] = "valvetrain-results"
+        handle.attrs["format_version"] = 1
+        handle.attrs["metadata_json"] = json.dumps({"engine": "x"})
+        group = handle.create_group("channels")
+        group.attrs["order"] = json.dumps(list(channels))
+        for name, values in channels.items():
+            group.create_dataset(name, data=values).attrs["unit"] = units[name]
+        handle.create_group("events").attrs["json"] = "[]"
+    loaded = load_results(path)
+    assert loaded == Results(channels, units, [], {"engine": "x"}) and loaded.source == path
+
+
+KILLED_WRITER = """
+import sys, types
+root, path, version = sys.argv[1], sys.argv[2], int(sys.argv[3])
+package = types.ModuleType("vtmodel")  # vtmodel.results without the package's Exudyn import: a fast start
+package.__path__ = [root + "/vtmodel"]
+sys.modules["vtmodel"] = package
+sys.path.insert(0, root)
+import numpy as np
+from vtmodel.results import REQUIRED, Results
+n = 400_000
+channels = {name: np.full(n, float(version)) for name in REQUIRED}
+channels["time"] = np.arange(n, dtype=float)
+results = Results(channels, {name: "m" for name in channels}, [], {"version": version})
+print("ready", flush=True)
+while True:
+    results.save(path)
+"""
+
+
+def test_a_writer_killed_mid_save_leaves_the_old_or_the_new_file(tmp_path):
+    """SIGKILL at random moments of repeated saves (9 channels x 400 000 samples) over a valid file."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    if os.name == "nt":
+        pytest.skip("SIGKILL is POSIX")
+    root = str(Path(__file__).resolve().parents[2])
+    path = tmp_path / "r.h5"
+    rng = np.random.default_rng(11)
+    stale, previous = 0, None
+    for trial in range(5):
+        writer = subprocess.Popen([sys.executable, "-c", KILLED_WRITER, root, str(path), str(trial + 1)],
+                                  stdout=subprocess.PIPE, text=True)
+        assert writer.stdout.readline().strip() == "ready"
+        time.sleep(float(rng.uniform(0.02, 0.4)))
+        writer.send_signal(signal.SIGKILL)
+        writer.wait()
+        writer.stdout.close()
+        if path.exists() or previous is not None:
+            loaded = load_results(path)  # raises ResultsFileError on a partial file
+            assert loaded.metadata["version"] in (previous, trial + 1)  # the old file or the new one
+            assert np.all(loaded.valve_lift == loaded.metadata["version"])
+            previous = loaded.metadata["version"]
+        left = [p for p in tmp_path.iterdir() if p.name != "r.h5"]
+        stale += bool(left)
+        for extra in left:  # a killed writer leaves at most its temporary file
+            assert extra.name.startswith(".r.") and extra.name.endswith(".tmp.h5")
+            extra.unlink()
+    assert stale > 0, "no kill fell inside a save: the test did not exercise an interrupted write"
