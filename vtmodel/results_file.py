@@ -66,7 +66,7 @@ def write_results_file(path, *, metadata_json: str, channels: dict, units: dict,
         with h5py.File(tmp, "w", libver=("v110", "latest")) as handle:
             handle.attrs["format"] = FORMAT
             handle.attrs["format_version"] = FORMAT_VERSION
-            handle.attrs["run_id"] = run_id or ""
+            handle.attrs["run_id"] = str(run_id) if run_id else ""
             handle.attrs["metadata_json"] = metadata_json
             group = handle.create_group("channels")
             group.attrs["order"] = order_json
@@ -202,8 +202,12 @@ class _Reader:
         if declared > limit:
             self.fail(f"{where} {name!r} declares shape {dataset.shape} of {dtype} ({declared:,} bytes), more than "
                       f"a {self.size:,}-byte file can hold")
-        if self.version >= 2 and not dataset.fletcher32:
-            self.fail(f"{where} {name!r} has no Fletcher32 checksum (format version {self.version} writes one)")
+        if self.version >= 2:
+            if not dataset.fletcher32:
+                self.fail(f"{where} {name!r} has no Fletcher32 checksum (format version {self.version} writes one)")
+            stored = dataset.id.get_storage_size()
+            if declared and (stored == 0 or (not dataset.compression and stored < declared)):
+                self.fail(f"{where} {name!r} stores {stored:,} of its {declared:,} bytes: data never written")
         try:
             values = dataset[()]
         except OSError as error:
@@ -248,7 +252,8 @@ class _Reader:
                 self.fail("the checksum of its metadata, channel list, units and events does not match: "
                           "the file was changed or damaged after it was written")
             run_id = self.text_attr(handle, "run_id", "the file")
-            if run_id != (metadata.get("run_id") or ""):
+            recorded = metadata.get("run_id")
+            if run_id != (str(recorded) if recorded else ""):
                 self.fail(f"run_id attribute {run_id!r} differs from the metadata's {metadata.get('run_id')!r}")
         return {"channels": channels, "units": units, "events": events, "metadata": metadata, "fields": fields,
                 "field_units": field_units, "format_version": self.version}

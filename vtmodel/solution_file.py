@@ -13,7 +13,7 @@ rows of ``n`` then ``n`` reals, the end-of-data mark ``-1``) and its text format
 header lines, comma-separated rows, ``#simulation finished``) are parsed by fixed rules:
 integers by a regular expression, numbers by ``float`` conversion, every length checked
 against the bytes present.  No header text is ever evaluated (Exudyn's own
-``LoadSolutionFile`` calls ``eval`` on a text header line).  A malformed, truncated,
+loader for text solution files passes a header line to ``eval``).  A malformed, truncated,
 non-finite or inconsistent file raises :class:`~contact.errors.SolutionFileError`
 naming the file and the problem.
 """

@@ -403,3 +403,15 @@ def test_a_writer_killed_mid_save_leaves_the_old_or_the_new_file(tmp_path):
             assert extra.name.startswith(".r.") and extra.name.endswith(".tmp.h5")
             extra.unlink()
     assert stale > 0, "no kill fell inside a save: the test did not exercise an interrupted write"
+
+
+def test_a_dataset_declared_but_never_written_is_refused(tmp_path):
+    def unwritten(handle):
+        del handle["channels/valve_lift"]
+        handle["channels"].create_dataset("valve_lift", shape=(2000,), dtype="f8", fletcher32=True)
+        handle["channels/valve_lift"].attrs["unit"] = "m"
+
+    _, path = saved(tmp_path)
+    rewrite(path, unwritten)
+    with pytest.raises(ResultsFileError, match="never written"):
+        load_results(path)
