@@ -203,7 +203,7 @@ class Results:
                                  "finite numbers (or None) only", str(error)) from error
         write_results_file(target, metadata_json=metadata_json, channels=self._channels, units=self.units,
                            fields=self.fields, field_units=self.field_units,
-                           events=[asdict(event) for event in self.events], run_id=self.metadata.get("run_id"))
+                           events=[_json_normal(asdict(event)) for event in self.events], run_id=self.metadata.get("run_id"))
 
 
 def load_results(path) -> Results:
@@ -252,8 +252,10 @@ def _check_events(events) -> None:
     for event in events:
         if not isinstance(event, SeparationEvent):
             raise ParameterError("Results.events", type(event).__name__, "", "SeparationEvent objects")
-        if event.kind not in EVENT_KINDS:
-            raise ParameterError("SeparationEvent.kind", event.kind, "", ", ".join(EVENT_KINDS))
+        if not isinstance(event.kind, str) or not event.kind:
+            raise ParameterError("SeparationEvent.kind", event.kind, "", "a name such as " + ", ".join(EVENT_KINDS))
+        if not isinstance(event.ended, (bool, np.bool_)):
+            raise ParameterError("SeparationEvent.ended", event.ended, "", "True or False")
         numbers = (event.start_angle, event.end_angle, event.start_time, event.end_time, event.max_gap)
         if not all(isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool) and
                    math.isfinite(v) for v in numbers):
