@@ -203,7 +203,8 @@ class Results:
                                  "finite numbers (or None) only", str(error)) from error
         write_results_file(target, metadata_json=metadata_json, channels=self._channels, units=self.units,
                            fields=self.fields, field_units=self.field_units,
-                           events=[_json_normal(asdict(event)) for event in self.events], run_id=self.metadata.get("run_id"))
+                           events=[_json_normal(asdict(event)) for event in self.events],
+                           run_id=self.metadata.get("run_id"))
 
 
 def load_results(path) -> Results:

@@ -145,6 +145,7 @@ class _Reader:
 
     def __init__(self, path: Path, size: int, handle):
         self.path, self.size, self.handle = path, size, handle
+        self.declared = {}  # bytes declared so far, by allowed ratio to the file size
 
     def fail(self, problem: str):
         raise ResultsFileError(self.path, problem)
@@ -152,6 +153,9 @@ class _Reader:
     def text_attr(self, node, name: str, where: str) -> str:
         if name not in node.attrs:
             self.fail(f"{where} has no attribute {name!r} (not a complete valvetrain results file)")
+        shape = node.attrs.get_id(name).shape
+        if shape not in ((), None):  # checked before reading: a declared array could be huge
+            self.fail(f"attribute {name!r} of {where} has shape {shape}, not a single text")
         value = node.attrs[name]
         if isinstance(value, bytes):
             try:
@@ -198,10 +202,14 @@ class _Reader:
         if dataset.ndim < 1 or dataset.ndim > max_ndim:
             self.fail(f"{where} {name!r} has {dataset.ndim} dimensions (allowed 1 to {max_ndim})")
         declared = math.prod(int(n) for n in dataset.shape) * dtype.itemsize
-        limit = self.size * (MAX_COMPRESSION_RATIO if dataset.compression else 1.0)
-        if declared > limit:
+        ratio = MAX_COMPRESSION_RATIO if dataset.compression else 1.0
+        self.declared[ratio] = self.declared.get(ratio, 0) + declared
+        if declared > self.size * ratio:
             self.fail(f"{where} {name!r} declares shape {dataset.shape} of {dtype} ({declared:,} bytes), more than "
                       f"a {self.size:,}-byte file can hold")
+        if self.declared[ratio] > self.size * ratio:
+            self.fail(f"its datasets up to {where} {name!r} declare {self.declared[ratio]:,} bytes, more than a "
+                      f"{self.size:,}-byte file can hold")
         if self.version >= 2:
             if not dataset.fletcher32:
                 self.fail(f"{where} {name!r} has no Fletcher32 checksum (format version {self.version} writes one)")

@@ -1,5 +1,6 @@
 """Unit tests of vtmodel.results: the container, HDF5 round trip and event detection."""
 
+import json
 
 import numpy as np
 import pytest
@@ -359,7 +360,7 @@ sys.modules["vtmodel"] = package
 sys.path.insert(0, root)
 import numpy as np
 from vtmodel.results import REQUIRED, Results
-n = 400_000
+n = 250_000
 channels = {name: np.full(n, float(version)) for name in REQUIRED}
 channels["time"] = np.arange(n, dtype=float)
 results = Results(channels, {name: "m" for name in channels}, [], {"version": version})
@@ -370,7 +371,7 @@ while True:
 
 
 def test_a_writer_killed_mid_save_leaves_the_old_or_the_new_file(tmp_path):
-    """SIGKILL at random moments of repeated saves (9 channels x 400 000 samples) over a valid file."""
+    """SIGKILL at random moments of repeated saves (9 channels x 250 000 samples) over a valid file."""
     import os
     import signal
     import subprocess
@@ -388,7 +389,10 @@ def test_a_writer_killed_mid_save_leaves_the_old_or_the_new_file(tmp_path):
         writer = subprocess.Popen([sys.executable, "-c", KILLED_WRITER, root, str(path), str(trial + 1)],
                                   stdout=subprocess.PIPE, text=True)
         assert writer.stdout.readline().strip() == "ready"
-        time.sleep(float(rng.uniform(0.02, 0.4)))
+        deadline = time.monotonic() + 20.0
+        while not list(tmp_path.glob(".r.*.tmp.h5")) and time.monotonic() < deadline:
+            time.sleep(0.002)  # until a save is under way
+        time.sleep(float(rng.uniform(0.0, 0.05)))
         writer.send_signal(signal.SIGKILL)
         writer.wait()
         writer.stdout.close()
@@ -414,4 +418,27 @@ def test_a_dataset_declared_but_never_written_is_refused(tmp_path):
     _, path = saved(tmp_path)
     rewrite(path, unwritten)
     with pytest.raises(ResultsFileError, match="never written"):
+        load_results(path)
+
+
+def test_many_datasets_declaring_more_than_the_file_in_all_are_refused(tmp_path):
+    def many(handle):
+        order = json.loads(handle["channels"].attrs["order"])
+        size = path.stat().st_size
+        for index in range(40):
+            name = f"extra_{index}"
+            handle["channels"].create_dataset(name, shape=(size // 10,), dtype="f8", chunks=(4096,), fletcher32=True)
+            order.append(name)
+        handle["channels"].attrs["order"] = json.dumps(order)
+
+    _, path = saved(tmp_path)
+    rewrite(path, many)
+    with pytest.raises(ResultsFileError, match="declare"):
+        load_results(path)
+
+
+def test_an_attribute_declared_as_an_array_is_refused_before_reading(tmp_path):
+    _, path = saved(tmp_path)
+    rewrite(path, lambda h: h.attrs.__setitem__("metadata_json", np.array([b"{}"] * 4)))
+    with pytest.raises(ResultsFileError, match="not a single text"):
         load_results(path)
