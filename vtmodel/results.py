@@ -4,7 +4,10 @@ A :class:`Results` holds 1-D SI arrays (one value per output sample) by channel
 name, a unit per channel, the list of separation events and a metadata dict
 (every parameter, the integrator settings, package versions, git revision).
 It never refers to a live Exudyn system; :func:`load_results` reads a file
-written by :meth:`Results.save` without importing Exudyn.
+written by :meth:`Results.save` without importing Exudyn.  Files are written
+atomically with checksums, and every reason a file cannot be read raises
+:class:`ResultsFileError` naming the file and the problem (:mod:`vtmodel.results_file`).
+A results object never holds a non-finite channel value or a time that does not increase.
 
 Channels every run has (SI): ``time`` [s], ``cam_angle`` [rad, from the nose,
 unwrapped], ``cam_lift`` [m], ``tappet_lift``, ``tappet_velocity``,
@@ -95,7 +98,8 @@ class Results:
     events : list of SeparationEvent
     metadata : dict  JSON-serialisable provenance and settings.
 
-    Channels are attributes: ``results.valve_lift``.
+    Channels are attributes: ``results.valve_lift``.  ``source`` is the file the results
+    were read from (None for results in memory).
     """
 
     def __init__(self, channels: dict, units: dict, events=(), metadata=None, fields=None, field_units=None):
