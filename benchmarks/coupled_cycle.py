@@ -1,11 +1,19 @@
 """Benchmark: one camshaft revolution of the paper's engine at 3000 engine rpm, coupled with the transient EHL.
 
-Prints, for N = 256 and 512 EHL nodes: wall time, chain steps, EHL solves (and per chain step), and the
-minimum film against a run refined 2x in time (EHL step: 0.1 deg near the reversals and 0.25 deg elsewhere
-instead of 0.2 and 0.5) and space (nodes).  Target (issue 5): under 3 s at
-N = 256 on 2 cores, with h_min within 3 % of the refined run.  Timing decides nothing in the tests.
+Prints, for the default EHL law (flooded grids re-gridded through the event, :mod:`vtmodel.ehl_grid`):
 
-Run: python benchmarks/coupled_cycle.py [--quick]
+* cost: wall and process CPU time of the revolution, chain steps, EHL solves and grid changes, and the same for
+  the fixed starved grid of +-3 Hertz semi-widths of the largest load (one grid for the whole event, the former
+  default) run in the same process, as a ratio (the machine is shared: ratios are what can be compared);
+* convergence: h_min, the nose central film, the flank central films at +-50 deg from the nose and the friction
+  energy per revolution, and their change when the flooded domain lengths (``length_factor``), the node count
+  and the EHL step are each refined 2x from the default.  Target (issue 14): all within 2 %.
+
+Target for the cost (issue 14): under 3 s on 2 cores for the flooded, converged default.  Timing decides
+nothing in the tests.
+
+Run: python benchmarks/coupled_cycle.py [--quick] [--rpm 3000]
+(``--quick``: the default and the fixed grid only, no refined runs.)
 """
 
 from __future__ import annotations
@@ -15,87 +23,126 @@ import math
 import os
 import time
 
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import vtmodel
-from vtmodel import engines
-from vtmodel.cam import reversal_angles
-from vtmodel.coupling import DEFAULT_EHL_STEP_ANGLE, EhlContact
-from vtmodel.scenario import wrapped_angle
+import numpy as np  # noqa: E402
+
+import vtmodel  # noqa: E402
+from vtmodel import engines  # noqa: E402
+from vtmodel.coupling import DEFAULT_EHL_STEP_ANGLE, EhlContact  # noqa: E402
+from vtmodel.scenario import summarise, wrapped_angle  # noqa: E402
 
 
 class _TimedEhl(EhlContact):
-    """The EHL law with wall clocks on its transient solves and on the stored-field (stress) post-processing."""
+    """The EHL law with a wall clock on its transient solves (including grid changes)."""
 
     def setup(self, context):
         super().setup(context)
         self.solve_time = 0.0
-        step = self._solver.step
+        self.solved = []  # (cam angle from the nose [deg], central film [m]) of every EHL solve
 
-        def timed(*args, **kwargs):
-            start = time.perf_counter()
-            try:
-                return step(*args, **kwargs)
-            finally:
-                self.solve_time += time.perf_counter() - start
+    def _commit(self, time_, theta, solution, us):
+        self.solved.append((math.degrees(float(wrapped_angle(theta))), solution.h_central))
+        super()._commit(time_, theta, solution, us)
 
-        self._solver.step = timed
-
-    def stored_fields(self, **options):
+    def _advance(self, *args):
         start = time.perf_counter()
         try:
-            return super().stored_fields(**options)
+            return super()._advance(*args)
         finally:
-            self.fields_time = time.perf_counter() - start
+            self.solve_time += time.perf_counter() - start
 
 
-def run(nodes, step_angle, rpm=3000.0):
+class _FixedGridEhl(_TimedEhl):
+    """One grid for the whole event, +-``domain_factor`` Hertz semi-widths of the largest estimated load (the
+    former default, starved on the flanks), for the cost ratio."""
+
+    def setup(self, context):
+        super().setup(context)
+        fixed = (self._domain[0] / self.grid_margin, self._domain[1] / self.grid_margin)
+        self._flooded.required = lambda *args, **kwargs: fixed
+
+
+def _at_angle(law, angle_deg):
+    """Central film [m] at a cam angle [deg from the nose], linearly interpolated between the EHL solves on each
+    side (the result channels hold the last solve's value until the next: on the flanks, where the film changes
+    by 10 %/deg, that hold would make the figure depend on the EHL step)."""
+    angle, film = np.array(law.solved).T
+    return float(np.interp(angle_deg, angle, film))
+
+
+def run(rpm=3000.0, law_class=_TimedEhl, **options):
+    """One coupled revolution; returns the cost and the convergence figures."""
     params = engines.get()
-    law = _TimedEhl(params, nodes=nodes, ehl_step_angle=step_angle)
-    start = time.perf_counter()
+    law = law_class(params, **options)
+    start, cpu = time.perf_counter(), time.process_time()
     results = vtmodel.simulate(params, engine_speed_rpm=rpm, contact=law, revolutions=1.0)
-    wall = time.perf_counter() - start
-    active = results.ehl_active > 0
-    angle = wrapped_angle(results.cam_angle)
-    nose = active & (np.abs(angle) < math.radians(2.0))
-    reversal = reversal_angles(params.cam.law, params.cam.base_radius)[0]
-    near = active & (np.abs(angle - reversal) < math.radians(5.0))
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    view = results.loaded()
+    nose = np.abs(np.degrees(wrapped_angle(view.cam_angle))) < 2.0
+    summary = summarise(results)
     return {
-        "wall": wall, "steps": results.metadata["statistics"]["steps"], "solves": law.solves,
-        "ehl_time": law.solve_time, "stress_time": getattr(law, "fields_time", 0.0),
-        "h_min": float(results.film_thickness_min[active].min()),
-        "h_nose": float(np.median(results.film_thickness_central[nose])),
-        "h_reversal": float(results.film_thickness_min[near].min()),
+        "nodes": law.nodes, "wall": wall, "cpu": cpu, "steps": results.metadata["statistics"]["steps"],
+        "solves": law.solves,
+        "grids": len(law.grid_changes), "ehl_time": law.solve_time,
+        "h_min": float(view.film_thickness_min.min()),
+        "nose h_c": float(np.median(view.film_thickness_central[nose])),
+        "h_c at -50 deg": _at_angle(law, -50.0),
+        "h_c at +50 deg": _at_angle(law, 50.0),
+        "friction energy": summary.friction_energy_per_revolution,
     }
+
+
+FIGURES = ("h_min", "nose h_c", "h_c at -50 deg", "h_c at +50 deg", "friction energy")
+
+
+def _figures(case):
+    return ", ".join(f"{key} {case[key] * (1e3 if key == 'friction energy' else 1e9):.2f} "
+                     f"{'mJ' if key == 'friction energy' else 'nm'}" for key in FIGURES)
+
+
+def _cost(case):
+    return (f"wall {case['wall']:.2f} s, CPU {case['cpu']:.2f} s, chain steps {case['steps']}, "
+            f"EHL solves {case['solves']}, grids {case['grids']}, in the EHL law {case['ehl_time']:.2f} s")
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="N = 256 only, no refined reference")
+    parser.add_argument("--quick", action="store_true", help="the default and the fixed grid only")
+    parser.add_argument("--rpm", type=float, default=3000.0, help="engine speed [rpm] (default 3000)")
+    parser.add_argument("--nodes", type=int, default=None, help="EHL nodes of the default (default: the law's)")
     args = parser.parse_args(argv)
-    load = os.getloadavg()[0]
-    print(f"machine load average (1 min): {load:.2f} on {os.cpu_count()} cores")
-    cases = [256] if args.quick else [256, 512]
-    for nodes in cases:
-        base = run(nodes, DEFAULT_EHL_STEP_ANGLE)
-        print(f"N = {nodes}: wall {base['wall']:.2f} s, chain steps {base['steps']}, EHL solves {base['solves']} "
-              f"({base['solves'] / base['steps']:.3f} per chain step, "
-              f"{base['wall'] / max(base['solves'], 1) * 1e3:.1f} ms per solve incl. chain), "
-              f"h_min {base['h_min'] * 1e9:.2f} nm, nose h_c {base['h_nose'] * 1e9:.2f} nm, "
-              f"wind-up reversal h_min {base['h_reversal'] * 1e9:.2f} nm")
-        other = base["wall"] - base["ehl_time"] - base["stress_time"]
-        print(f"    where the time goes: transient EHL solves {base['ehl_time']:.2f} s "
-              f"({base['ehl_time'] / max(base['solves'], 1) * 1e3:.1f} ms each), stored fields and the end of the "
-              f"subsurface stress {base['stress_time']:.2f} s (maps made alongside the run, in a forked process on "
-              f"Linux), "
-              f"chain and the rest {other:.2f} s")
-        if args.quick:
-            continue
-        fine = run(2 * nodes, 0.5 * DEFAULT_EHL_STEP_ANGLE)
-        for key in ("h_min", "h_nose", "h_reversal"):
-            print(f"    refined 2x (N = {2 * nodes}, {math.degrees(0.5 * DEFAULT_EHL_STEP_ANGLE):.2f} deg): "
-                  f"{key} {fine[key] * 1e9:.2f} nm, difference {100 * (base[key] / fine[key] - 1):+.2f} %")
-        print(f"    refined run wall {fine['wall']:.2f} s, {fine['solves']} solves")
+    print(f"machine load average (1 min): {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; "
+          f"{args.rpm:.0f} rpm, one revolution")
+    extra = {} if args.nodes is None else {"nodes": args.nodes}
+    base = run(args.rpm, **extra)
+    fixed = run(args.rpm, _FixedGridEhl, nodes=256)
+    print(f"default (flooded, re-gridded): {_cost(base)}")
+    print(f"    {_figures(base)}")
+    print(f"fixed starved grid (+-3 b_max, 256 nodes: the former default): {_cost(fixed)}")
+    print(f"    {_figures(fixed)}")
+    print(f"    cost ratio default / fixed grid: wall {base['wall'] / fixed['wall']:.2f}, "
+          f"CPU {base['cpu'] / fixed['cpu']:.2f}")
+    if args.quick:
+        return
+    nodes = base["nodes"]
+    refinements = {  # each 2x from the default; the longer domains keep the node spacing
+        f"domain lengths 2x (length_factor=2, {2 * nodes} nodes)": {"length_factor": 2.0, "nodes": 2 * nodes},
+        f"nodes 2x ({2 * nodes})": {"nodes": 2 * nodes},
+        f"EHL step 2x ({math.degrees(DEFAULT_EHL_STEP_ANGLE) / 2:.2f} deg)": {
+            "ehl_step_angle": 0.5 * DEFAULT_EHL_STEP_ANGLE},
+    }
+    for options in refinements.values():
+        options.update({key: value for key, value in extra.items() if key not in options})
+    worst = 0.0
+    for label, options in refinements.items():
+        fine = run(args.rpm, **options)
+        diffs = {key: 100.0 * (base[key] / fine[key] - 1.0) for key in FIGURES}
+        worst = max(worst, max(abs(value) for value in diffs.values()))
+        print(f"refined: {label}: {_cost(fine)}")
+        print(f"    {_figures(fine)}")
+        print("    default against it: " + ", ".join(f"{key} {value:+.2f} %" for key, value in diffs.items()))
+    print(f"largest difference of the default from a 2x refinement: {worst:.2f} % (target 2 %)")
 
 
 if __name__ == "__main__":

@@ -547,8 +547,9 @@ class TransientLineContact:
         film and the nodal mass are rebuilt on the new grid from that pressure,
         the rigid separation h0 and the current radius, so the new history is
         consistent with the new discretisation.  The scales and the deflection
-        datum are kept, so h0 keeps its meaning.  The next step uses backward
-        Euler (the older BDF2 level is not carried over).
+        datum are kept, so h0 keeps its meaning.  The older BDF2 level is carried
+        over as its difference from the current nodal mass (interpolated, held
+        constant beyond the old ends), so the next step stays second order.
 
         Parameters
         ----------
@@ -581,8 +582,19 @@ class TransientLineContact:
                                    sliding=state["solution"].sliding_speed, time=state["time"])
         solution.load_stiffness = state["solution"].load_stiffness
         w_film, w_asp = system.load(P, ev.asperity)
-        state.update(q=self._mass(result), q_old=None, dt_old=None, P=P, P_old=None, H0_old=None,
+        q = self._mass(result)
+        q_old = P_old = None
+        if state.get("q_old") is not None:
+            # the older BDF2 level as its difference from the current one (a rate times dt), interpolated, held
+            # constant beyond the old ends: the first step on the new grid keeps the second-order scheme
+            q_old = q + np.interp(system.x, old.x, state["q_old"] - state["q"])
+        if state.get("P_old") is not None:
+            P_old = np.interp(system.x, old.x, state["P_old"], left=0.0, right=0.0)
+            P_old[0] = P_old[-1] = 0.0
+        state.update(q=q, q_old=q_old, P=P, P_old=P_old, H0_old=state.get("H0_old") if P_old is not None else None,
                      H=ev.film.copy(), load=(w_film + w_asp) * old.scales.load, solution=solution)
+        if q_old is None:
+            state.update(dt_old=None)
         self._domain_override = domain
         self.nodes = nodes
         return solution

@@ -57,14 +57,23 @@ tappet inside the window (load below ``separation_load_fraction``, 1 %, of the e
 dropped and started again from the steady film when they touch
 (``ehl_active`` = 1, film channels then hold ``separation_gap``).
 
-Grid.  The transient solver keeps a fixed grid in metres through the window:
-the domain is +-``domain_factor`` (default 3) Hertz semi-widths of the largest
-estimated load over the window, which falls on the flanks where Rc is largest.
-For the default engine this is +-0.22 mm: the nose (b ~ 25 um) gets about 15
-nodes per semi-width at N = 256 (1-2 % grid error in the central film against
-a converged steady solution), while the flank contacts get a shorter inlet
-than fully flooded, so their (thick, hydrodynamic) films come out a little
-thinner than fully flooded.
+Grids: flooded through the whole event.  The inlet of a line contact needs about 10 sqrt(2 R h_c) where the
+film is thick and 4.5 b at heavy load (SPEC section 9); on the flanks of the default engine that is 1-4 mm
+(films of about a micrometre on radii of 20-43 mm), at the nose 0.26 mm.  The transient EHL therefore moves its
+state to a new grid of ``nodes`` uniform nodes whenever the flooded inlet or outlet length of the current
+conjunction exceeds the grid, or either side of the grid exceeds ``grid_slack`` (1.6) times it; a new grid spans
+``grid_margin`` (1.2) times the flooded lengths (:mod:`vtmodel.ehl_grid`;
+:meth:`contact.ehl.TransientLineContact.regrid` carries pressure, rigid separation and film over and conserves
+the film volume to 1e-4).  Within ``reversal_step_window`` of an entrainment reversal both sides get the inlet
+length, so the grid does not change when the inlet swaps ends.  After every step the criterion is checked
+with the solved film; a step that violated it is solved again, from the same history, on a longer grid.
+Measured at 3000 rpm (docs/decisions): about 46 grids a revolution; on the flanks the coupled central film
+follows a transient solve on a long fine grid with 0.05 deg steps to 3 %, and the steady flooded film to
+0.95-1.01 on the closing flank; on the opening flank, where the curvature jumps from 12 to 43 mm within
+5 deg of the end of the opening ramp and the chain's load still rings after the lash take-up, the film is
+0.8-1.2 of the steady film at the same instantaneous state (the inlet fills over about L_in / u, a few degrees
+of cam) - physics, not grid.  Stored fields are interpolated onto one storage grid, +-``domain_factor``
+Hertz semi-widths of the largest estimated load (outside the solved grid: the rigid gap, no pressure).
 """
 
 from __future__ import annotations
@@ -75,18 +84,25 @@ import warnings
 import numpy as np
 
 from contact import validation as check
-from contact.ehl import TransientLineContact, moes_central_film
+from contact.ehl import moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
 
+from . import ehl_grid
 from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
 from .stress_stream import StressStream, stream_mode
 
+#: nodes of every EHL grid
+DEFAULT_NODES = 512
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
 DEFAULT_STEP_GROWTH = 2.5
 DEFAULT_REVERSAL_STEP_WINDOW = math.radians(6.0)
 DEFAULT_FIELD_REVERSAL_WINDOW = math.radians(4.0)
+#: a new EHL grid spans DEFAULT_GRID_MARGIN x the flooded lengths; the grid changes when a side falls short of
+#: them or exceeds DEFAULT_GRID_SLACK x them
+DEFAULT_GRID_MARGIN = 1.2
+DEFAULT_GRID_SLACK = 1.6
 #: subsurface stress map of the stored steps: points along x and in depth
 STRESS_MAP_SIZE = (120, 60)
 #: stored steps per block handed to the stress thread
@@ -124,7 +140,8 @@ class EhlContact(CamContactLaw):
     params : EngineParameters
         Lubricant, surfaces, materials, cam width and the dry contact data.
     nodes : int, optional
-        EHL grid size (default 256).
+        Nodes of every EHL grid (default ``DEFAULT_NODES`` = 512: about 28 nodes per Hertz semi-width at the nose
+        of the default engine, 20 through the reversals, 20-25 per rigid length sqrt(2 R h_c) on the flanks).
     ehl_step_angle : float
         Cam angle between EHL solves within ``reversal_step_window`` of an entrainment
         reversal [rad] (default 0.2 deg).
@@ -145,8 +162,17 @@ class EhlContact(CamContactLaw):
         The EHL window is where the quasi-static load estimate exceeds this
         fraction of its maximum [-].
     domain_factor : float
-        Half-length of the EHL domain in Hertz semi-widths of the largest
-        estimated load over the window [-].
+        Half-length of the storage grid of the stored fields (and of the planned stress map) in Hertz
+        semi-widths of the largest estimated load over the window [-] (default 3).  The EHL solves on its own
+        flooded grids (``length_factor``).
+    length_factor : float
+        Multiplies the flooded inlet and outlet lengths of :func:`vtmodel.ehl_grid.flooded_lengths` [-]
+        (default 1: inlet max(4.5 b, 10 sqrt(2 R h_c)), outlet max(1.5 b, 3 sqrt(2 R h_c))).
+    grid_margin : float
+        A new grid spans this multiple of the flooded lengths on each side [-] (default 1.2).
+    grid_slack : float
+        The grid changes when a side exceeds this multiple of its flooded length (or falls short of it) [-]
+        (default 1.6, > ``grid_margin``).
     separation_gap : float
         Film value reported while cam and tappet are apart [m] (default 5 um).
     separation_load_fraction : float
@@ -182,9 +208,10 @@ class EhlContact(CamContactLaw):
                  reversal_step_window=DEFAULT_REVERSAL_STEP_WINDOW, field_every=5,
                  window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, separation_load_fraction=0.01,
                  newton_tolerance=1e-4, stress_workers=None, scheme="bdf2",
-                 max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW):
+                 max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW,
+                 length_factor=1.0, grid_margin=DEFAULT_GRID_MARGIN, grid_slack=DEFAULT_GRID_SLACK):
         self.params = params
-        self.nodes = 256 if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
+        self.nodes = DEFAULT_NODES if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
         self.ehl_step_angle = check.in_range("ehl_step_angle", ehl_step_angle, "rad", 1e-6, math.radians(2.0))
         self.step_growth = check.in_range("step_growth", step_growth, "-", 1.0, 10.0)
         self.reversal_step_window = check.in_range("reversal_step_window", reversal_step_window, "rad", 0.0,
@@ -204,6 +231,11 @@ class EhlContact(CamContactLaw):
         self.max_force_change = check.in_range("max_force_change", max_force_change, "-", 1e-3, 10.0)
         self.field_reversal_window = check.in_range("field_reversal_window", field_reversal_window, "rad", 0.0,
                                                     math.pi)
+        self.length_factor = check.in_range("length_factor", length_factor, "-", 0.25, 20.0)
+        self.grid_margin = check.in_range("grid_margin", grid_margin, "-", 1.0, 4.0)
+        self.grid_slack = check.in_range("grid_slack", grid_slack, "-", 1.0, 10.0)
+        if self.grid_slack <= self.grid_margin:
+            raise ParameterError("grid_slack", grid_slack, "-", f"> grid_margin = {self.grid_margin}")
         self._reversals = ()
         self._force_floor = 1.0
         self.dry = HertzContact.from_parameters(params)
@@ -213,7 +245,7 @@ class EhlContact(CamContactLaw):
         self.damping = params.cam_contact.damping
         self.lubricant = params.lubricant
         self.surfaces = params.surfaces
-        self._solver = None
+        self._flooded = None
         self._reset_run_state()
 
     # ---------------------------------------------------------------- life cycle
@@ -228,7 +260,10 @@ class EhlContact(CamContactLaw):
         self.friction_coefficient = 0.0
         self._last_solve = 0.0
         self._last_force = 0.0
-        self._last_sample = self._quiet_sample(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
+        # before the first accepted step (the first output sample) nothing is known of the load: the film
+        # channels hold separation_gap, as for cam and tappet apart (never 0)
+        gap = self.separation_gap
+        self._last_sample = self._quiet_sample(gap, gap, self.params.cam.base_radius, 0.0, 0.0, 0.0)
         self._sampled = (None, ())
         if getattr(self, "_stress", None) is not None:
             self._stress.abort()     # a run that ended without stored_fields
@@ -242,10 +277,11 @@ class EhlContact(CamContactLaw):
         self.cam_speed = context.cam_speed
         self._reversals = tuple(reversal_angles(context.params.cam.law, context.params.cam.base_radius))
         self._window, self._domain = self._plan_window(context.params, context.cam_speed)
-        self._solver = TransientLineContact(self.reduced_modulus, self.lubricant, nodes=self.nodes,
-                                            domain=self._domain, surfaces=self.surfaces, scheme=self.scheme,
-                                            load_stiffness=False,  # the load-driven coupling never uses it
-                                            tolerance=self.newton_tolerance)
+        self.field_x = np.linspace(self._domain[0], self._domain[1], self.nodes)
+        self._flooded = ehl_grid.FloodedTransient(
+            self.reduced_modulus, self.lubricant, nodes=self.nodes, surfaces=self.surfaces, scheme=self.scheme,
+            tolerance=self.newton_tolerance, length_factor=self.length_factor, margin=self.grid_margin,
+            slack=self.grid_slack)
 
     def finish(self):
         # the last stored fields go to the stress worker, which maps them while the results are assembled
@@ -308,7 +344,9 @@ class EhlContact(CamContactLaw):
                 "stress_maps": None if getattr(self, "_stress", None) is None else self._stress.mode,
                 "dry_law": self.dry.describe(),
                 "window": list(getattr(self, "_window", (None, None))),
-                "domain": list(getattr(self, "_domain", (None, None))),
+                "domain": list(getattr(self, "_domain", (None, None))),  # the storage grid of the stored fields
+                "length_factor": self.length_factor, "grid_margin": self.grid_margin, "grid_slack": self.grid_slack,
+                "grids": len(self.grid_changes),
                 "ehl_solves": self.solves, "accepted_steps": self.accepted_steps,
                 "scheme": f"load-driven transient EHL ({self.scheme}), one solve per EHL step on accepted states"}
 
@@ -346,8 +384,7 @@ class EhlContact(CamContactLaw):
 
     def step_angle_at(self, cam_angle) -> float:
         """EHL step [rad] at a cam angle: fine near the entrainment reversals, ``step_growth`` x coarser elsewhere."""
-        near = any(abs(wrap_angle(float(cam_angle - r))) <= self.reversal_step_window for r in self._reversals)
-        return self.ehl_step_angle if near else self.ehl_step_angle * self.step_growth
+        return self.ehl_step_angle if self.near_reversal(cam_angle) else self.ehl_step_angle * self.step_growth
 
     def _in_window(self, cam_angle):
         return self._window[0] <= wrap_angle(float(cam_angle)) <= self._window[1]
@@ -414,8 +451,7 @@ class EhlContact(CamContactLaw):
             self._quiet_update(force, radius, u, us, active=1.0)
             return
         if self._film != "film":
-            solution = self._solver.initialise(radius, u if u != 0.0 else 1e-9, load_per_length=load,
-                                               sliding_speed=us)
+            solution = self._flooded.initialise(load, radius, u, us, symmetric=self.near_reversal(theta), tag=theta)
             self._film = "film"
             self._commit(time, theta, solution, us)
             return
@@ -424,9 +460,17 @@ class EhlContact(CamContactLaw):
         strays = abs(force - self._last_force) > self.max_force_change * max(self._last_force, self._force_floor)
         if not (due or strays):
             return
-        solution = self._solver.step(elapsed, radius=radius, entrainment_speed=u, sliding_speed=us,
-                                     load_per_length=load)
+        solution = self._flooded.step(elapsed, load, radius, u, us, symmetric=self.near_reversal(theta), tag=theta)
         self._commit(time, theta, solution, us)
+
+    def near_reversal(self, cam_angle) -> bool:
+        """True within ``reversal_step_window`` of an entrainment reversal (fine EHL step, symmetric grid)."""
+        return any(abs(wrap_angle(float(cam_angle - r))) <= self.reversal_step_window for r in self._reversals)
+
+    @property
+    def grid_changes(self) -> list:
+        """(cam angle [rad], x_start [m], x_end [m]) of every EHL grid of the run."""
+        return [] if self._flooded is None else self._flooded.changes
 
     def _commit(self, time, theta, solution, us):
         # h is the separation of the mean planes: below zero the rough surfaces interpenetrate and the asperities
@@ -435,7 +479,8 @@ class EhlContact(CamContactLaw):
         if not solution.h_min > -3.0 * self.surfaces.roughness:
             raise ContactSolverError(
                 f"EHL film thickness fell below -3 sigma (h_min = {solution.h_min:.3e} m at cam angle "
-                f"{math.degrees(theta):.2f} deg): the grid ({self.nodes} nodes over {self._domain[1] * 2e3:.3f} mm, "
+                f"{math.degrees(theta):.2f} deg): the grid ({self.nodes} nodes over "
+                f"{(solution.x[-1] - solution.x[0]) * 1e3:.3f} mm, "
                 f"{solution.nodes_per_half_width:.1f} nodes per Hertz semi-width) or the EHL step "
                 f"({math.degrees(self.step_angle_at(theta)):.2f} deg here) is too coarse; refine nodes or "
                 f"ehl_step_angle",
@@ -473,15 +518,14 @@ class EhlContact(CamContactLaw):
         }
         near_reversal = any(abs(wrap_angle(float(theta - r))) <= self.field_reversal_window for r in self._reversals)
         if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal):
-            if self.field_x is None:
-                self.field_x = np.array(solution.x)
+            pressure, film, p_asperity, tau_viscous, tau_boundary = ehl_grid.onto_storage_grid(self.field_x, solution)
             self.fields["time"].append(time)
             self.fields["cam_angle"].append(theta)
-            self.fields["pressure"].append(np.array(solution.p))
-            self.fields["film"].append(np.array(solution.h))
-            self.fields["p_asperity"].append(np.array(solution.p_asperity))
-            self.fields["tau_viscous"].append(np.array(solution.tau_viscous))
-            self.fields["tau_boundary"].append(np.array(solution.tau_boundary))
+            self.fields["pressure"].append(pressure)
+            self.fields["film"].append(film)
+            self.fields["p_asperity"].append(p_asperity)
+            self.fields["tau_viscous"].append(tau_viscous)
+            self.fields["tau_boundary"].append(tau_boundary)
             if self._stress is None:
                 self._start_stress()
             if self._stress.mode != "serial":
@@ -499,9 +543,9 @@ class EhlContact(CamContactLaw):
 
     def _quiet_update(self, force, radius, u, us, active=0.0):
         load = force / self.width
-        if load > 0.0 and u > 0.0:
+        if load > 0.0 and u != 0.0:
             lub = self.lubricant
-            h = moes_central_film(load, radius, self.reduced_modulus, u, lub.eta0, lub.alpha)
+            h = moes_central_film(load, radius, self.reduced_modulus, abs(u), lub.eta0, lub.alpha)
         else:
             h = self.separation_gap
         self.friction_coefficient = 0.0
@@ -556,7 +600,7 @@ class EhlContact(CamContactLaw):
         (:func:`contact.subsurface_cycle.cycle_stress` with ``default_map_region``).  Positions of a step
         without load are stored as 0.
         """
-        if self.field_x is None:
+        if self.field_x is None or not self.fields["time"]:
             return {}, {}
         out = {"x": np.asarray(self.field_x)}
         units = {"x": "m", "time": "s", "cam_angle": "rad", "pressure": "Pa", "film": "m", "p_asperity": "Pa",

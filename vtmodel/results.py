@@ -178,6 +178,37 @@ class Results:
         values = self.seating_velocities
         return float(values[0]) if values.size else math.nan
 
+    # --- the loaded, EHL-active view ----------------------------------------------
+
+    def loaded_mask(self, load_fraction: float = 0.05) -> np.ndarray:
+        """Samples where the EHL solves the contact and it carries load [bool array, one per sample].
+
+        True where ``ehl_active`` > 0 (a run without that channel: everywhere) and the cam-tappet force is at
+        least ``load_fraction`` [-] of its peak over the run (default 5 %, as :func:`vtmodel.scenario.summarise`
+        takes the maximum coefficient of friction): outside the EHL window the film channels hold Moes'
+        quasi-steady film of a contact carrying a fraction of a newton, and a coefficient of friction F/W of such
+        a load says nothing about the conjunction.
+        """
+        from contact import validation as check
+
+        fraction = check.in_range("load_fraction", load_fraction, "-", 0.0, 1.0)
+        force = np.asarray(self._channels["cam_contact_force"], dtype=float)
+        mask = force >= fraction * (float(force.max()) if force.size else 0.0)
+        if "ehl_active" in self._channels:
+            mask &= np.asarray(self._channels["ehl_active"]) > 0
+        return mask
+
+    def loaded(self, load_fraction: float = 0.05) -> Results:
+        """The loaded, EHL-active samples (:meth:`loaded_mask`) as a Results of their own.
+
+        Every channel is restricted to those samples; events, metadata and stored fields are those of the run.
+        ``results.loaded().film_thickness_min.min()`` is the minimum film and
+        ``results.loaded().friction_coefficient.max()`` the maximum coefficient of friction of the summary.
+        """
+        mask = self.loaded_mask(load_fraction)
+        return Results({name: values[mask] for name, values in self._channels.items()}, self.units, self.events,
+                       self.metadata, self.fields, self.field_units)
+
     # --- files --------------------------------------------------------------------
 
     def save(self, path) -> None:

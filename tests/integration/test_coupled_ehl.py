@@ -1,7 +1,8 @@
 """The coupled tribo-dynamics (vtmodel.coupling): Exudyn chain + transient mixed EHL at every EHL step.
 
-Runs are kept short: the low-speed run stops just past the nose; the quick scenario is the paper's engine at
-rated speed with a coarse EHL step (256 nodes, 0.5 deg steps), as ``scenarios/gx160_ohv.py --quick`` runs it.
+Runs are kept few: one revolution at 1400 rpm (512 nodes, 0.5 deg EHL steps) and the quick scenario is the
+paper's engine at rated speed with a coarse EHL step (256 nodes, 0.5 deg steps), as ``scenarios/gx160_ohv.py
+--quick`` runs it.
 """
 
 import math
@@ -12,9 +13,10 @@ import numpy as np
 import pytest
 
 import vtmodel
-from contact.ehl import solve_steady
+from contact.ehl import TransientLineContact, moes_central_film, solve_steady
+from contact.elasticity import hertz_half_width
 from contact.errors import ParameterError
-from vtmodel import engines
+from vtmodel import ehl_grid, engines
 from vtmodel.cam import reversal_angles
 from vtmodel.coupling import CHANNELS, EhlContact
 from vtmodel.scenario import QUICK, summarise, wrapped_angle
@@ -40,7 +42,7 @@ class RecordingEhl(EhlContact):
 def low_speed():
     params = engines.get()
     law = RecordingEhl(params, nodes=512, ehl_step_angle=math.radians(0.5))
-    results = vtmodel.simulate(params, engine_speed_rpm=1400.0, contact=law, revolutions=0.52)
+    results = vtmodel.simulate(params, engine_speed_rpm=1400.0, contact=law, revolutions=1.0)
     return params, law, results
 
 
@@ -299,3 +301,126 @@ def test_a_failing_stress_stream_warns_and_the_fields_are_mapped_again():
     with pytest.warns(RuntimeWarning, match="stress maps made during the run failed"):
         fields = vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=law, revolutions=1.0).fields
     assert fields["stress_x"].size == 120 and np.all(np.isfinite(fields["stress_tau1_max"]))
+
+
+# ---------------------------------------------------------------- flooded through the whole event (issue 14)
+def _flooded_steady(params, solution):
+    """Steady film of the coupled solve's instantaneous load, radius and entrainment speed on a long fine grid:
+    inlet 30 sqrt(2 R h), outlet 3 sqrt(2 R h) with Moes' film h (10-20 % above the solved one), 2048 nodes
+    (measured: within 0.1 % of 20 rigid lengths of inlet)."""
+    lub = params.lubricant
+    u = solution.entrainment_speed
+    h = moes_central_film(solution.load_per_length, solution.radius, params.reduced_modulus, abs(u), lub.eta0,
+                          lub.alpha)
+    a = math.sqrt(2.0 * solution.radius * h)
+    domain = (-30.0 * a, 3.0 * a) if u > 0 else (-3.0 * a, 30.0 * a)
+    return solve_steady(solution.load_per_length, solution.radius, params.reduced_modulus, u, lub,
+                        surfaces=params.surfaces, sliding_speed=solution.sliding_speed, nodes=2048, domain=domain)
+
+
+def _solve_near(law, angle_deg):
+    angles = np.degrees([wrapped_angle(theta) for theta, _, _ in law.record])
+    k = int(np.argmin(np.abs(angles - angle_deg)))
+    assert abs(angles[k] - angle_deg) <= 0.51 * math.degrees(law.step_angle_at(math.radians(angle_deg))) + 0.05
+    return law.record[k][2]
+
+
+@pytest.mark.validation
+@pytest.mark.parametrize("fixture", ["low_speed", "rated"])
+def test_flank_films_are_flooded(fixture, request):
+    """The coupled central film on the flanks against the steady flooded film at the same instantaneous load,
+    radius and entrainment speed (contact.ehl.solve_steady on a 30-rigid-length inlet), at 1400 and 3600 rpm.
+
+    The tolerance is the transient physics, measured with a transient solve of the same load history on a
+    fixed grid of 13 mm (2048 nodes, 0.05 deg steps) at 1400, 3000 and 3600 rpm: on the closing flank (+45 to
+    +60 deg) the film follows the slowly changing kinematics and is 0.946-1.008 of the steady film (the coupled
+    film within 2.5 % of that transient): tolerance 8 %.  On the opening flank the curvature jumps from 12 to
+    43 mm in the 5 deg after the opening ramp and the chain's load still rings after the lash take-up, so the
+    film lags the steady one by up to its inlet transit time: 0.80-1.22 of it (coupled within 3.5 % of the
+    transient): band 0.75-1.3.  The starved fixed grid of +-3 b_max gave 0.39-0.62 at +-50 and +-60 deg."""
+    params, law, _ = request.getfixturevalue(fixture)
+    for angle in (45.0, 50.0, 60.0, -45.0, -50.0, -60.0):
+        coupled = _solve_near(law, angle)
+        ratio = coupled.h_central / _flooded_steady(params, coupled).h_central
+        if angle > 0:
+            assert ratio == pytest.approx(1.0, abs=0.08), (angle, ratio)
+        else:
+            assert 0.75 < ratio < 1.3, (angle, ratio)
+
+
+@pytest.mark.parametrize("fixture", ["low_speed", "rated"])
+def test_every_ehl_step_is_flooded_and_the_nose_is_resolved(fixture, request):
+    """At every EHL solve the grid reaches the flooded inlet max(4.5 b, 10 sqrt(2 R h_c)) and outlet
+    max(1.5 b, 3 sqrt(2 R h_c)) of the solved film (both sides the inlet within reversal_step_window of a
+    reversal), and at the nose the grid has at least 12 (256 nodes) or 24 (512 nodes) nodes per Hertz
+    semi-width (measured 12.3 at 3600 rpm with 256 nodes, 14.1 at 3000 rpm)."""
+    params, law, _ = request.getfixturevalue(fixture)
+    for theta, _, solution in law.record:
+        required = ehl_grid.flooded_lengths(solution.load_per_length, solution.radius, params.reduced_modulus,
+                                            solution.h_central, solution.entrainment_speed,
+                                            symmetric=law.near_reversal(theta))
+        assert ehl_grid.covers((solution.x[0], solution.x[-1]), required), (math.degrees(wrapped_angle(theta)),
+                                                                           solution.x[[0, -1]], required)
+    nose = _solve_near(law, 0.0)
+    b = hertz_half_width(nose.load_per_length, nose.radius, params.reduced_modulus)
+    assert b / (nose.x[1] - nose.x[0]) >= 12.0 * law.nodes / 256
+    assert 10 < len(law.grid_changes) < 0.3 * law.solves
+
+
+@pytest.mark.slow
+@pytest.mark.validation
+def test_opening_flank_follows_a_transient_reference(low_speed):
+    """The departures of the opening flank from the steady film are the transient physics: the coupled film
+    equals, within 5 %, a transient solve driven by the same loads, radii and speeds on one long fixed grid
+    (12 mm, 1024 nodes, 20 rigid lengths of inlet at -60 deg) with 0.1 deg steps (measured 0.2-3.4 %)."""
+    params, law, _ = low_speed
+    records = [(wrapped_angle(theta), solution) for theta, _, solution in law.record]
+    records = [(theta, s) for theta, s in records if math.radians(-66.0) <= theta <= math.radians(-40.0)]
+    angle = np.array([theta for theta, _ in records])
+    inputs = {key: np.array([getattr(s, key) for _, s in records])
+              for key in ("load_per_length", "radius", "entrainment_speed")}
+    omega = 1400.0 / 60.0 * math.pi
+    start = math.radians(-64.5)
+    theta = np.arange(start, angle[-1], math.radians(0.1))
+    solver = TransientLineContact(params.reduced_modulus, params.lubricant, nodes=1024, domain=(-9e-3, 3e-3),
+                                  surfaces=params.surfaces, load_stiffness=False, tolerance=1e-6)
+    value = {key: np.interp(theta, angle, series) for key, series in inputs.items()}
+    solver.initialise(value["radius"][0], value["entrainment_speed"][0], load_per_length=value["load_per_length"][0])
+    films = [solver.solution.h_central]
+    dt = math.radians(0.1) / omega
+    for k in range(1, theta.size):
+        films.append(solver.step(dt, radius=value["radius"][k], entrainment_speed=value["entrainment_speed"][k],
+                                 load_per_length=value["load_per_length"][k]).h_central)
+    for target in (-60.0, -55.0, -50.0, -45.0):
+        coupled = _solve_near(law, target)
+        at = wrapped_angle(next(t for t, _, s in law.record if s is coupled))
+        reference = float(np.interp(at, theta, films))
+        assert coupled.h_central == pytest.approx(reference, rel=0.05), target
+
+
+def test_film_channels_are_positive_from_the_first_sample(rated):
+    """No film channel holds 0 or a negative value, the first output sample (before any EHL solve: the
+    separation gap) included."""
+    _, law, results = rated
+    for name in ("film_thickness_min", "film_thickness_central", "lambda_min"):
+        values = results.channel(name)
+        assert values.min() > 0.0, name
+    assert results.film_thickness_min[0] == law.separation_gap
+
+
+def test_loaded_view_gives_the_summary_figures(rated):
+    """Results.loaded(): the EHL-active samples carrying >= 5 % of the peak force; the README snippet's minimum
+    film and maximum coefficient of friction from it equal the summary's."""
+    _, _, results = rated
+    mask = results.loaded_mask()
+    assert mask.any() and not mask.all()
+    assert np.all(results.ehl_active[mask] > 0)
+    assert np.all(results.cam_contact_force[mask] >= 0.05 * results.cam_contact_force.max())
+    view = results.loaded()
+    assert len(view) == int(mask.sum()) and view.channel_names == results.channel_names
+    summary = summarise(results)
+    assert view.film_thickness_min.min() == summary.film_min
+    assert view.friction_coefficient.max() == summary.friction_coefficient_max
+    assert results.loaded(0.0).film_thickness_min.size == int((results.ehl_active > 0).sum())
+    with pytest.raises(ParameterError, match="load_fraction"):
+        results.loaded(1.5)
