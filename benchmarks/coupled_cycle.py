@@ -3,8 +3,8 @@
 Prints, for the default EHL law (flooded grids re-gridded through the event, :mod:`vtmodel.ehl_grid`):
 
 * cost: wall and process CPU time of the revolution, chain steps, EHL solves and grid changes, and the same for
-  the fixed starved grid of +-3 Hertz semi-widths of the largest load (one grid for the whole event, the former
-  default) run in the same process, as a ratio (the machine is shared: ratios are what can be compared);
+  one fixed grid of +-3 Hertz semi-widths of the largest load with 256 nodes for the whole event (starved on the
+  flanks) run in the same process, as a ratio (on a shared machine ratios are what can be compared);
 * convergence: h_min, the nose central film, the flank central films at +-50 deg from the nose and the friction
   energy per revolution, and their change when the flooded domain lengths (``length_factor``), the node count
   and the EHL step are each refined 2x from the default.  Target (issue 14): all within 2 %.
@@ -54,8 +54,8 @@ class _TimedEhl(EhlContact):
 
 
 class _FixedGridEhl(_TimedEhl):
-    """One grid for the whole event, +-``domain_factor`` Hertz semi-widths of the largest estimated load (the
-    former default, starved on the flanks), for the cost ratio."""
+    """One grid for the whole event, +-``domain_factor`` Hertz semi-widths of the largest estimated load (starved on
+    the flanks), for the cost ratio."""
 
     def setup(self, context):
         super().setup(context)
@@ -119,7 +119,7 @@ def main(argv=None):
     fixed = run(args.rpm, _FixedGridEhl, nodes=256)
     print(f"default (flooded, re-gridded): {_cost(base)}")
     print(f"    {_figures(base)}")
-    print(f"fixed starved grid (+-3 b_max, 256 nodes: the former default): {_cost(fixed)}")
+    print(f"one fixed grid of +-3 b_max, 256 nodes (starved on the flanks): {_cost(fixed)}")
     print(f"    {_figures(fixed)}")
     print(f"    cost ratio default / fixed grid: wall {base['wall'] / fixed['wall']:.2f}, "
           f"CPU {base['cpu'] / fixed['cpu']:.2f}")

@@ -73,7 +73,8 @@ follows a transient solve on a long fine grid with 0.05 deg steps to 3 %, and th
 5 deg of the end of the opening ramp and the chain's load still rings after the lash take-up, the film is
 0.8-1.2 of the steady film at the same instantaneous state (the inlet fills over about L_in / u, a few degrees
 of cam) - physics, not grid.  Stored fields are interpolated onto one storage grid, +-``domain_factor``
-Hertz semi-widths of the largest estimated load (outside the solved grid: the rigid gap, no pressure).
+Hertz semi-widths of the largest estimated load, ``FIELD_NODES`` points (outside the solved grid: the rigid
+gap, no pressure).
 """
 
 from __future__ import annotations
@@ -93,8 +94,9 @@ from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
 from .stress_stream import StressStream, stream_mode
 
-#: nodes of every EHL grid
-DEFAULT_NODES = 512
+#: nodes of every EHL grid (below contact.reynolds.TWO_GRID_MIN_NODES: at this size the LU-preconditioned
+#: Newton solves are about 30 % cheaper per step than the two-grid ones at 384)
+DEFAULT_NODES = 320
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
 DEFAULT_STEP_GROWTH = 2.5
 DEFAULT_REVERSAL_STEP_WINDOW = math.radians(6.0)
@@ -103,6 +105,8 @@ DEFAULT_FIELD_REVERSAL_WINDOW = math.radians(4.0)
 #: them or exceeds DEFAULT_GRID_SLACK x them
 DEFAULT_GRID_MARGIN = 1.2
 DEFAULT_GRID_SLACK = 1.6
+#: points of the storage grid of the stored fields (2.1 um apart over +-3 b_max for the default engine)
+FIELD_NODES = 256
 #: subsurface stress map of the stored steps: points along x and in depth
 STRESS_MAP_SIZE = (120, 60)
 #: stored steps per block handed to the stress thread
@@ -140,8 +144,12 @@ class EhlContact(CamContactLaw):
     params : EngineParameters
         Lubricant, surfaces, materials, cam width and the dry contact data.
     nodes : int, optional
-        Nodes of every EHL grid (default ``DEFAULT_NODES`` = 512: about 28 nodes per Hertz semi-width at the nose
-        of the default engine, 20 through the reversals, 20-25 per rigid length sqrt(2 R h_c) on the flanks).
+        Nodes of every EHL grid (default ``DEFAULT_NODES`` = 320).  For the default engine at 1400 / 3000 /
+        3600 rpm: 25 / 18 / 16 nodes per Hertz semi-width at the nose, a median of 17 / 12 / 11 in the reversal
+        windows (down to 5-8 at their flank-side edges, where the film is thick and sqrt(2 R h_c) > b), and
+        at least 11 per rigid length sqrt(2 R h_c) on the flanks.  At 3000 rpm the minimum, nose and +-50 deg
+        films and the friction energy are within 0.6 % of 640 nodes, 0.8 % of doubled domain lengths and 1.9 %
+        of a halved EHL step (``benchmarks/coupled_cycle.py``).
     ehl_step_angle : float
         Cam angle between EHL solves within ``reversal_step_window`` of an entrainment
         reversal [rad] (default 0.2 deg).
@@ -277,7 +285,7 @@ class EhlContact(CamContactLaw):
         self.cam_speed = context.cam_speed
         self._reversals = tuple(reversal_angles(context.params.cam.law, context.params.cam.base_radius))
         self._window, self._domain = self._plan_window(context.params, context.cam_speed)
-        self.field_x = np.linspace(self._domain[0], self._domain[1], self.nodes)
+        self.field_x = np.linspace(self._domain[0], self._domain[1], FIELD_NODES)
         self._flooded = ehl_grid.FloodedTransient(
             self.reduced_modulus, self.lubricant, nodes=self.nodes, surfaces=self.surfaces, scheme=self.scheme,
             tolerance=self.newton_tolerance, length_factor=self.length_factor, margin=self.grid_margin,

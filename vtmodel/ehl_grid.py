@@ -15,10 +15,11 @@ Criterion (:func:`flooded_lengths`), with a = sqrt(2 R h_c) and b the Hertz semi
 * within a window around each entrainment reversal, where the inlet swaps ends, both sides get the inlet
   length, so the grid does not change at the instant u changes sign.
 
-Measured against steady solves on long, fine grids at the flank states of the default engine (3000 rpm,
-45-60 deg from the nose, Moes M = 0.3-0.8, L ~ 5.5): an inlet of 5 a leaves the central film 2.5-5.6 % thin,
-10 a 0.4-0.8 %, 20 a 0.1 %.  At low M the pressure spreads over a, not b: 4 nodes per b (20 per a) are within
-0.2 % of 16 nodes per b there, while the nose (M ~ 3) needs about 18 nodes per b for 0.5 %.
+Measured with steady solves at the flank states of the default engine (3000 rpm, 45-60 deg from the nose,
+Moes M = 0.3-0.8, L ~ 5.5), against an inlet of 30 a: an inlet of 5 a leaves the central film 2.7-6.4 % thin,
+10 a 0.6-1.5 %, 20 a 0.05-0.2 % (new grids get ``margin`` = 1.2 x the lengths, and the a of Moes' film is
+5-10 % longer than the solved one).  At low M the pressure spreads over a, not b: 4 nodes per b (20 per a) are
+within 0.2 % of 16 nodes per b there, while the nose (M ~ 3) needs about 18 nodes per b for 0.5 %.
 
 The film thickness used for a is the larger of the last solved central film and Moes' central film of the new
 state (Moes' formula is 10-20 % above the solved film at these states, which adds margin where the film

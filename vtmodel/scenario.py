@@ -104,7 +104,7 @@ def build_parser(engine: str) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=f"scenarios/{engine}.py", description=f"Run the {engine} scenario.")
     parser.add_argument("--quick", action="store_true", help="short, coarse run (used by the tests)")
     parser.add_argument("--out", default=None, help=f"output folder (default output/{engine})")
-    parser.add_argument("--nodes", type=int, default=None, help="EHL grid nodes (default 256)")
+    parser.add_argument("--nodes", type=int, default=None, help="nodes of each EHL grid (default 320)")
     parser.add_argument("--speeds", default=None, help="comma-separated engine speeds [rpm]")
     return parser
 

@@ -1,6 +1,6 @@
 """The coupled tribo-dynamics (vtmodel.coupling): Exudyn chain + transient mixed EHL at every EHL step.
 
-Runs are kept few: one revolution at 1400 rpm (512 nodes, 0.5 deg EHL steps) and the quick scenario is the
+Runs are kept few: one revolution at 1400 rpm (default 320 nodes, 0.5 deg EHL steps) and the quick scenario is the
 paper's engine at rated speed with a coarse EHL step (256 nodes, 0.5 deg steps), as ``scenarios/gx160_ohv.py
 --quick`` runs it.
 """
@@ -41,7 +41,7 @@ class RecordingEhl(EhlContact):
 @pytest.fixture(scope="module")
 def low_speed():
     params = engines.get()
-    law = RecordingEhl(params, nodes=512, ehl_step_angle=math.radians(0.5))
+    law = RecordingEhl(params, ehl_step_angle=math.radians(0.5))
     results = vtmodel.simulate(params, engine_speed_rpm=1400.0, contact=law, revolutions=1.0)
     return params, law, results
 
@@ -334,10 +334,11 @@ def test_flank_films_are_flooded(fixture, request):
     The tolerance is the transient physics, measured with a transient solve of the same load history on a
     fixed grid of 13 mm (2048 nodes, 0.05 deg steps) at 1400, 3000 and 3600 rpm: on the closing flank (+45 to
     +60 deg) the film follows the slowly changing kinematics and is 0.946-1.008 of the steady film (the coupled
-    film within 2.5 % of that transient): tolerance 8 %.  On the opening flank the curvature jumps from 12 to
-    43 mm in the 5 deg after the opening ramp and the chain's load still rings after the lash take-up, so the
-    film lags the steady one by up to its inlet transit time: 0.80-1.22 of it (coupled within 3.5 % of the
-    transient): band 0.75-1.3.  The starved fixed grid of +-3 b_max gave 0.39-0.62 at +-50 and +-60 deg."""
+    film within 2.5 % of that transient; measured here 0.936-0.997): tolerance 8 %.  On the opening flank the
+    curvature jumps from 12 to 43 mm in the 5 deg after the opening ramp and the chain's load still rings after
+    the lash take-up, so the film lags the steady one by up to its inlet transit time: 0.80-1.22 of it (coupled
+    within 3.5 % of the transient; measured here 0.93-1.21): band 0.75-1.3.  The starved fixed grid of
+    +-3 b_max gave 0.39-0.63 at +-50 and +-60 deg (3000 rpm)."""
     params, law, _ = request.getfixturevalue(fixture)
     for angle in (45.0, 50.0, 60.0, -45.0, -50.0, -60.0):
         coupled = _solve_near(law, angle)
@@ -352,8 +353,8 @@ def test_flank_films_are_flooded(fixture, request):
 def test_every_ehl_step_is_flooded_and_the_nose_is_resolved(fixture, request):
     """At every EHL solve the grid reaches the flooded inlet max(4.5 b, 10 sqrt(2 R h_c)) and outlet
     max(1.5 b, 3 sqrt(2 R h_c)) of the solved film (both sides the inlet within reversal_step_window of a
-    reversal), and at the nose the grid has at least 12 (256 nodes) or 24 (512 nodes) nodes per Hertz
-    semi-width (measured 12.3 at 3600 rpm with 256 nodes, 14.1 at 3000 rpm)."""
+    reversal), and at the nose the grid has at least 12 (256 nodes) or 15 (320, the default) nodes per Hertz
+    semi-width (measured 12.3 at 3600 rpm with 256 nodes; 25 at 1400 rpm with 320)."""
     params, law, _ = request.getfixturevalue(fixture)
     for theta, _, solution in law.record:
         required = ehl_grid.flooded_lengths(solution.load_per_length, solution.radius, params.reduced_modulus,
@@ -371,8 +372,9 @@ def test_every_ehl_step_is_flooded_and_the_nose_is_resolved(fixture, request):
 @pytest.mark.validation
 def test_opening_flank_follows_a_transient_reference(low_speed):
     """The departures of the opening flank from the steady film are the transient physics: the coupled film
-    equals, within 5 %, a transient solve driven by the same loads, radii and speeds on one long fixed grid
-    (12 mm, 1024 nodes, 20 rigid lengths of inlet at -60 deg) with 0.1 deg steps (measured 0.2-3.4 %)."""
+    equals, within 3 %, a transient solve driven by the same loads, radii and speeds on one long fixed grid
+    (12 mm, 1024 nodes, over 30 rigid lengths of inlet) with 0.1 deg steps (measured 0.2-0.7 % at -60, -55,
+    -50 and -45 deg, where the film is 0.93-1.04 of the steady one)."""
     params, law, _ = low_speed
     records = [(wrapped_angle(theta), solution) for theta, _, solution in law.record]
     records = [(theta, s) for theta, s in records if math.radians(-66.0) <= theta <= math.radians(-40.0)]
@@ -395,7 +397,7 @@ def test_opening_flank_follows_a_transient_reference(low_speed):
         coupled = _solve_near(law, target)
         at = wrapped_angle(next(t for t, _, s in law.record if s is coupled))
         reference = float(np.interp(at, theta, films))
-        assert coupled.h_central == pytest.approx(reference, rel=0.05), target
+        assert coupled.h_central == pytest.approx(reference, rel=0.03), target
 
 
 def test_film_channels_are_positive_from_the_first_sample(rated):
