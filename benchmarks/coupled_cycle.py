@@ -12,8 +12,9 @@ Prints, for the default EHL law (flooded grids re-gridded through the event, :mo
 Target for the cost (issue 14): under 3 s on 2 cores for the flooded, converged default.  Timing decides
 nothing in the tests.
 
-Run: python benchmarks/coupled_cycle.py [--quick] [--rpm 3000]
-(``--quick``: the default and the fixed grid only, no refined runs.)
+Run: python benchmarks/coupled_cycle.py [--quick] [--rpm 3000] [--nodes N] [--repeat 2]
+(``--quick``: the default and the fixed grid only, no refined runs; the cost pair runs ``--repeat`` times,
+alternating, and the cheapest run of each is printed.)
 """
 
 from __future__ import annotations
@@ -111,12 +112,16 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="the default and the fixed grid only")
     parser.add_argument("--rpm", type=float, default=3000.0, help="engine speed [rpm] (default 3000)")
     parser.add_argument("--nodes", type=int, default=None, help="EHL nodes of the default (default: the law's)")
+    parser.add_argument("--repeat", type=int, default=2, help="runs of the cost pair, the cheapest kept (default 2)")
     args = parser.parse_args(argv)
     print(f"machine load average (1 min): {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; "
           f"{args.rpm:.0f} rpm, one revolution")
     extra = {} if args.nodes is None else {"nodes": args.nodes}
-    base = run(args.rpm, **extra)
-    fixed = run(args.rpm, _FixedGridEhl, nodes=256)
+    base = fixed = None
+    for _ in range(args.repeat):  # alternating, the cheapest of each kept (the figures do not change)
+        runs = run(args.rpm, **extra), run(args.rpm, _FixedGridEhl, nodes=256)
+        base = runs[0] if base is None or runs[0]["cpu"] < base["cpu"] else base
+        fixed = runs[1] if fixed is None or runs[1]["cpu"] < fixed["cpu"] else fixed
     print(f"default (flooded, re-gridded): {_cost(base)}")
     print(f"    {_figures(base)}")
     print(f"one fixed grid of +-3 b_max, 256 nodes (starved on the flanks): {_cost(fixed)}")

@@ -217,7 +217,8 @@ def test_ehl_step_is_fine_near_the_reversals_only(rated):
     assert law.step_angle_at(0.0) == pytest.approx(law.step_growth * law.ehl_step_angle)
     assert law.step_growth == 2.5
     for bad in ({"step_growth": 0.5}, {"reversal_step_window": -0.1}, {"newton_tolerance": 0.5},
-                {"separation_load_fraction": 0.0}):
+                {"separation_load_fraction": 0.0}, {"length_factor": 0.0}, {"grid_margin": math.nan},
+                {"grid_slack": 1.1}, {"grid_margin": 2.0, "grid_slack": 1.8}):
         with pytest.raises(ParameterError):
             RecordingEhl(params, **bad)
 
