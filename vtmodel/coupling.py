@@ -63,13 +63,13 @@ film is thick and 4.5 b at heavy load (SPEC section 9); on the flanks of the def
 state to a new grid of ``nodes`` uniform nodes whenever the flooded inlet or outlet length of the current
 conjunction exceeds the grid, or either side of the grid exceeds ``grid_slack`` (1.6) times it; a new grid spans
 ``grid_margin`` (1.2) times the flooded lengths (:mod:`vtmodel.ehl_grid`;
-:meth:`contact.ehl.TransientLineContact.regrid` carries pressure, rigid separation and film over and conserves
-the film volume to 1e-4).  Within ``reversal_step_window`` of an entrainment reversal both sides get the inlet
+:meth:`contact.ehl.TransientLineContact.regrid` carries pressure, rigid separation, film and the older BDF2
+level over and conserves the film volume to 1e-4).  Within ``reversal_step_window`` of an entrainment reversal both sides get the inlet
 length, so the grid does not change when the inlet swaps ends.  After every step the criterion is checked
 with the solved film; a step that violated it is solved again, from the same history, on a longer grid.
-Measured at 3000 rpm (docs/decisions): about 46 grids a revolution; on the flanks the coupled central film
+Measured at 1400-3600 rpm (docs/decisions): 35-47 grids a revolution; on the flanks the coupled central film
 follows a transient solve on a long fine grid with 0.05 deg steps to 3 %, and the steady flooded film to
-0.95-1.01 on the closing flank; on the opening flank, where the curvature jumps from 12 to 43 mm within
+0.94-1.01 on the closing flank; on the opening flank, where the curvature jumps from 12 to 43 mm within
 5 deg of the end of the opening ramp and the chain's load still rings after the lash take-up, the film is
 0.8-1.2 of the steady film at the same instantaneous state (the inlet fills over about L_in / u, a few degrees
 of cam) - physics, not grid.  Stored fields are interpolated onto one storage grid, +-``domain_factor``
