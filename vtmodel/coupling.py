@@ -64,8 +64,8 @@ state to a new grid of ``nodes`` uniform nodes whenever the flooded inlet or out
 conjunction exceeds the grid, or either side of the grid exceeds ``grid_slack`` (1.6) times it; a new grid spans
 ``grid_margin`` (1.2) times the flooded lengths (:mod:`vtmodel.ehl_grid`;
 :meth:`contact.ehl.TransientLineContact.regrid` carries pressure, rigid separation, film and the older BDF2
-level over and conserves the film volume to 1e-4).  Within ``reversal_step_window`` of an entrainment reversal both sides get the inlet
-length, so the grid does not change when the inlet swaps ends.  After every step the criterion is checked
+level over and conserves the film volume to 1e-4).  Within ``reversal_step_window`` of an entrainment reversal
+both sides get the inlet length, so the grid does not change when the inlet swaps ends.  After every step the criterion is checked
 with the solved film; a step that violated it is solved again, from the same history, on a longer grid.
 Measured at 1400-3600 rpm (docs/decisions): 35-47 grids a revolution; on the flanks the coupled central film
 follows a transient solve on a long fine grid with 0.05 deg steps to 3 %, and the steady flooded film to
