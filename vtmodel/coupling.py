@@ -65,8 +65,9 @@ conjunction exceeds the grid, or either side of the grid exceeds ``grid_slack`` 
 ``grid_margin`` (1.2) times the flooded lengths (:mod:`vtmodel.ehl_grid`;
 :meth:`contact.ehl.TransientLineContact.regrid` carries pressure, rigid separation, film and the older BDF2
 level over and conserves the film volume to 1e-4).  Within ``reversal_step_window`` of an entrainment reversal
-both sides get the inlet length, so the grid does not change when the inlet swaps ends.  After every step the criterion is checked
-with the solved film; a step that violated it is solved again, from the same history, on a longer grid.
+both sides get the inlet length, so the grid does not change when the inlet swaps ends.  After every step the
+criterion is checked with the solved film; a step that violated it is solved again, from the same history, on a
+longer grid.
 Measured at 1400-3600 rpm (docs/decisions): 35-47 grids a revolution; on the flanks the coupled central film
 follows a transient solve on a long fine grid with 0.05 deg steps to 3 %, and the steady flooded film to
 0.94-1.01 on the closing flank; on the opening flank, where the curvature jumps from 12 to 43 mm within
