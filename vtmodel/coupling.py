@@ -356,6 +356,7 @@ class EhlContact(CamContactLaw):
                 "domain": list(getattr(self, "_domain", (None, None))),  # the storage grid of the stored fields
                 "length_factor": self.length_factor, "grid_margin": self.grid_margin, "grid_slack": self.grid_slack,
                 "grids": len(self.grid_changes),
+                "grid_repeats": 0 if self._flooded is None else self._flooded.repeats,
                 "ehl_solves": self.solves, "accepted_steps": self.accepted_steps,
                 "scheme": f"load-driven transient EHL ({self.scheme}), one solve per EHL step on accepted states"}
 

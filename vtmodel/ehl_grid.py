@@ -34,10 +34,13 @@ import math
 import numpy as np
 
 from contact.ehl import TransientLineContact, moes_central_film
+from contact.errors import ContactSolverError
 
 #: Flooded inlet and outlet lengths in Hertz semi-widths b and in rigid lengths a = sqrt(2 R h_c).
 INLET_HERTZ, INLET_RIGID = 4.5, 10.0
 OUTLET_HERTZ, OUTLET_RIGID = 1.5, 3.0
+#: A solve is repeated on a longer grid at most this many times before ContactSolverError.
+MAX_REPEATS = 4
 
 
 def film_estimate(load, radius, reduced_modulus, speed, lubricant, last_film=0.0) -> float:
@@ -135,6 +138,7 @@ class FloodedTransient:
         self.length_factor, self.margin, self.slack = length_factor, margin, slack
         self.solver = None
         self.changes = []
+        self.repeats = 0  # solves repeated on a longer grid because the solved film outgrew the estimate
 
     def required(self, load, radius, speed, film, symmetric):
         """The shortest flooded domain of a state [m, m] (:func:`flooded_lengths`)."""
@@ -145,15 +149,16 @@ class FloodedTransient:
         """A new contact on the flooded grid of this state, started from its steady film."""
         speed = speed if speed != 0.0 else 1e-9
         film = film_estimate(load, radius, self.reduced_modulus, speed, self.lubricant)
-        for _ in range(4):
+        for _ in range(MAX_REPEATS + 1):
             domain = target_domain(self.required(load, radius, speed, film, symmetric), self.margin)
             self.solver = TransientLineContact(self.reduced_modulus, self.lubricant, domain=domain, **self.options)
             solution = self.solver.initialise(radius, speed, load_per_length=load, sliding_speed=sliding)
             if covers(domain, self.required(load, radius, speed, solution.h_central, symmetric)):
-                break
+                self.changes.append((tag, domain[0], domain[1]))
+                return solution
             film = max(film, solution.h_central)
-        self.changes.append((tag, domain[0], domain[1]))
-        return solution
+            self.repeats += 1
+        raise self._unflooded(domain, solution, tag)
 
     def step(self, dt, load, radius, speed, sliding, *, symmetric, tag=None):
         """One transient step on a grid that satisfies the flooded criterion before and after it."""
@@ -164,16 +169,25 @@ class FloodedTransient:
         if needs_regrid(domain, required, self.slack):
             domain = self._regrid(required, tag)
         saved = solver.snapshot()
-        for _ in range(4):
+        for _ in range(MAX_REPEATS + 1):
             solution = solver.step(dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
                                    load_per_length=load)
             required = self.required(load, radius, speed, solution.h_central, symmetric)
             if covers(domain, required):
-                break
+                return solution
             solver.restore(saved)  # the film grew beyond the estimate: the step again on a longer grid
             domain = self._regrid(required, tag)
             saved = solver.snapshot()
-        return solution
+            self.repeats += 1
+        raise self._unflooded(domain, solution, tag)
+
+    def _unflooded(self, domain, solution, tag):
+        return ContactSolverError(
+            f"no flooded EHL grid found in {MAX_REPEATS} attempts: the central film "
+            f"{solution.h_central:.3e} m needs an inlet beyond the grid [{domain[0]:.3e}, {domain[1]:.3e}] m each "
+            "time it is lengthened", inputs={"tag": tag, "domain": domain, "radius": solution.radius,
+                                            "load_per_length": solution.load_per_length},
+            state={"h_central": solution.h_central})
 
     def _regrid(self, required, tag):
         domain = target_domain(required, self.margin)

@@ -119,3 +119,41 @@ def test_regrid_keeps_the_second_order_history():
         films.append((last.h_central, last.h_min))
     assert films[1][0] == pytest.approx(films[0][0], rel=1e-6)
     assert films[1][1] == pytest.approx(films[0][1], rel=1e-6)
+
+
+def _flooded(**options):
+    return ehl_grid.FloodedTransient(E_RED, LUB, nodes=256, surfaces=PARAMS.surfaces, scheme="bdf2", tolerance=1e-6,
+                                     **options)
+
+
+def test_a_step_whose_film_outgrew_the_grid_is_solved_again_on_a_flooded_grid(monkeypatch):
+    """With a film estimate of zero the grid before the step has only the Hertz lengths (4.5 b inlet, far short
+    of 10 sqrt(2 R h_c) on a flank): the solved film shows it, the step is solved again from the same history on
+    a longer grid, and the result is flooded and agrees with the step made on a flooded grid from the start to
+    3 % (measured 1.5 %: the inlet pressure of the history was cut off on the short grid)."""
+    state = dict(FLANK)
+    reference = _flooded()
+    reference.initialise(state["load"], state["radius"], state["speed"], 0.0, symmetric=False)
+    expected = reference.step(5e-5, 1.02 * state["load"], state["radius"], state["speed"], 0.0, symmetric=False)
+    assert reference.repeats == 0
+
+    contact = _flooded()
+    contact.initialise(state["load"], state["radius"], state["speed"], 0.0, symmetric=False)
+    monkeypatch.setattr(ehl_grid, "film_estimate", lambda *args, **kwargs: 0.0)
+    solution = contact.step(5e-5, 1.02 * state["load"], state["radius"], state["speed"], 0.0, symmetric=False)
+    assert contact.repeats >= 1 and len(contact.changes) >= 3   # initial grid, the short one, the flooded one
+    required = contact.required(solution.load_per_length, state["radius"], state["speed"], solution.h_central, False)
+    assert ehl_grid.covers((solution.x[0], solution.x[-1]), required)
+    assert solution.h_central == pytest.approx(expected.h_central, rel=0.03)
+
+
+def test_no_flooded_grid_is_a_named_error(monkeypatch):
+    from contact.errors import ContactSolverError
+
+    contact = _flooded()
+    contact.initialise(FLANK["load"], FLANK["radius"], FLANK["speed"], 0.0, symmetric=False)
+    monkeypatch.setattr(ehl_grid, "covers", lambda domain, required: False)
+    with pytest.raises(ContactSolverError, match="no flooded EHL grid"):
+        contact.step(5e-5, FLANK["load"], FLANK["radius"], FLANK["speed"], 0.0, symmetric=False)
+    with pytest.raises(ContactSolverError, match="no flooded EHL grid"):
+        _flooded().initialise(FLANK["load"], FLANK["radius"], FLANK["speed"], 0.0, symmetric=False)
