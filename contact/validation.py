@@ -8,15 +8,27 @@ everywhere.
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
 from .errors import ParameterError
 
 
+def _is_real(value) -> bool:
+    """A real number (``numbers.Real`` or a 0-d numeric numpy array), not a bool."""
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    if isinstance(value, numbers.Real):
+        return True
+    return isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf"
+
+
 def _as_float(field: str, value, unit: str) -> float:
-    if isinstance(value, (bool, str, bytes)):
-        raise ParameterError(field, value, unit, "a finite real number")
+    if not _is_real(value):
+        # Decimal, complex, str, None, bool, containers: refused, not converted (a Decimal in a frozen
+        # parameter set would break the arithmetic later, far from the input)
+        raise ParameterError(field, value, unit, "a finite real number", f"got a {type(value).__name__}")
     try:
         number = float(value)
     except (TypeError, ValueError):
@@ -60,11 +72,57 @@ def in_range(field: str, value, unit: str, low: float, high: float, *,
     return number
 
 
+def integer(field: str, value, unit: str = "-", low: int | None = None, high: int | None = None) -> int:
+    """Return ``value`` as int; it must be an integer (an integral float such as 3.0 is accepted), in [low, high]."""
+    if isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_)):
+        number = int(value)
+    elif _is_real(value) and math.isfinite(float(value)) and float(value).is_integer():
+        number = int(float(value))
+    else:
+        allowed = "an integer" + (f" in [{low}, {high}]" if low is not None and high is not None else "")
+        raise ParameterError(field, value, unit, allowed, f"got a {type(value).__name__}")
+    if (low is not None and number < low) or (high is not None and number > high):
+        raise ParameterError(field, value, unit, f"an integer in [{low if low is not None else '-inf'}, "
+                                                 f"{high if high is not None else 'inf'}]")
+    return number
+
+
+def boolean(field: str, value) -> bool:
+    """Return ``value`` if it is a bool (numpy bools too); ``"no"``, 0, 1 or None are refused, not read as truth."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ParameterError(field, value, "", "True or False", f"got a {type(value).__name__}")
+
+
+def text(field: str, value) -> str:
+    """Return ``value`` if it is a str."""
+    if isinstance(value, str):
+        return value
+    raise ParameterError(field, value, "", "a string", f"got a {type(value).__name__}")
+
+
+def known_names(field: str, names, known, *, what: str = "option") -> None:
+    """Refuse names not in ``known``, naming the closest known ones (difflib) or listing them all."""
+    import difflib
+
+    known = sorted(str(k) for k in known)
+    for name in names:
+        if not isinstance(name, str):
+            raise ParameterError(field, name, "", f"a {what} name (a string)")
+        if name not in known:
+            close = difflib.get_close_matches(name, known, n=3)
+            hint = f"did you mean: {', '.join(close)}?" if close else f"known: {', '.join(known) or 'none'}"
+            raise ParameterError(field, name, "", f"a known {what}", hint)
+
+
 def choice(field: str, value, allowed) -> str:
     """Return ``value`` if it is one of ``allowed``; else suggest the closest names."""
     allowed = tuple(allowed)
-    if value in allowed:
-        return value
+    try:
+        if value in allowed:
+            return value
+    except TypeError:  # an unhashable or incomparable value (a list, a dict) is simply not one of them
+        pass
     import difflib
 
     close = difflib.get_close_matches(str(value), [str(a) for a in allowed], n=3)

@@ -299,9 +299,15 @@ class LiftTableCam(Cam):
         s''' is continuous (4-5-6-7 over +-1.1 rad: rms error 4e-4 and maximum error 3e-3 of max|s''| at K = 60
         from 1440 points, falling like K^-2);
         for cams that are only C2 at the event ends the error in s'' falls like 1/K.
+        An integer (3.0 is accepted, 2.7 is not) in [1, (points + 31) // 2].
+    max_fit_error : float
+        Largest accepted rms difference between the fit and the table (base circle fill
+        included), as a fraction of the peak table lift [-] (default 0.02).  A fit further
+        off (too few harmonics for the cam's shape) raises ParameterError instead of
+        silently replacing the table by a different cam.
     """
 
-    def __init__(self, angle, lift, harmonics=60):
+    def __init__(self, angle, lift, harmonics=60, *, max_fit_error=0.02):
         angle = check.finite_array("angle", angle, "rad", min_size=8)
         lift = check.finite_array("lift", lift, "m", min_size=8)
         if angle.shape != lift.shape:
@@ -310,9 +316,8 @@ class LiftTableCam(Cam):
             raise ParameterError("angle", "not strictly increasing", "rad", "strictly increasing angles")
         if angle[0] < -math.pi or angle[-1] >= math.pi:
             raise ParameterError("angle", (float(angle[0]), float(angle[-1])), "rad", "within [-pi, pi)")
-        harmonics = int(harmonics)
-        if harmonics < 1 or 2 * harmonics + 1 > angle.size + 32:
-            raise ParameterError("harmonics", harmonics, "-", f"1 .. {(angle.size + 31) // 2}")
+        harmonics = check.integer("harmonics", harmonics, "-", 1, (angle.size + 31) // 2)
+        max_fit_error = check.in_range("max_fit_error", max_fit_error, "-", 0.0, 1.0, low_inclusive=False)
         self.harmonics = harmonics
         # Zero lift on the base circle outside the table.
         gap = TWO_PI - (angle[-1] - angle[0])
@@ -331,6 +336,12 @@ class LiftTableCam(Cam):
         self._b = solution[harmonics + 1:]
         self._k = k.astype(float)
         self.fit_residual_rms = float(np.sqrt(np.mean((design @ solution - lift_all) ** 2)))
+        peak = float(np.max(np.abs(lift)))
+        if peak > 0.0 and self.fit_residual_rms > max_fit_error * peak:
+            raise ParameterError("harmonics", harmonics, "-", f"enough harmonics for an rms fit error <= "
+                                 f"{max_fit_error:g} x the peak lift ({max_fit_error * peak:.3g} m)",
+                                 f"the fit is {self.fit_residual_rms:.3g} m rms off the table, "
+                                 f"{self.fit_residual_rms / peak:.3g} of its peak lift {peak:.3g} m")
         self.table_angle = angle.copy()
         self.table_lift = lift.copy()
         self.fourier_mean = float(self._a0)

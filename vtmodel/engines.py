@@ -215,7 +215,10 @@ def available() -> tuple:
 
 
 def get(name: str = DEFAULT) -> EngineParameters:
-    """A fresh parameter set of the engine ``name``; unknown names suggest the closest ones."""
+    """A fresh parameter set of the engine ``name``; unknown names (or a non-string) suggest the closest ones."""
+    if not isinstance(name, str):
+        raise ParameterError("engine name", name, "", "one of " + ", ".join(available()),
+                             f"a string, got a {type(name).__name__}")
     if name not in _REGISTRY:
         from contact import validation as check
 

@@ -2,7 +2,10 @@
 
 Every dataclass is frozen; change a value with ``dataclasses.replace`` (which
 re-validates).  All values are SI: m, kg, s, N, Pa, rad.  Engine speed in rpm
-exists only at the edge, in :meth:`OperatingPoint.from_engine_rpm`.
+exists only at the edge, in :meth:`OperatingPoint.from_engine_rpm`.  Numeric
+fields take real numbers only (``numbers.Real`` or a 0-d numpy array, never a
+bool, a string or a ``Decimal``) and raise ParameterError naming the field, the
+value, the unit and the allowed range otherwise.
 
 Layouts of the chain (SPEC section 2):
 
@@ -52,6 +55,7 @@ class Material:
     name: str = ""
 
     def __post_init__(self):
+        check.text("Material.name", self.name)
         check.in_range("Material.youngs_modulus", self.youngs_modulus, "Pa", 1e8, 1.2e12)
         check.in_range("Material.poisson_ratio", self.poisson_ratio, "-", 0.0, 0.5, high_inclusive=False)
         check.in_range("Material.density", self.density, "kg/m^3", 100.0, 25000.0)
@@ -115,6 +119,8 @@ class TappetParameters:
 
     def __post_init__(self):
         check.in_range("TappetParameters.mass", self.mass, "kg", 1e-4, 2.0)
+        if not isinstance(self.material, Material):
+            raise ParameterError("TappetParameters.material", self.material, "", "a Material")
         check.in_range("TappetParameters.bore_friction_coefficient", self.bore_friction_coefficient,
                        "-", 0.0, 1.0)
         check.positive("TappetParameters.bore_length", self.bore_length, "m")
@@ -305,8 +311,15 @@ class EngineParameters:
     sources: tuple = field(default_factory=tuple)
 
     def __post_init__(self):
+        check.text("EngineParameters.name", self.name)
+        check.text("EngineParameters.description", self.description)
+        if not isinstance(self.sources, tuple):
+            raise ParameterError("EngineParameters.sources", self.sources, "", "a tuple of (path, text) pairs")
         check.choice("EngineParameters.layout", self.layout, LAYOUTS)
         check.choice("EngineParameters.lash_location", self.lash_location, LASH_LOCATIONS)
+        for name, kind in (("pushrod", PushrodParameters), ("rocker", RockerParameters)):
+            if getattr(self, name) is not None and not isinstance(getattr(self, name), kind):
+                raise ParameterError(f"EngineParameters.{name}", getattr(self, name), "", f"a {kind.__name__} or None")
         if self.layout == "pushrod" and (self.pushrod is None or self.rocker is None):
             raise ParameterError("EngineParameters.pushrod/rocker", None, "", "both given for layout 'pushrod'")
         if self.layout == "two_mass" and (self.pushrod is not None or self.rocker is None):
