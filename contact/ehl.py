@@ -350,6 +350,9 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     if speed == 0.0:
         raise ParameterError("entrainment_speed", speed, "m/s", "nonzero (no steady film at u = 0)")
     sliding = check.finite("sliding_speed", sliding_speed, "m/s")
+    rigid = check.boolean("rigid", rigid)
+    tolerance = check.in_range("tolerance", tolerance, "-", 1e-14, 1e-2)
+    max_iterations = check.integer("max_iterations", max_iterations, "-", 1, 10**5)
     lubricant = _check_lubricant(lubricant)
     surfaces = _check_surfaces(surfaces)
     nodes = _check_nodes(nodes, 512)
@@ -425,17 +428,17 @@ class TransientLineContact:
 
     def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
                  scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True):
-        self.load_stiffness = bool(load_stiffness)
+        self.load_stiffness = check.boolean("load_stiffness", load_stiffness)
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
         self.lubricant = _check_lubricant(lubricant)
-        self.rigid = bool(rigid)
+        self.rigid = check.boolean("rigid", rigid)
         self.nodes = _check_nodes(nodes, 256)
         self._domain_override = _check_domain(domain)
         self.surfaces = _check_surfaces(surfaces)
         self.scheme = check.choice("scheme", scheme, _SCHEMES)
         self.tolerance = check.in_range("tolerance", tolerance, "-", 1e-14, 1e-2)
-        self.max_iterations = int(max_iterations)
-        self.max_substep_levels = int(max_substep_levels)
+        self.max_iterations = check.integer("max_iterations", max_iterations, "-", 1, 10**5)
+        self.max_substep_levels = check.integer("max_substep_levels", max_substep_levels, "-", 0, 12)
         self.system: ReynoldsSystem | None = None
         self._state: dict | None = None
         # Cache of LU factors used as the preconditioner (not part of the history).

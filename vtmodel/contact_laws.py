@@ -312,9 +312,33 @@ def register_contact_law(name: str, factory: Callable, *, replace: bool = False)
     _REGISTRY[name] = factory
 
 
+def _load_providers() -> None:
+    """Import the modules that provide the built-in laws not registered yet (their import registers them)."""
+    import importlib
+
+    for name, module in _PROVIDERS.items():
+        if name not in _REGISTRY:
+            importlib.import_module(module)
+
+
 def available_contact_laws() -> tuple:
-    """Names of the registered contact laws, sorted."""
+    """Names of the registered contact laws, the built-in ones included in any process, sorted."""
+    _load_providers()
     return tuple(sorted(_REGISTRY))
+
+
+def _check_option_names(contact: str, factory: Callable, options: dict) -> None:
+    """Unknown option names of a factory with an explicit signature raise ParameterError with close names."""
+    import inspect
+
+    try:
+        parameters = list(inspect.signature(factory).parameters.values())
+    except (TypeError, ValueError):
+        return
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters):
+        return  # the factory checks its options itself
+    known = [p.name for p in parameters[1:] if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    check.known_names(f"contact_options of the {contact!r} law", options, known)
 
 
 def make_contact_law(contact, params, **options) -> CamContactLaw:
@@ -340,6 +364,7 @@ def make_contact_law(contact, params, **options) -> CamContactLaw:
 
             importlib.import_module(_PROVIDERS[contact])  # registers the law on import
         if contact in _REGISTRY:
+            _check_option_names(contact, _REGISTRY[contact], options)
             law = _REGISTRY[contact](params, **options)
             if not isinstance(law, CamContactLaw):
                 raise ParameterError("contact", contact, "", "a factory that returns a CamContactLaw")

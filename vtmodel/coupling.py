@@ -578,8 +578,4 @@ class EhlContact(CamContactLaw):
         return out, units
 
 
-def _factory(params, **options):
-    return EhlContact(params, **options)
-
-
-register_contact_law("ehl", _factory, replace=True)
+register_contact_law("ehl", EhlContact, replace=True)  # the class is the factory: its signature names the options

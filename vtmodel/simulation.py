@@ -51,6 +51,7 @@ import numpy as np
 from contact import validation as check
 from contact.errors import ParameterError, SimulationError
 
+from . import simulate_checks as checks
 from .cam import derived
 from .chain import CamDrive, add_chain_to_exudyn, build_chain_model, cam_table
 from .contact_laws import ContactContext, make_contact_law
@@ -82,7 +83,10 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     params : EngineParameters
         The parameter set; its operating point is replaced by ``engine_speed_rpm``.
     engine_speed_rpm : float
-        Crankshaft speed [rpm]; the camshaft turns at half of it.
+        Crankshaft speed [rpm]; the camshaft turns at half of it.  Range (0, 30000]; speeds so low
+        that the run would plan more than ``max_steps`` (default 2e6) time steps raise ParameterError
+        naming the lowest speed that fits (about 2.3 rpm per revolution for the default engine, dry
+        law; :mod:`vtmodel.simulate_checks`).
     revolutions : float
         Camshaft revolutions to simulate (> 0, may be fractional) [-].
     contact : str or CamContactLaw
@@ -124,7 +128,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         Exudyn's defaults); unknown names raise ParameterError.
     max_steps : int, optional
         Stop with SimulationError after this many accepted steps (a guard against an
-        integrator crawling at its minimum step size; default: no limit).
+        integrator crawling at its minimum step size; default: no limit on accepted steps,
+        and at most 2e6 planned steps).
     symbolic_cam : bool, optional
         The cam-tappet element as an Exudyn symbolic (C++) user function with a driven cam
         coordinate (:mod:`vtmodel.symbolic_drive`).  None (default): whenever the law and the
@@ -142,7 +147,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     """
     import exudyn as exu
 
-    params = params.with_engine_speed(engine_speed_rpm)
+    params = checks.check_params(params).with_engine_speed(engine_speed_rpm)
     revolutions = check.in_range("revolutions", revolutions, "-", 0.0, 1000.0, low_inclusive=False)
     integrator = check.choice("integrator", integrator, INTEGRATORS)
     if step_angle is not None:
@@ -153,9 +158,13 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     tolerance = check.in_range("tolerance", tolerance, "-", 1e-12, 1e-2)
     separation_threshold = check.positive("separation_threshold", separation_threshold, "m")
     float_threshold = check.positive("float_threshold", float_threshold, "m")
-    options = dict(contact_options or {})
+    options = checks.check_options("contact_options", contact_options)
     if nodes is not None:
-        options["nodes"] = nodes
+        options["nodes"] = check.integer("nodes", nodes, "-", 1, 10**6)
+    solution_file = checks.check_solution_file(solution_file)
+    verbose = check.boolean("verbose", verbose)
+    if max_steps is not None:
+        max_steps = check.integer("max_steps", max_steps, "-", 1, 10**12)
     law = make_contact_law(contact, params, **options)
     if step_angle is None:
         step_angle = law.default_step_angle if law.default_step_angle is not None else DEFAULT_STEP_ANGLE
@@ -170,6 +179,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                                  "(or give initial_coordinates)")
     omega = params.operating_point.cam_speed
     model = build_chain_model(params, check.non_negative("gravity", gravity, "m/s^2"))
+    initial_coordinates = checks.check_chain_vector("initial_coordinates", initial_coordinates, model.size, "m")
+    initial_velocities = checks.check_chain_vector("initial_velocities", initial_velocities, model.size, "m/s")
     table = cam_table(params.cam.law)
     drive = CamDrive(table, omega, start_angle, params.cam.base_radius, cam=params.cam.law)
     end_time = revolutions * 2.0 * math.pi / omega
@@ -182,6 +193,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         fraction = check.in_range("step_fraction", step_fraction, "-", 1e-3, limit)
     step = min(step_angle / omega, fraction / omega_max)
     steps = max(int(math.ceil(end_time / step - 1e-9)), 1)
+    checks.check_step_guard(engine_speed_rpm, revolutions, steps, step_angle, omega_max, fraction, max_steps)
     step = end_time / steps
     output_period = max(output_angle / omega, step)
 
@@ -193,7 +205,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                                 symbolic_cam=symbolic_cam)
     recorder = _Recorder(mbs, model, law, drive, chain, output_period)
     if max_steps is not None:
-        recorder.max_steps = int(check.positive("max_steps", max_steps, "-"))
+        recorder.max_steps = max_steps
     # all in C++ when the cam contact is symbolic and the law needs no Python per step or per sample
     in_cpp = chain.cam_node is not None and chain.cam_frictionless and not law.needs_step_hook \
         and not law.result_channels()
@@ -210,7 +222,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     settings = _settings(exu, integrator, end_time, steps, output_period, tolerance, solution_file,
                          _max_lift(params.cam.law), verbose)
     settings.solution.sensors.writePeriod = output_period
-    _apply_overrides(settings.timeIntegration, exudyn_settings or {})
+    checks.apply_exudyn_settings(settings.timeIntegration, exudyn_settings)
     solver_type = {"rk44": exu.DynamicSolverType.RK44, "dopri5": exu.DynamicSolverType.DOPRI5,
                    "generalized_alpha": exu.DynamicSolverType.GeneralizedAlpha}[integrator]
     law.setup(ContactContext(params=params, cam_speed=omega, start_time=0.0, end_time=end_time,
@@ -338,17 +350,6 @@ def _settings(exu, integrator, end_time, steps, output_period, tolerance, soluti
         settings.solution.file.binary = True
     settings.show.computationTime = False
     return settings
-
-
-def _apply_overrides(time_integration, overrides):
-    for name, value in overrides.items():
-        target = time_integration
-        parts = str(name).split(".")
-        for part in parts[:-1]:
-            target = getattr(target, part, None)
-        if target is None or not hasattr(target, parts[-1]):
-            raise ParameterError("exudyn_settings", name, "", "a dotted name of SimulationSettings.timeIntegration")
-        setattr(target, parts[-1], value)
 
 
 class _Recorder:
