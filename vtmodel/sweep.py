@@ -15,16 +15,22 @@ other in this process.  Layout of the results folder::
     <results_dir>/cases/<key>.h5    the full Results of a case (``Results.save``)
     <results_dir>/cases/<key>.json  the case record: status, summary metrics or the error
 
-Both case files are written by the worker to a temporary name and moved into
-place with ``os.replace``; the ``.json`` record is written last and marks the
-case finished.  A sweep that was killed resumes by skipping every case that
-has a record (failed cases too, unless ``retry_failed=True``).  A case that
-raises records the exception and its traceback, and the sweep goes on.
+Both case files and the index are written to a temporary name in the same
+folder, flushed and fsynced, and moved into place with ``os.replace``; the
+``.json`` record is written last and marks the case finished.  A sweep that
+was killed resumes by skipping every case that has a complete record (failed
+cases too, unless ``retry_failed=True``) whose results file, for a finished
+case, still opens and passes its checksums
+(:func:`vtmodel.sweep_store.verify_results_file`); a broken file or an
+incomplete record (no ``status``, an unknown status, no ``case``) makes the
+case run again.  A case that raises records the exception and its traceback,
+and the sweep goes on.  ``<results_dir>/sweep.lock`` keeps a second sweep out
+of a folder in use (:class:`SweepLockedError`, stale locks taken over; see
+:mod:`vtmodel.sweep_store`).
 
 Workers write into the results folder themselves, so on several machines it must be on a shared file system;
 without one, ``run_sweep(..., shared_filesystem=False)`` makes the workers send each results file back to the
-client, which writes it.  Run one sweep per results folder at a time (two sweeps may share finished cases, but
-not run the same case concurrently).
+client, which writes it.  One sweep per results folder at a time (the lock refuses a second one).
 
 The key of a case is a stable hash (SHA-256 of canonical JSON) of scenario,
 speed, overrides, contact and settings, so the same case always lands in the
@@ -84,6 +90,7 @@ from .sweep_cases import (  # noqa: F401 (re-exported: the public names of vtmod
     make_cases,
     parameter_paths,
 )
+from .sweep_store import LOCK_NAME, SweepLockedError, sweep_lock, verify_results_file  # noqa: F401 (public)
 
 # --- one case on a worker ------------------------------------------------------------------------------------
 
@@ -93,7 +100,11 @@ def _now() -> str:
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
-    """Write ``data`` to a temporary file beside ``path``, flush it to disk, then ``os.replace`` it into place."""
+    """Write ``data`` to a temporary file beside ``path``, flush and fsync it, then ``os.replace`` it into place.
+
+    A kill at any moment leaves either the old file or the new one, never a mix; the folder is fsynced after the
+    rename (where the platform allows) so that the new name survives a power loss too.
+    """
     tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
     try:
         with open(tmp, "wb") as handle:
@@ -101,9 +112,19 @@ def _atomic_write(path: Path, data: bytes) -> None:
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)
+        _fsync_folder(path.parent)
     finally:
         if tmp.exists():
             tmp.unlink()
+
+
+def _fsync_folder(folder: Path) -> None:
+    with contextlib.suppress(OSError):  # not possible on every platform / file system
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
 
 
 def _atomic_write_json(path: Path, data) -> None:
@@ -252,8 +273,19 @@ def _warm_worker() -> bool:
 # --- the sweep on the client ---------------------------------------------------------------------------------
 
 
+def _complete(record, key: str) -> bool:
+    """A record that says how its case ended: its key, the case, and a known status (with the file if ok)."""
+    if not isinstance(record, dict) or record.get("key") != key or not isinstance(record.get("case"), dict):
+        return False
+    status = record.get("status")
+    if status == STATUS_OK:
+        return isinstance(record.get("results_file"), str) and bool(record["results_file"])
+    return status == STATUS_FAILED
+
+
 def read_records(results_dir) -> dict:
-    """Every finished case record in ``results_dir`` (key -> record); unreadable records are skipped."""
+    """Every finished case record in ``results_dir`` (key -> record); unreadable or incomplete records are skipped
+    (their cases count as unfinished)."""
     records = {}
     cases_dir = _cases_dir(results_dir)
     if not cases_dir.is_dir():
@@ -265,7 +297,7 @@ def read_records(results_dir) -> dict:
             record = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             continue
-        if isinstance(record, dict) and record.get("key") == path.stem:
+        if _complete(record, path.stem):
             records[path.stem] = record
     return records
 
@@ -319,6 +351,8 @@ class SweepReport:
         Keys run now, keys found finished and skipped, keys whose record says failed (now or before).
     elapsed_s : float
         Wall time of :func:`run_sweep` [s].
+    broken : dict
+        key -> reason, for the cases recorded as finished whose results file failed verification (run again).
     """
 
     results_dir: Path
@@ -327,6 +361,7 @@ class SweepReport:
     skipped: list
     failed: list
     elapsed_s: float
+    broken: dict = dataclasses.field(default_factory=dict)
 
     def ok_records(self) -> list:
         """Records of the successful cases."""
@@ -416,25 +451,50 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
     The index is rewritten (atomically) by this client after every finished case, at most twice a second, and
     once at the end; after a kill it is rebuilt from the case records on the next run.
     """
-    from tqdm.auto import tqdm
-
     started = time.perf_counter()
     results_dir = Path(results_dir)
-    _cases_dir(results_dir).mkdir(parents=True, exist_ok=True)
+    if results_dir.exists() and not results_dir.is_dir():
+        raise ParameterError("results_dir", str(results_dir), "", "a folder (this is a file)")
     unique = {}
     for case in cases:
         if not isinstance(case, Case):
             raise ParameterError("cases", case, "", "vtmodel.sweep.Case objects")
         unique.setdefault(case.key, case)
     _check_settings(simulate, unique.values())
-    existing = read_records(results_dir)
-    todo, skipped = [], []
+    _cases_dir(results_dir).mkdir(parents=True, exist_ok=True)
+    with sweep_lock(results_dir, command=progress_label):
+        return _run_locked(unique, results_dir, started, simulate=simulate, scheduler=scheduler,
+                           n_workers=n_workers, progress=progress, retry_failed=retry_failed,
+                           shared_filesystem=shared_filesystem, metadata=metadata, progress_label=progress_label)
+
+
+def _finished_cases(unique: dict, existing: dict, results_dir: Path, retry_failed: bool, strict: bool):
+    """Split the keys into (todo, skipped, broken): a finished case is skipped only if its file verifies."""
+    todo, skipped, broken = [], [], {}
     for key in unique:
         record = existing.get(key)
-        finished = record is not None and (
-            (record["status"] == STATUS_OK and (results_dir / (record.get("results_file") or "")).is_file())
-            or (record["status"] == STATUS_FAILED and not retry_failed))
-        (skipped if finished else todo).append(key)
+        if record is None:
+            todo.append(key)
+        elif record["status"] == STATUS_FAILED:
+            (todo if retry_failed else skipped).append(key)
+        else:
+            reason = verify_results_file(results_dir / record["results_file"], strict=strict)
+            if reason is None:
+                skipped.append(key)
+            else:
+                broken[key] = reason
+                todo.append(key)
+    return todo, skipped, broken
+
+
+def _run_locked(unique, results_dir, started, *, simulate, scheduler, n_workers, progress, retry_failed,
+                shared_filesystem, metadata, progress_label) -> SweepReport:
+    from tqdm.auto import tqdm
+
+    existing = read_records(results_dir)
+    todo, skipped, broken = _finished_cases(unique, existing, results_dir, retry_failed, strict=simulate is None)
+    for key in broken:
+        existing.pop(key)
     _remove_stale_temporaries(results_dir, todo)
     entries = {key: _index_entry(record) for key, record in existing.items()}
     for key in todo:
@@ -488,4 +548,4 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
     computed = [key for key in todo if key in records]
     failed = [key for key in unique if key in records and records[key]["status"] == STATUS_FAILED]
     return SweepReport(results_dir=results_dir, records=records, computed=computed, skipped=skipped, failed=failed,
-                       elapsed_s=time.perf_counter() - started)
+                       elapsed_s=time.perf_counter() - started, broken=broken)
