@@ -22,7 +22,6 @@ software raytracer ``SC.renderer.RedrawAndGetImage(useRaytracer=True)`` is used)
 
 from __future__ import annotations
 
-import argparse
 import math
 from pathlib import Path
 
@@ -286,9 +285,10 @@ def view(results):
 
 def main(argv=None):
     """Command line: ``python -m vtmodel.replay results.h5 [--frames DIR [--gif F] [--mp4 F] [-n N]]``."""
+    from .cli_errors import OneLineParser
     from .results import load_results
 
-    parser = argparse.ArgumentParser(prog="python -m vtmodel.replay", description=__doc__.split("\n")[0])
+    parser = OneLineParser(prog="valvetrain replay", description=__doc__.split("\n")[0])
     parser.add_argument("results", help="results file (HDF5) of a run with solution_file=")
     parser.add_argument("--frames", help="render headless PNG frames into this directory")
     parser.add_argument("--gif", help="also write an animated GIF")

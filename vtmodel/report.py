@@ -12,7 +12,6 @@ valve motion, film and pressure, coefficient of friction (Fig. 9), squeeze cave
 
 from __future__ import annotations
 
-import argparse
 import math
 from pathlib import Path
 
@@ -31,13 +30,39 @@ def _wind_up_angle(results) -> float:
     return float(angle[crossings[0]])
 
 
+def read_results(path):
+    """:func:`vtmodel.load_results` of ``path``; a file that is missing, a folder or unreadable raises a named error.
+
+    Raises
+    ------
+    FileNotFoundError
+        The path does not exist or is a folder.
+    ParameterError
+        The file is not a results file of this project (names the file and what the reader said); project errors
+        of the reader pass through unchanged.
+    """
+    from contact.errors import ParameterError, ValveTrainError
+
+    from .results import load_results
+
+    if not Path(path).is_file():
+        reason = "is a folder" if Path(path).is_dir() else "does not exist"
+        raise FileNotFoundError(2, f"results file {reason}", str(path))
+    try:
+        return load_results(path)
+    except ValveTrainError:
+        raise
+    except (OSError, KeyError, ValueError, TypeError) as error:
+        raise ParameterError("results file", str(path), "", "an HDF5 file written by valvetrain (Results.save)",
+                             f"{type(error).__name__}: {error}") from None
+
+
 def make_report(paths, out_dir) -> list[Path]:
     """Write the figures for the results files ``paths`` into ``out_dir``; returns the written files."""
     from . import plots
-    from .results import load_results
     from .scenario import summarise
 
-    runs = [load_results(p) for p in paths]
+    runs = [read_results(p) for p in paths]
     runs.sort(key=lambda r: r.metadata.get("engine_speed_rpm", 0.0))
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -73,11 +98,24 @@ def _stress_maps(results, out_dir, wind_up):
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="valvetrain report", description=__doc__.splitlines()[0])
-    parser.add_argument("results", nargs="+", help="results files (.h5)")
-    parser.add_argument("--out", default=None, help="output folder (default: beside the first file)")
+    """Run ``valvetrain report``; returns 0, 2 for bad input (a missing or unreadable file), 1 for a failure."""
+    from .cli_errors import OneLineParser, guarded
+
+    parser = OneLineParser(prog="valvetrain report", description=__doc__.splitlines()[0])
+    parser.add_argument("results", nargs="+", help="results files (.h5) written by a run or a sweep")
+    parser.add_argument("--out", default=None, help="output folder for the figures (default: beside the first file)")
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an error too")
     args = parser.parse_args(argv)
+    return guarded("report", _report, args, debug=args.debug)
+
+
+def _report(args) -> int:
+    from .cli_errors import check_output_folder
+
+    for path in args.results:  # every file checked before the first figure is drawn
+        read_results(path)
     out = args.out or str(Path(args.results[0]).parent / "report")
+    check_output_folder("--out", out)
     files = make_report(args.results, out)
     print(f"{len(files)} figures in {out}")
     return 0

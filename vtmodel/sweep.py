@@ -368,8 +368,12 @@ class SweepReport:
         return [r for r in self.records.values() if r["status"] == STATUS_OK]
 
 
+CONNECT_TIMEOUT = 10.0
+"""Seconds :func:`open_client` waits for a scheduler given by address to answer [s]."""
+
+
 @contextlib.contextmanager
-def open_client(scheduler=None, *, n_workers: int | None = None):
+def open_client(scheduler=None, *, n_workers: int | None = None, timeout: float = CONNECT_TIMEOUT):
     """A Dask client for a sweep; yields ``None`` for ``scheduler="synchronous"``.
 
     Parameters
@@ -380,6 +384,9 @@ def open_client(scheduler=None, *, n_workers: int | None = None):
         (``"tcp://host:8786"``): connect to that scheduler; a ``Client``: use it as it is (not closed here).
     n_workers : int, optional
         Workers of the local cluster (default: one per core, ``os.cpu_count()``).
+    timeout : float
+        Seconds to wait for a scheduler given by address (default :data:`CONNECT_TIMEOUT`); an address that does
+        not answer in time, or is malformed, raises ParameterError naming it.
     """
     if scheduler == SYNCHRONOUS:
         yield None
@@ -401,7 +408,13 @@ def open_client(scheduler=None, *, n_workers: int | None = None):
         return
     if not isinstance(scheduler, str):
         raise ParameterError("scheduler", scheduler, "", "None, 'synchronous', an address or a distributed.Client")
-    with Client(scheduler) as client:
+    timeout = check.in_range("timeout", timeout, "s", 0.0, 3600.0, low_inclusive=False)
+    try:
+        client = Client(scheduler, timeout=timeout)
+    except (OSError, TimeoutError, ValueError, TypeError) as error:
+        raise ParameterError("scheduler", scheduler, "", f"the address of a Dask scheduler answering within "
+                             f"{timeout:g} s", f"{type(error).__name__}: {error}") from None
+    with client:
         yield client
 
 

@@ -16,16 +16,17 @@ Run the same command again after a kill: finished cases are skipped.
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import json
 import math
 import sys
 from pathlib import Path
 
-from contact.errors import ParameterError, SimulationError
+from contact import validation as check
+from contact.errors import ParameterError
 
 from . import sweep, sweep_analysis
+from .cli_errors import OneLineParser, check_output_folder, guarded
 
 MAX_SPEEDS = 100_000
 
@@ -67,9 +68,9 @@ def _assignment(text: str, option: str):
     return name.strip(), value.strip()
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser() -> OneLineParser:
     """The argument parser of ``valvetrain sweep``."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="valvetrain sweep", description="Engine-speed x design sweeps on Dask, resumable, with progress.",
         epilog="Results: OUT/index.json and OUT/cases/<key>.{h5,json}; figures in OUT/plots.")
     parser.add_argument("scenario", help="engine variant (valvetrain engines) or module:function")
@@ -91,6 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", default=None, metavar="ADDRESS",
                        help="existing Dask scheduler, e.g. tcp://host:8786 (default: a local cluster)")
+    parser.add_argument("--timeout", type=float, default=sweep.CONNECT_TIMEOUT,
+                        help=f"seconds to wait for --scheduler to answer (default {sweep.CONNECT_TIMEOUT:g})")
     where.add_argument("--synchronous", action="store_true", help="no Dask: run the cases one by one here")
     parser.add_argument("--workers", type=int, default=None, help="local cluster workers (default: one per core)")
     parser.add_argument("--no-shared-fs", action="store_true",
@@ -105,25 +108,32 @@ def build_parser() -> argparse.ArgumentParser:
                         help="event kinds that count as separation, comma separated")
     parser.add_argument("--min-gap", type=float, default=sweep_analysis.FLOAT_MIN_GAP,
                         help="smallest separation gap that counts as jump / float [m]")
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an error too")
     return parser
 
 
 def main(argv=None) -> int:
-    """Run ``valvetrain sweep``; returns 0, 1 if some case failed, 2 for bad input, 130 if interrupted."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return _run(args)
-    except ParameterError as error:
-        print(f"valvetrain sweep: {error}", file=sys.stderr)
-        return 2
-    except SimulationError as error:
-        print(f"valvetrain sweep: {error}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("valvetrain sweep: interrupted; finished cases are kept, run the same command again to resume",
-              file=sys.stderr)
-        return 130
+    """Run ``valvetrain sweep``; returns 0, 1 if some case (or the run) failed, 2 for bad input, 130 if interrupted."""
+    args = build_parser().parse_args(argv)
+    return guarded("sweep", _run, args, debug=args.debug,
+                   interrupted="interrupted; finished cases are kept, run the same command again to resume")
+
+
+def _check_numbers(args) -> None:
+    """Numeric options checked before a cluster starts or a case runs."""
+    if args.revolutions is not None:
+        check.integer("--revolutions", args.revolutions, "-", 1, 1000)
+    if args.workers is not None:
+        check.integer("--workers", args.workers, "-", 1, 1024)
+    check.in_range("--timeout", args.timeout, "s", 0.0, 3600.0, low_inclusive=False)
+    check.positive("--tolerance", args.tolerance, "rpm")
+    check.positive("--min-gap", args.min_gap, "m")
+    kinds = [k.strip() for k in args.kinds.split(",") if k.strip()]
+    if not kinds:
+        raise ParameterError("--kinds", args.kinds, "", "one or more event kinds, comma separated")
+    from .results import EVENT_KINDS
+
+    check.known_names("--kinds", kinds, EVENT_KINDS, what="event kind")
 
 
 def _simulate_function(text):
@@ -149,6 +159,7 @@ def _run(args) -> int:
         return 0
     if args.speeds is None:
         raise ParameterError("--speeds", None, "rpm", "START:STOP:STEP, A,B,C or A")
+    _check_numbers(args)
     simulate = _simulate_function(args.simulate)
     speeds = parse_speeds(args.speeds)
     base = dict(_assignment(text, "--set") for text in args.overrides)
@@ -164,11 +175,12 @@ def _run(args) -> int:
     kinds = tuple(k.strip() for k in args.kinds.split(",") if k.strip())
     cases = sweep.make_cases(args.scenario, speeds, designs, contact=args.contact, settings=settings)
     out = Path(args.out or Path("output") / f"sweep_{args.scenario.replace(':', '_')}")
+    check_output_folder("--out", out)
     scheduler = sweep.SYNCHRONOUS if args.synchronous else args.scheduler
     metadata = {"command": "valvetrain sweep", "scenario": args.scenario, "speeds": args.speeds,
                 "contact": args.contact, "designs": designs, "settings": settings}
     onsets = []
-    with sweep.open_client(scheduler, n_workers=args.workers) as client:
+    with sweep.open_client(scheduler, n_workers=args.workers, timeout=args.timeout) as client:
         where = "synchronous" if client is None else f"{sweep.worker_count(client)} Dask workers"
         print(f"{len(cases)} cases ({len(designs)} designs x {len(speeds)} speeds) on {where}; results in {out}")
         target = client if client is not None else sweep.SYNCHRONOUS
@@ -185,8 +197,10 @@ def _run(args) -> int:
                 onsets.append((design, onset))
     print(f"{len(report.computed)} run, {len(report.skipped)} skipped (finished before), {len(report.failed)} failed "
           f"in {report.elapsed_s:.1f} s")
+    for key, reason in report.broken.items():
+        print(f"  recomputed {key}: its results file was broken ({reason})"[:300])
     for key in report.failed:
-        error = report.records[key]["error"] or {}
+        error = report.records[key].get("error") or {}
         case = sweep.Case.from_dict(report.records[key]["case"])
         print(f"  FAILED {case.label}: {error.get('type')}: {error.get('message')}")
     print(sweep_analysis.summary_table(sweep_analysis.speed_curves(report), kinds, args.min_gap))
