@@ -71,6 +71,7 @@ def build_parser() -> OneLineParser:
     p.set_defaults(func=_cmd_kinematics)
     for name, text in _DELEGATED_HELP.items():
         sub.add_parser(name, help=f"{text} (see 'valvetrain {name} --help')", add_help=False)
+    parser.commands = dict(sub.choices)  # name -> its parser, for usage errors in the sub-command's name
     return parser
 
 
@@ -156,7 +157,10 @@ def main(argv=None) -> int:
     argv = [a for a in argv if a != "--debug"]
     if argv and argv[0] in _DELEGATED:
         return guarded(argv[0], _delegate, argv[0], argv[1:], debug, debug=debug)
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        parser.commands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
     return guarded(args.command, args.func, args, debug=debug)
 
 

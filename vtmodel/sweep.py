@@ -368,6 +368,13 @@ class SweepReport:
         return [r for r in self.records.values() if r["status"] == STATUS_OK]
 
 
+LOCAL_CLUSTER_OPTIONS = {"threads_per_worker": 1, "processes": True, "host": "127.0.0.1", "dashboard_address": None,
+                         "scheduler_kwargs": {"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+                         "silence_logs": 40}
+"""Keyword arguments of the ``distributed.LocalCluster`` that :func:`open_client` starts: loopback only, no
+dashboard, and the scheduler's HTTP server on a free port (with ``dashboard_address=None`` alone it still binds
+8787 and warns when that port is taken)."""
+
 CONNECT_TIMEOUT = 10.0
 """Seconds :func:`open_client` waits for a scheduler given by address to answer [s]."""
 
@@ -402,8 +409,7 @@ def open_client(scheduler=None, *, n_workers: int | None = None, timeout: float 
     if scheduler is None:
         workers = n_workers if n_workers is not None else (os.cpu_count() or 1)
         workers = int(check.in_range("n_workers", workers, "-", 1, 1024))
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                          dashboard_address=None, silence_logs=40) as cluster, Client(cluster) as client:
+        with LocalCluster(n_workers=workers, **LOCAL_CLUSTER_OPTIONS) as cluster, Client(cluster) as client:
             yield client
         return
     if not isinstance(scheduler, str):

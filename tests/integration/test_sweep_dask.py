@@ -102,13 +102,14 @@ def read_log(path):
 
 @pytest.fixture(scope="module")
 def client():
-    """One 2-worker local cluster (processes, loopback, no dashboard) for the module; a crashed task fails at once."""
+    """One 2-worker local cluster (processes, loopback, no dashboard, no fixed port) for the module; a crashed task
+    fails at once."""
     import dask
     from distributed import Client, LocalCluster
 
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
-            LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                         dashboard_address=None, silence_logs=50) as cluster, Client(cluster) as dask_client:
+            LocalCluster(n_workers=2, **{**sweep.LOCAL_CLUSTER_OPTIONS, "silence_logs": 50}) as cluster, \
+            Client(cluster) as dask_client:
         yield dask_client
 
 

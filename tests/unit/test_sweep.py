@@ -2,7 +2,12 @@
 
 import json
 import math
+import os
+import socket
+import subprocess
+import sys
 import types
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -12,6 +17,8 @@ from scipy.optimize import brentq
 
 from contact.errors import ParameterError, SimulationError
 from vtmodel import engines, sweep, sweep_analysis, sweep_cli
+
+ROOT = Path(__file__).resolve().parents[2]
 
 # --- a tiny synthetic simulate: deterministic, cheap, counts its calls through a log file ---------------------
 
@@ -381,3 +388,131 @@ def test_float_onset_stops_on_a_failed_run(tmp_path):
     with pytest.raises(SimulationError, match="float-onset run .* failed: SimulationError: synthetic failure"):
         sweep_analysis.find_float_onset("gx160_ohv", 1000.0, 3000.0, tmp_path, simulate=tiny_simulate,
                                         settings={"fail_at": [2000.0]}, scheduler="synchronous")
+
+
+# --- resume verification, incomplete records, the folder lock ----------------------------------------------------
+
+
+def test_truncated_results_file_is_recomputed_on_resume(tmp_path):
+    log = tmp_path / "calls.log"
+    cases = sweep.make_cases("gx160_ohv", [1000.0, 2000.0], settings={"log": str(log)})
+    sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    path = sweep.results_path(tmp_path, cases[0].key)
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])  # truncated after the sweep finished; its record still says "ok"
+    assert sweep.verify_results_file(path) is not None
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert report.computed == [cases[0].key] and report.skipped == [cases[1].key]
+    assert list(report.broken) == [cases[0].key] and "OSError" in report.broken[cases[0].key]
+    assert read_log(log) == [1000.0, 2000.0, 1000.0]
+    assert sweep.verify_results_file(path) is None and path.read_bytes() != data[: len(data) // 2]
+
+
+def test_verification_is_strict_for_the_default_simulate(tmp_path):
+    """A file the default simulate could not have written (not in Results.save's format) is broken for it."""
+    cases = sweep.make_cases("gx160_ohv", [1000.0])
+    sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    path = sweep.results_path(tmp_path, cases[0].key)
+    assert sweep.verify_results_file(path) is None
+    assert "results file format" in sweep.verify_results_file(path, strict=True)
+    todo, skipped, broken = sweep._finished_cases({c.key: c for c in cases}, sweep.read_records(tmp_path),
+                                                  tmp_path, retry_failed=False, strict=True)
+    assert todo == [cases[0].key] and not skipped and list(broken) == [cases[0].key]
+
+
+@pytest.mark.parametrize("damage", ["no_status", "unknown_status", "no_case", "ok_without_file", "not_a_dict",
+                                    "wrong_key", "not_json"])
+def test_incomplete_record_counts_as_unfinished(tmp_path, damage):
+    log = tmp_path / "calls.log"
+    cases = sweep.make_cases("gx160_ohv", [1000.0], settings={"log": str(log)})
+    sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    path = sweep.record_path(tmp_path, cases[0].key)
+    record = json.loads(path.read_text())
+    if damage == "no_status":
+        del record["status"]
+    elif damage == "unknown_status":
+        record["status"] = "done"
+    elif damage == "no_case":
+        del record["case"]
+    elif damage == "ok_without_file":
+        record["results_file"] = None
+    elif damage == "not_a_dict":
+        record = [record]
+    elif damage == "wrong_key":
+        record["key"] = "0" * 16
+    path.write_text("{" if damage == "not_json" else json.dumps(record))
+    assert sweep.read_records(tmp_path) == {}
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert report.computed == [cases[0].key] and not report.failed and read_log(log) == [1000.0, 1000.0]
+    assert sweep.read_records(tmp_path)[cases[0].key]["status"] == "ok"
+
+
+def test_second_sweep_into_a_folder_in_use_is_refused(tmp_path):
+    cases = sweep.make_cases("gx160_ohv", [1000.0])
+    with sweep.sweep_lock(tmp_path, command="first sweep") as lock:
+        owner = json.loads(lock.read_text())
+        assert owner["pid"] == os.getpid() and owner["host"] == socket.gethostname()
+        with pytest.raises(sweep.SweepLockedError) as info:
+            sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+        message = str(info.value)
+        assert f"pid {os.getpid()}" in message and socket.gethostname() in message and "sweep.lock" in message
+        assert not sweep.read_records(tmp_path)
+    assert not (tmp_path / sweep.LOCK_NAME).exists()
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert report.computed == [cases[0].key] and not (tmp_path / sweep.LOCK_NAME).exists()
+
+
+def test_lock_held_by_another_process_then_stale_after_it_dies(tmp_path):
+    code = ("import sys, time; from vtmodel.sweep_store import acquire_lock; acquire_lock(sys.argv[1]); "
+            "print('locked', flush=True); time.sleep(60)")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    holder = subprocess.Popen([sys.executable, "-c", code, str(tmp_path)], stdout=subprocess.PIPE, text=True, env=env)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        cases = sweep.make_cases("gx160_ohv", [1000.0])
+        with pytest.raises(sweep.SweepLockedError, match=f"pid {holder.pid}"):
+            sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    finally:
+        holder.kill()
+        holder.wait(timeout=30)
+        holder.stdout.close()
+    assert (tmp_path / sweep.LOCK_NAME).exists()  # a killed owner leaves its lock behind: stale, taken over
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert report.computed == [cases[0].key] and not (tmp_path / sweep.LOCK_NAME).exists()
+
+
+def test_lock_from_another_host_or_unreadable_is_refused_and_own_pid_unheld_is_stale(tmp_path):
+    lock = tmp_path / sweep.LOCK_NAME
+    cases = sweep.make_cases("gx160_ohv", [1000.0])
+    lock.write_text(json.dumps({"pid": 1, "host": "some-other-host", "started_at": "x"}))
+    with pytest.raises(sweep.SweepLockedError, match="some-other-host.*delete the lock file"):
+        sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    lock.write_text("{")
+    with pytest.raises(sweep.SweepLockedError, match="unreadable"):
+        sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    # this pid on this host, but not held by this process: an earlier run (killed) whose pid was reused
+    lock.write_text(json.dumps({"pid": os.getpid(), "host": socket.gethostname(), "started_at": "x"}))
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert report.computed == [cases[0].key] and not lock.exists()
+
+
+def test_killed_atomic_write_keeps_the_old_file(tmp_path, monkeypatch):
+    target = tmp_path / "index.json"
+    target.write_text('{"old": true}')
+
+    def killed(*args):
+        raise KeyboardInterrupt  # as if the process were stopped between the write and the rename
+
+    monkeypatch.setattr(sweep.os, "replace", killed)
+    with pytest.raises(KeyboardInterrupt):
+        sweep._atomic_write_json(target, {"new": True})
+    assert json.loads(target.read_text()) == {"old": True}
+    assert [p.name for p in tmp_path.iterdir()] == ["index.json"]
+
+
+def test_results_folder_that_is_a_file_is_refused(tmp_path):
+    target = tmp_path / "afile"
+    target.write_text("")
+    with pytest.raises(ParameterError, match="results_dir"):
+        sweep.run_sweep(sweep.make_cases("gx160_ohv", [1000.0]), target, simulate=tiny_simulate,
+                        scheduler="synchronous", progress=False)
