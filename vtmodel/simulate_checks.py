@@ -8,13 +8,14 @@ The step guard
 A run plans ``steps = end_time / h`` time steps with h = min(step_angle / omega, fraction / omega_max)
 (:mod:`vtmodel.simulation`).  At low engine speed the stability bound fraction / omega_max decides, so the
 step count grows like 1 / omega: one revolution at 1 rpm of the default engine plans about 9e6 steps (minutes of
-a dry run, hours with the EHL law), at 1e-9 rpm about 1e16.  A run that would plan more than ``max_steps``
-steps (default :data:`STEP_GUARD`) is refused before it starts, with the lowest engine speed that fits:
+a dry run, hours with the EHL law), at 1e-9 rpm about 1e16.  A run that would plan more than :data:`STEP_GUARD` steps
+(or ``max_steps``, if that is larger) is refused before it starts, with the lowest engine speed that fits:
 
-    rpm_min = 60 revolutions omega_max / (fraction guard)      [rpm]
+    rpm_min = 120 revolutions omega_max / (fraction guard)      [rpm]
 
-(one revolution of camshaft angle, 2 pi rad, at omega = rpm pi / 60 rad/s).  For the default engine with the dry
-law that is about 2.3 rpm for one revolution; give ``max_steps`` to allow longer runs.
+(revolutions x 2 pi rad of camshaft angle at omega = rpm pi / 60 rad/s: the camshaft turns at half the engine
+speed).  For the default engine with the dry law (omega_max = 1.54e5 rad/s, fraction 2) that is 4.62 rpm for one
+revolution; give ``max_steps`` to allow longer runs.
 """
 
 from __future__ import annotations
@@ -156,12 +157,12 @@ def lowest_engine_speed(revolutions: float, omega_max: float, fraction: float, g
     guard : int
         Most steps allowed [-].
     """
-    return 60.0 * revolutions * omega_max / (fraction * guard)
+    return 120.0 * revolutions * omega_max / (fraction * guard)
 
 
 def check_step_guard(engine_speed_rpm, revolutions, steps, step_angle, omega_max, fraction, max_steps) -> None:
-    """Refuse a run that would plan more steps than the guard (``max_steps`` or :data:`STEP_GUARD`)."""
-    guard = STEP_GUARD if max_steps is None else max(int(max_steps), 1)
+    """Refuse a run that would plan more steps than the guard (:data:`STEP_GUARD`, or a larger ``max_steps``)."""
+    guard = STEP_GUARD if max_steps is None else max(STEP_GUARD, int(max_steps))
     if steps <= guard:
         return
     angle_steps = revolutions * 2.0 * math.pi / step_angle

@@ -1,8 +1,14 @@
 """Parameter dataclasses: validation on construction, errors that name field/unit/range, SI conversions."""
 
 import dataclasses
+import decimal
+import fractions
 import json
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -321,3 +327,209 @@ def test_lubricant_and_surface_choices():
         dataclasses.replace(lubricant, compressible=1)
     with pytest.raises(ParameterError, match=r"zeta beta sigma"):
         dataclasses.replace(BASES[Surfaces], asperity_density=1.0e12)  # zeta beta sigma = 40
+
+
+# --- wrong types in every numeric field, and the other bad inputs of issue 13 ---------------------------------
+
+
+NUMERIC_FIELDS = [(cls, f.name) for cls, base in BASES.items() for f in dataclasses.fields(cls)
+                  if isinstance(getattr(base, f.name), float)]
+
+
+@pytest.mark.parametrize("cls, name", NUMERIC_FIELDS, ids=[f"{c.__name__}.{n}" for c, n in NUMERIC_FIELDS])
+@pytest.mark.parametrize("value", [decimal.Decimal("0.01"), "0.01", None, True, False, "no", 1 + 0j],
+                         ids=["Decimal", "str", "None", "True", "False", "no", "complex"])
+def test_wrong_types_in_every_numeric_field_are_named(cls, name, value):
+    with pytest.raises(ParameterError) as info:
+        dataclasses.replace(BASES[cls], **{name: value})
+    assert info.value.field == f"{cls.__name__}.{name}"
+    assert "a finite real number" in str(info.value) and type(value).__name__ in str(info.value)
+
+
+def test_numpy_scalars_and_fractions_are_real_numbers():
+    tappet = BASES[TappetParameters]
+    assert dataclasses.replace(tappet, mass=np.float32(0.02)).mass == pytest.approx(0.02)
+    assert dataclasses.replace(tappet, mass=np.array(0.02)).mass == pytest.approx(0.02)
+    assert dataclasses.replace(tappet, mass=fractions.Fraction(1, 50)).mass == pytest.approx(0.02)
+    with pytest.raises(ParameterError):
+        dataclasses.replace(tappet, mass=np.bool_(True))
+
+
+@pytest.mark.parametrize("cls, name, value", [
+    (Material, "name", 3), (Lubricant, "compressible", "no"), (Lubricant, "compressible", 1),
+])
+def test_text_and_flag_fields_check_their_type(cls, name, value):
+    with pytest.raises(ParameterError, match=f"{cls.__name__}.{name}"):
+        dataclasses.replace(BASES[cls], **{name: value})
+
+
+def test_engine_parameters_check_sub_sets_and_strings():
+    engine = engines.get()
+    with pytest.raises(ParameterError, match="EngineParameters.name"):
+        dataclasses.replace(engine, name=None)
+    with pytest.raises(ParameterError, match="EngineParameters.pushrod"):
+        dataclasses.replace(engine, pushrod={"mass": 0.01})
+    with pytest.raises(ParameterError, match="TappetParameters.material"):
+        dataclasses.replace(engine.tappet, material="steel")
+
+
+@pytest.mark.parametrize("name", [["a"], None, 3, {"gx160_ohv": 1}])
+def test_engines_get_refuses_non_strings(name):
+    with pytest.raises(ParameterError, match="engine name") as info:
+        engines.get(name)
+    assert "gx160_ohv" in str(info.value)
+
+
+ANGLE = np.linspace(-math.pi, math.pi, 360, endpoint=False)
+LIFT = symmetric_polynomial_cam(5.0e-3, 1.2).lift(ANGLE)
+
+
+@pytest.mark.parametrize("harmonics", ["a", 2.7, None, True, -1, 0, 500])
+def test_lift_table_harmonics_must_be_an_integer_in_range(harmonics):
+    with pytest.raises(ParameterError, match="harmonics") as info:
+        LiftTableCam(ANGLE, LIFT, harmonics=harmonics)
+    assert "integer" in str(info.value) and "195" in str(info.value)
+
+
+def test_lift_table_refuses_an_implausible_fit_and_accepts_integral_floats():
+    with pytest.raises(ParameterError, match="rms") as info:
+        LiftTableCam(ANGLE, LIFT, harmonics=2)  # 0.64 mm rms off a 5 mm cam: a different cam, not a fit
+    assert "peak lift" in str(info.value)
+    good = LiftTableCam(ANGLE, LIFT, harmonics=40.0)
+    assert good.harmonics == 40 and good.fit_residual_rms < 1e-3 * LIFT.max()
+    loose = LiftTableCam(ANGLE, LIFT, harmonics=2, max_fit_error=0.2)
+    assert 0.02 * LIFT.max() < loose.fit_residual_rms < 0.2 * LIFT.max()
+
+
+# --- simulate's arguments: named errors before Exudyn runs -----------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def engine():
+    return engines.get()
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    ({"initial_coordinates": [0.0, 1.0]}, "initial_coordinates"),
+    ({"initial_velocities": np.zeros(7)}, "initial_velocities"),
+    ({"initial_coordinates": "0000"}, "initial_coordinates"),
+    ({"initial_coordinates": [0.0, NAN, 0.0, 0.0]}, "initial_coordinates[1]"),
+    ({"exudyn_settings": {"minimumStepSize": "a"}}, "exudyn_settings['minimumStepSize']"),
+    ({"exudyn_settings": {"newton.maxIterations": 2.5}}, "exudyn_settings['newton.maxIterations']"),
+    ({"exudyn_settings": {"minimumStepSiz": 1e-8}}, "exudyn_settings"),
+    ({"exudyn_settings": ["minimumStepSize"]}, "exudyn_settings"),
+    ({"contact_options": {"nodes": 64}}, "contact option 'nodes'"),
+    ({"contact_options": "nodes=64"}, "contact_options"),
+    ({"contact": "ehl", "contact_options": {"ehl_step_angel": 1e-3}}, "contact_options of the 'ehl' law"),
+    ({"contact": "ehl", "nodes": 64.5}, "nodes"),
+    ({"verbose": "no"}, "verbose"),
+    ({"max_steps": 2.5}, "max_steps"),
+    ({"engine_speed_rpm": decimal.Decimal(3000)}, "engine_speed_rpm"),
+    ({"engine_speed_rpm": "3000"}, "engine_speed_rpm"),
+    ({"revolutions": None}, "revolutions"),
+    ({"integrator": ["dopri5"]}, "integrator"),
+    ({"contact": "ehll"}, "contact"),
+])
+def test_simulate_rejects_bad_arguments_by_name(engine, kwargs, field):
+    kwargs = {"engine_speed_rpm": 3000.0, **kwargs}
+    with pytest.raises(ParameterError) as info:
+        vtmodel.simulate(engine, **kwargs)
+    assert info.value.field == field, str(info.value)
+
+
+@pytest.mark.parametrize("params", [None, {"name": "gx160_ohv"}, "gx160_ohv"])
+def test_simulate_needs_a_parameter_set(params):
+    with pytest.raises(ParameterError, match="params") as info:
+        vtmodel.simulate(params, engine_speed_rpm=3000.0)
+    assert "EngineParameters" in str(info.value)
+
+
+def test_typo_in_contact_options_suggests_the_option(engine):
+    with pytest.raises(ParameterError, match="did you mean: ehl_step_angle"):
+        vtmodel.simulate(engine, engine_speed_rpm=3000.0, contact="ehl", contact_options={"ehl_step_angel": 1e-3})
+    with pytest.raises(ParameterError, match="did you mean: minimumStepSize"):
+        vtmodel.simulate(engine, engine_speed_rpm=3000.0, exudyn_settings={"minimumStepSiz": 1e-8})
+
+
+@pytest.mark.parametrize("rpm", [1e-9, 0.1, 1.0])
+def test_too_low_engine_speed_raises_at_once_naming_the_lowest_speed(engine, rpm):
+    """Before the guard these speeds planned 9e15, 9e7 and 9e6 steps (a hang); now they raise before Exudyn runs."""
+    from vtmodel.simulate_checks import STEP_GUARD
+
+    with pytest.raises(ParameterError) as info:
+        vtmodel.simulate(engine, engine_speed_rpm=rpm)
+    assert info.value.field == "engine_speed_rpm" and info.value.unit == "rpm"
+    low = float(info.value.allowed.split("[")[1].split(",")[0])
+    assert rpm < low < 10.0 and "30000" in info.value.allowed and str(STEP_GUARD) in info.value.detail
+    # the stated bound is the speed where the planned steps reach the guard: 1 % above it the guard passes
+    # (max_steps=1 then stops the run after one step), 1 % below it the guard refuses
+    with pytest.raises(vtmodel.SimulationError, match="max_steps"):
+        vtmodel.simulate(engine, engine_speed_rpm=low * 1.01, max_steps=1)
+    with pytest.raises(ParameterError, match="engine_speed_rpm"):
+        vtmodel.simulate(engine, engine_speed_rpm=low * 0.99)
+
+
+def test_step_guard_names_revolutions_when_no_speed_fits(engine):
+    with pytest.raises(ParameterError) as info:
+        vtmodel.simulate(engine, engine_speed_rpm=3000.0, step_angle=1e-7)  # 6.3e7 steps at any speed
+    assert info.value.field == "revolutions"
+    with pytest.raises(ParameterError) as info:
+        vtmodel.simulate(engine, engine_speed_rpm=3000.0, revolutions=1000.0)  # needs >= 4621 rpm
+    assert info.value.field == "engine_speed_rpm" and "4621" in info.value.allowed
+
+
+def test_lowest_engine_speed_formula():
+    from vtmodel.simulate_checks import lowest_engine_speed
+
+    # steps = revolutions 2 pi / omega / (fraction / omega_max) with omega = rpm pi / 60; equal to the guard at rpm
+    rpm = lowest_engine_speed(2.0, 1.5e5, 2.0, 1_000_000)
+    omega = rpm * math.pi / 60.0
+    assert 2.0 * 2.0 * math.pi / omega / (2.0 / 1.5e5) == pytest.approx(1_000_000, rel=1e-12)
+
+
+def test_solution_file_is_checked_before_the_run(engine, tmp_path):
+    with pytest.raises(ParameterError, match="not a folder"):
+        vtmodel.simulate(engine, engine_speed_rpm=3000.0, solution_file=tmp_path)
+    blocker = tmp_path / "afile"
+    blocker.write_text("")
+    with pytest.raises(ParameterError, match="is a file"):
+        vtmodel.simulate(engine, engine_speed_rpm=3000.0, solution_file=blocker / "run.sol")
+    with pytest.raises(ParameterError, match="solution_file"):
+        vtmodel.simulate(engine, engine_speed_rpm=3000.0, solution_file=3)
+    assert not list(tmp_path.glob(".*probe"))
+
+
+def test_every_contact_law_is_listed_in_a_fresh_process():
+    code = ("from vtmodel.contact_laws import make_contact_law; from vtmodel import engines\n"
+            "try:\n    make_contact_law('nosuch', engines.get())\n"
+            "except Exception as error:\n    print(type(error).__name__, error)\n")
+    root = Path(__file__).resolve().parents[2]
+    done = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, PYTHONPATH=str(root)))
+    assert done.stdout.startswith("ParameterError") and "one of ehl, hertz" in done.stdout, done.stdout + done.stderr
+
+
+@pytest.mark.parametrize("kwargs, field, allowed", [
+    ({"tolerance": 0.0}, "tolerance", "1e-14"), ({"max_iterations": 0}, "max_iterations", "[1, 100000]"),
+    ({"max_iterations": 2.5}, "max_iterations", "integer"), ({"rigid": "no"}, "rigid", "True or False"),
+])
+def test_steady_ehl_argument_errors_are_parameter_errors(kwargs, field, allowed):
+    from contact.ehl import solve_steady
+
+    with pytest.raises(ParameterError) as info:
+        solve_steady(2e5, 0.01, 2.2e11, 2.0, BASES[Lubricant], nodes=64, **kwargs)
+    assert info.value.field == field and allowed in str(info.value)
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    ({"max_substep_levels": -3}, "max_substep_levels"), ({"max_substep_levels": 40}, "max_substep_levels"),
+    ({"max_iterations": 0}, "max_iterations"), ({"rigid": "no"}, "rigid"), ({"load_stiffness": None}, "load_stiffness"),
+])
+def test_transient_ehl_argument_errors_name_the_range(kwargs, field):
+    from contact.ehl import TransientLineContact
+
+    with pytest.raises(ParameterError) as info:
+        TransientLineContact(2.2e11, BASES[Lubricant], **kwargs)
+    assert info.value.field == field
+    if field == "max_substep_levels":
+        assert "[0, 12]" in str(info.value)
