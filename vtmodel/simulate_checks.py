@@ -8,13 +8,13 @@ The step guard
 A run plans ``steps = end_time / h`` time steps with h = min(step_angle / omega, fraction / omega_max)
 (:mod:`vtmodel.simulation`).  At low engine speed the stability bound fraction / omega_max decides, so the
 step count grows like 1 / omega: one revolution at 1 rpm of the default engine plans about 9e6 steps (minutes of
-a dry run, hours with the EHL law), at 1e-9 rpm about 1e16.  A run that would plan more than :data:`STEP_GUARD` steps
+a dry run, days with the EHL law), at 1e-9 rpm about 1e16.  A run that would plan more than :data:`STEP_GUARD` steps
 (or ``max_steps``, if that is larger) is refused before it starts, with the lowest engine speed that fits:
 
     rpm_min = 120 revolutions omega_max / (fraction guard)      [rpm]
 
 (revolutions x 2 pi rad of camshaft angle at omega = rpm pi / 60 rad/s: the camshaft turns at half the engine
-speed).  For the default engine with the dry law (omega_max = 1.54e5 rad/s, fraction 2) that is 4.62 rpm for one
+speed).  For the default engine with the dry law (omega_max = 1.54e5 rad/s, fraction 2) that is 18.5 rpm for one
 revolution; give ``max_steps`` to allow longer runs.
 """
 
@@ -30,8 +30,9 @@ from pathlib import Path
 from contact import validation as check
 from contact.errors import ParameterError
 
-STEP_GUARD = 2_000_000
-"""Most time steps a run may plan unless ``max_steps`` allows more [-] (about a minute of a dry run)."""
+STEP_GUARD = 500_000
+"""Most time steps a run may plan unless ``max_steps`` allows more [-]: 10-20 s of a dry run (25-40 us per step),
+190 revolutions at 3600 rpm, or one revolution down to 18.5 rpm (cranking speeds are 150-300 rpm)."""
 
 
 def check_params(params):

@@ -84,8 +84,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         The parameter set; its operating point is replaced by ``engine_speed_rpm``.
     engine_speed_rpm : float
         Crankshaft speed [rpm]; the camshaft turns at half of it.  Range (0, 30000]; speeds so low
-        that the run would plan more than 2e6 time steps (or ``max_steps``, if larger) raise ParameterError
-        naming the lowest speed that fits (about 4.6 rpm per revolution for the default engine, dry
+        that the run would plan more than 5e5 time steps (or ``max_steps``, if larger) raise ParameterError
+        naming the lowest speed that fits (18.5 rpm per revolution for the default engine, dry
         law; :mod:`vtmodel.simulate_checks`).
     revolutions : float
         Camshaft revolutions to simulate (> 0, may be fractional) [-].
@@ -129,7 +129,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     max_steps : int, optional
         Stop with SimulationError after this many accepted steps (a guard against an
         integrator crawling at its minimum step size; default: no limit on accepted steps).
-        A run may plan at most max(2e6, max_steps) steps (see ``engine_speed_rpm``).
+        A run may plan at most max(5e5, max_steps) steps (see ``engine_speed_rpm``).
     symbolic_cam : bool, optional
         The cam-tappet element as an Exudyn symbolic (C++) user function with a driven cam
         coordinate (:mod:`vtmodel.symbolic_drive`).  None (default): whenever the law and the

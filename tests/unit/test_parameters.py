@@ -460,7 +460,7 @@ def test_too_low_engine_speed_raises_at_once_naming_the_lowest_speed(engine, rpm
         vtmodel.simulate(engine, engine_speed_rpm=rpm)
     assert info.value.field == "engine_speed_rpm" and info.value.unit == "rpm"
     low = float(info.value.allowed.split("[")[1].split(",")[0])
-    assert rpm < low < 10.0 and "30000" in info.value.allowed and str(STEP_GUARD) in info.value.detail
+    assert rpm < low < 30.0 and "30000" in info.value.allowed and str(STEP_GUARD) in info.value.detail
     # the stated bound is the speed where the planned steps reach the guard: 1 % above it the guard passes
     # (max_steps=1 then stops the run after one step), 1 % below it the guard refuses
     with pytest.raises(vtmodel.SimulationError, match="max_steps"):
@@ -474,8 +474,12 @@ def test_step_guard_names_revolutions_when_no_speed_fits(engine):
         vtmodel.simulate(engine, engine_speed_rpm=3000.0, step_angle=1e-7)  # 6.3e7 steps at any speed
     assert info.value.field == "revolutions"
     with pytest.raises(ParameterError) as info:
-        vtmodel.simulate(engine, engine_speed_rpm=3000.0, revolutions=1000.0)  # needs >= 4621 rpm
-    assert info.value.field == "engine_speed_rpm" and "4621" in info.value.allowed
+        vtmodel.simulate(engine, engine_speed_rpm=1.0)
+    one = float(info.value.allowed.split("[")[1].split(",")[0])
+    with pytest.raises(ParameterError) as info:
+        vtmodel.simulate(engine, engine_speed_rpm=3000.0, revolutions=1000.0)  # the bound grows with revolutions
+    assert info.value.field == "engine_speed_rpm"
+    assert float(info.value.allowed.split("[")[1].split(",")[0]) == pytest.approx(1000.0 * one, rel=1e-3)
 
 
 def test_lowest_engine_speed_formula():
