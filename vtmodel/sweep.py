@@ -307,7 +307,15 @@ def read_index(results_dir) -> dict:
     path = Path(results_dir) / INDEX_NAME
     if not path.is_file():
         raise ParameterError("results_dir", str(results_dir), "", f"a sweep results folder with {INDEX_NAME}")
-    return json.loads(path.read_text(encoding="utf-8"))
+    try:
+        index = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as error:  # not UTF-8, not JSON, unreadable
+        raise ParameterError(INDEX_NAME, str(path), "", "a readable index (the next sweep into the folder "
+                             "rewrites it from the case records)", f"{type(error).__name__}: {error}") from None
+    if not isinstance(index, dict) or not isinstance(index.get("cases"), dict):
+        raise ParameterError(INDEX_NAME, str(path), "", "a JSON object with 'cases' (the next sweep into the "
+                             "folder rewrites it from the case records)")
+    return index
 
 
 def _index_entry(record: dict) -> dict:

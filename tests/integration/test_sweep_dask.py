@@ -323,3 +323,22 @@ def test_real_ehl_sweep_on_two_workers(client, tmp_path):
     # inside a Dask worker (one process per core) the stress post-processing runs on one thread
     results = vtmodel.load_results(tmp_path / report.records[cases[0].key]["results_file"])
     assert results.metadata["contact_law"]["stress_workers"] == 1
+
+
+def test_local_cluster_starts_with_port_8787_taken(tmp_path):
+    """open_client's own local cluster binds no fixed port: it starts (and runs a sweep) with 8787 in use."""
+    import socket
+
+    blocker = socket.socket()
+    try:
+        blocker.bind(("0.0.0.0", 8787))
+        blocker.listen(1)
+    except OSError:
+        pass  # already taken by someone else: the condition under test holds anyway
+    try:
+        with sweep.open_client(None, n_workers=1) as dask_client:
+            report = sweep.run_sweep(sweep.make_cases("gx160_ohv", [3000.0]), tmp_path, simulate=rigid_chain,
+                                     scheduler=dask_client, progress=False)
+    finally:
+        blocker.close()
+    assert len(report.computed) == 1 and not report.failed

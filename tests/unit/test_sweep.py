@@ -516,3 +516,14 @@ def test_results_folder_that_is_a_file_is_refused(tmp_path):
     with pytest.raises(ParameterError, match="results_dir"):
         sweep.run_sweep(sweep.make_cases("gx160_ohv", [1000.0]), target, simulate=tiny_simulate,
                         scheduler="synchronous", progress=False)
+
+
+@pytest.mark.parametrize("text", ["{", "[1, 2]", '{"cases": 3}', "\udcff"])
+def test_corrupt_index_is_a_named_error_and_the_next_sweep_rewrites_it(tmp_path, text):
+    cases = sweep.make_cases("gx160_ohv", [1000.0])
+    sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    (tmp_path / sweep.INDEX_NAME).write_bytes(text.encode("utf-8", "surrogateescape"))
+    with pytest.raises(ParameterError, match="index.json"):
+        sweep.read_index(tmp_path)
+    report = sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
+    assert report.skipped == [cases[0].key] and sweep.read_index(tmp_path)["counts"]["ok"] == 1
