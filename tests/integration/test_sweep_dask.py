@@ -325,6 +325,7 @@ def test_real_ehl_sweep_on_two_workers(client, tmp_path):
     assert results.metadata["contact_law"]["stress_workers"] == 1
 
 
+@pytest.mark.slow
 def test_local_cluster_starts_with_port_8787_taken(tmp_path):
     """open_client's own local cluster binds no fixed port: it starts (and runs a sweep) with 8787 in use."""
     import socket
