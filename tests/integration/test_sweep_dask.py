@@ -102,13 +102,14 @@ def read_log(path):
 
 @pytest.fixture(scope="module")
 def client():
-    """One 2-worker local cluster (processes, loopback, no dashboard) for the module; a crashed task fails at once."""
+    """One 2-worker local cluster (processes, loopback, no dashboard, no fixed port) for the module; a crashed task
+    fails at once."""
     import dask
     from distributed import Client, LocalCluster
 
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
-            LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                         dashboard_address=None, silence_logs=50) as cluster, Client(cluster) as dask_client:
+            LocalCluster(n_workers=2, **{**sweep.LOCAL_CLUSTER_OPTIONS, "silence_logs": 50}) as cluster, \
+            Client(cluster) as dask_client:
         yield dask_client
 
 
@@ -322,3 +323,23 @@ def test_real_ehl_sweep_on_two_workers(client, tmp_path):
     # inside a Dask worker (one process per core) the stress post-processing runs on one thread
     results = vtmodel.load_results(tmp_path / report.records[cases[0].key]["results_file"])
     assert results.metadata["contact_law"]["stress_workers"] == 1
+
+
+@pytest.mark.slow
+def test_local_cluster_starts_with_port_8787_taken(tmp_path):
+    """open_client's own local cluster binds no fixed port: it starts (and runs a sweep) with 8787 in use."""
+    import socket
+
+    blocker = socket.socket()
+    try:
+        blocker.bind(("0.0.0.0", 8787))
+        blocker.listen(1)
+    except OSError:
+        pass  # already taken by someone else: the condition under test holds anyway
+    try:
+        with sweep.open_client(None, n_workers=1) as dask_client:
+            report = sweep.run_sweep(sweep.make_cases("gx160_ohv", [3000.0]), tmp_path, simulate=rigid_chain,
+                                     scheduler=dask_client, progress=False)
+    finally:
+        blocker.close()
+    assert len(report.computed) == 1 and not report.failed
