@@ -56,13 +56,13 @@ import socket
 import tempfile
 import time
 import traceback
-import uuid
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 from contact import validation as check
 from contact.errors import ParameterError
 
+from .atomic import atomic_write_bytes
 from .sweep_cases import (  # noqa: F401 (re-exported: the public names of vtmodel.sweep)
     CASES_DIR,
     CONTACT_PROVIDERS,
@@ -99,36 +99,8 @@ def _now() -> str:
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
 
 
-def _atomic_write(path: Path, data: bytes) -> None:
-    """Write ``data`` to a temporary file beside ``path``, flush and fsync it, then ``os.replace`` it into place.
-
-    A kill at any moment leaves either the old file or the new one, never a mix; the folder is fsynced after the
-    rename (where the platform allows) so that the new name survives a power loss too.
-    """
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
-    try:
-        with open(tmp, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-        _fsync_folder(path.parent)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-
-
-def _fsync_folder(folder: Path) -> None:
-    with contextlib.suppress(OSError):  # not possible on every platform / file system
-        fd = os.open(folder, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-
-
 def _atomic_write_json(path: Path, data) -> None:
-    _atomic_write(path, json.dumps(data, indent=1, sort_keys=True, allow_nan=False).encode("utf-8"))
+    atomic_write_bytes(path, json.dumps(data, indent=1, sort_keys=True, allow_nan=False).encode("utf-8"))
 
 
 def _cases_dir(results_dir) -> Path:
@@ -218,7 +190,6 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_
     cases_dir = _cases_dir(results_dir)
     cases_dir.mkdir(parents=True, exist_ok=True)
     final = results_path(results_dir, case.key)
-    tmp = final.with_name(f".{case.key}.{uuid.uuid4().hex}.tmp.h5")
     try:
         params = case.parameters()
         if case.contact in CONTACT_PROVIDERS:
@@ -230,8 +201,7 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_
             settings["contact_options"] = {"stress_workers": 1, **(settings.get("contact_options") or {})}
         results = run(params, engine_speed_rpm=case.engine_speed_rpm, contact=case.contact, **settings)
         summary = summarize_results(results, params=params, engine_speed_rpm=case.engine_speed_rpm)
-        results.save(str(tmp))
-        os.replace(tmp, final)
+        results.save(final)  # atomic: a temporary beside it, fsync, os.replace
         record = {
             "schema": SCHEMA_VERSION, "key": case.key, "case": case.to_dict(), "status": STATUS_OK,
             "summary": summary, "results_file": f"{CASES_DIR}/{final.name}", "error": None,
@@ -240,9 +210,6 @@ def run_case(case: Case, results_dir, simulate: Callable | None = None, *, ship_
         }
     except Exception as error:  # noqa: BLE001 - a failed case is recorded, the sweep goes on
         record = _failure_record(case, error, traceback.format_exc(), time.perf_counter() - started, "worker")
-    finally:
-        if tmp.exists():
-            tmp.unlink()
     _atomic_write_json(record_path(results_dir, case.key), record)
     return record
 
@@ -334,7 +301,7 @@ def _store_shipped(results_dir, record: dict) -> None:
     """Write a record returned with ``ship_files=True`` (and its results file) into ``results_dir``."""
     payload = record.pop("payload", None)
     if payload is not None:
-        _atomic_write(results_path(results_dir, record["key"]), payload)
+        atomic_write_bytes(results_path(results_dir, record["key"]), payload)
     _atomic_write_json(record_path(results_dir, record["key"]), record)
 
 

@@ -414,7 +414,7 @@ def test_verification_is_strict_for_the_default_simulate(tmp_path):
     sweep.run_sweep(cases, tmp_path, simulate=tiny_simulate, scheduler="synchronous", progress=False)
     path = sweep.results_path(tmp_path, cases[0].key)
     assert sweep.verify_results_file(path) is None
-    assert "results file format" in sweep.verify_results_file(path, strict=True)
+    assert "not a valvetrain results file" in sweep.verify_results_file(path, strict=True)
     todo, skipped, broken = sweep._finished_cases({c.key: c for c in cases}, sweep.read_records(tmp_path),
                                                   tmp_path, retry_failed=False, strict=True)
     assert todo == [cases[0].key] and not skipped and list(broken) == [cases[0].key]
