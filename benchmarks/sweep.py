@@ -7,6 +7,11 @@ start, and the cluster start-up is timed separately, so the figures compare the 
 figures only; nothing here passes or fails.
 
     python benchmarks/sweep.py [--workers 2] [--speeds 3000:8500:500] [--step-angle-deg 0.02] [--repeat 2]
+    python benchmarks/sweep.py --onset-only      # only the float-onset search figures
+
+It also prints the cost of the float-onset search of the scenario from 4000 to 10000 rpm to +-20 rpm
+(tolerance 40 rpm), synchronously in this process, quick and full, in units of one dry revolution at the
+quasi-static onset estimate (the best of ``--repeat`` runs each; target of the quick search: <= 15).
 """
 
 from __future__ import annotations
@@ -48,6 +53,33 @@ def _wait_for_idle(limit_s: float) -> float:
             return busy
 
 
+def onset_cost(scenario: str, repeat: int) -> None:
+    """Print the float-onset search cost (quick and full) in single dry revolutions."""
+    from vtmodel import simulate, sweep_analysis
+    from vtmodel.separations import quasi_static_jump_onset
+
+    params = sweep.Case(scenario, 4000.0).parameters()
+    estimate = quasi_static_jump_onset(params)
+    revolution = min(_timed(lambda: simulate(params, engine_speed_rpm=estimate)) for _ in range(max(repeat, 3)))
+    print(f"one dry revolution at {estimate:.0f} rpm (quasi-static onset estimate): {revolution * 1e3:.1f} ms")
+    for strategy in ("quick", "full"):
+        best, found = math.inf, None
+        for _ in range(repeat):
+            with tempfile.TemporaryDirectory(prefix="onset_bench_") as folder:
+                start = time.perf_counter()
+                found = sweep_analysis.find_float_onset(scenario, 4000.0, 10000.0, folder, tolerance_rpm=40.0,
+                                                        scheduler=sweep.SYNCHRONOUS, strategy=strategy)
+                best = min(best, time.perf_counter() - start)
+        print(f"float onset {strategy:5s}: {best:6.2f} s = {best / revolution:5.1f} dry revolutions, "
+              f"{len(found.evaluations)} runs: {found}" + ("  (target <= 15)" if strategy == "quick" else ""))
+
+
+def _timed(function) -> float:
+    start = time.perf_counter()
+    function()
+    return time.perf_counter() - start
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="gx160_ohv")
@@ -56,9 +88,13 @@ def main(argv=None) -> int:
     parser.add_argument("--revolutions", type=float, default=1.0)
     parser.add_argument("--step-angle-deg", type=float, default=0.02, help="cam angle per time step [deg]")
     parser.add_argument("--repeat", type=int, default=2, help="repetitions; the best pair is reported")
+    parser.add_argument("--onset-only", action="store_true", help="only the float-onset search figures")
     parser.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS",
                         help="before each run wait up to this long for the machine to be idle")
     args = parser.parse_args(argv)
+    onset_cost(args.scenario, args.repeat)
+    if args.onset_only:
+        return 0
 
     settings = {"revolutions": args.revolutions, "step_angle": math.radians(args.step_angle_deg)}
     cases = sweep.make_cases(args.scenario, sweep_cli.parse_speeds(args.speeds), settings=settings)

@@ -46,12 +46,19 @@ import numpy as np
 
 from contact.errors import ParameterError
 
-from .cam import derived
+from .cam_table import CamTable, cam_table
+from .chain_symbolic import BORE_FRICTION_VELOCITY, add_symbolic_cam, make_symbolic_contact, symbolic_cam_possible
 from .symbolic_drive import CAM_MASS, TRACKING_RATE
 
+__all__ = ["BORE_FRICTION_VELOCITY", "CamDrive", "CamTable", "ChainModel", "ExudynChain", "add_chain_to_exudyn",
+           "build_chain_model", "cam_table", "linear_element_matrices"]
+
 TWO_PI = 2.0 * math.pi
-BORE_FRICTION_VELOCITY = 1.0e-3
-"""Velocity scale of the tanh-regularised Coulomb friction in the tappet bore [m/s]."""
+BORE_DIAMETER = 8.0e-3
+"""Diameter of the tappet's guided stem in its bore for the default Petroff bore damping [m] (a representative
+value for small OHV engines; the parameters carry only the guided length)."""
+BORE_RADIAL_CLEARANCE = 20.0e-6
+"""Radial clearance of the tappet in its bore for the default Petroff bore damping [m] (representative)."""
 
 
 def _add_element(matrix, i: int, j: int, value: float) -> None:
@@ -70,65 +77,6 @@ def _series(first: float, second: float) -> float:
     if first <= 0.0 or second <= 0.0:
         return 0.0
     return first * second / (first + second)
-
-
-# --- cam kinematics table -------------------------------------------------------
-
-
-def cam_table(cam, samples: int = 7200) -> CamTable:
-    """The :class:`CamTable` of a cam, built once per cam object and sample count."""
-    return derived(cam, ("table", samples), lambda: CamTable(cam, samples))
-
-
-class CamTable:
-    """Fast scalar lift s, s', s'' of a cam by periodic quintic Hermite interpolation.
-
-    The cam law is sampled once (``samples`` points over a revolution, s, s' and
-    s'' at each node) and interpolated by the quintic Hermite polynomial of each
-    interval, which reproduces s, s', s'' continuously with errors of order
-    h^6, h^5, h^4 (h the node spacing; 3e-10 m on s'' scale for 7200 nodes on
-    the default cam).  One call costs about a microsecond in pure Python,
-    versus tens of microseconds for the numpy cam law on a scalar.
-
-    Parameters
-    ----------
-    cam : vtmodel.cam.Cam
-    samples : int
-        Nodes per revolution (default 7200, i.e. every 0.05 deg).
-    """
-
-    def __init__(self, cam, samples: int = 7200):
-        samples = int(samples)
-        if samples < 360:
-            raise ParameterError("CamTable.samples", samples, "-", ">= 360")
-        self.samples = samples
-        self.spacing = TWO_PI / samples
-        theta = -math.pi + self.spacing * np.arange(samples + 1)
-        s, ds, d2s = cam.derivatives(theta)
-        h = self.spacing
-        p0, p1 = s[:-1], s[1:]
-        v0, v1 = ds[:-1] * h, ds[1:] * h
-        a0, a1 = d2s[:-1] * h * h, d2s[1:] * h * h
-        # coefficients of p(t) = sum c_k t^k on t in [0, 1] (quintic Hermite)
-        c0 = p0
-        c1 = v0
-        c2 = 0.5 * a0
-        c3 = -10.0 * p0 - 6.0 * v0 - 1.5 * a0 + 10.0 * p1 - 4.0 * v1 + 0.5 * a1
-        c4 = 15.0 * p0 + 8.0 * v0 + 1.5 * a0 - 15.0 * p1 + 7.0 * v1 - a1
-        c5 = -6.0 * p0 - 3.0 * v0 - 0.5 * a0 + 6.0 * p1 - 3.0 * v1 + 0.5 * a1
-        self._coefficients = [tuple(map(float, row)) for row in np.column_stack([c0, c1, c2, c3, c4, c5])]
-
-    def __call__(self, theta: float):
-        """(s, s', s'') [m, m/rad, m/rad^2] at the cam angle ``theta`` [rad, any value]."""
-        x = (theta + math.pi) / self.spacing
-        index = math.floor(x)
-        t = x - index
-        c0, c1, c2, c3, c4, c5 = self._coefficients[index % self.samples]
-        h = self.spacing
-        s = c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * c5))))
-        ds = (c1 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * 5.0 * c5)))) / h
-        d2s = (2.0 * c2 + t * (6.0 * c3 + t * (12.0 * c4 + t * 20.0 * c5))) / (h * h)
-        return s, ds, d2s
 
 
 # --- plain-data chain -------------------------------------------------------------
@@ -198,6 +146,9 @@ class ChainModel:
     ratio : float  Rocker ratio r [-].
     spring_preload, spring_rest : float  F0 [N] and the seated rest valve lift z_rest [m].
     bore_friction_coefficient : float  [-]
+    bore_damping : float
+        Viscous coefficient of the oil film in the tappet bore [N s/m] (Petroff, see
+        :func:`build_chain_model`): a force -bore_damping x tappet velocity, in contact and in flight.
     weights : tuple of float  Constant gravity force on each coordinate, opening positive [N, referred].
     gravity : float  Gravitational acceleration used for ``weights`` [m/s^2].
     """
@@ -218,6 +169,7 @@ class ChainModel:
     weights: tuple = ()
     gravity: float = 0.0
     names: dict = field(default_factory=dict)
+    bore_damping: float = 0.0
 
     @property
     def size(self) -> int:
@@ -296,7 +248,7 @@ class ChainModel:
             if contact.driver >= 0:
                 forces[contact.driver] -= f
             forces[contact.driven] += f
-        forces[self.tappet] += cam_force + bore_force
+        forces[self.tappet] += cam_force + bore_force - self.bore_damping * v[self.tappet]
         if self.weights:
             forces += np.asarray(self.weights)
         return forces
@@ -333,7 +285,7 @@ class ChainModel:
         return q
 
 
-def build_chain_model(params, gravity: float = 9.81) -> ChainModel:
+def build_chain_model(params, gravity: float = 9.81, bore_damping: float | None = None) -> ChainModel:
     """The :class:`ChainModel` of an :class:`~vtmodel.parameters.EngineParameters`.
 
     Parameters
@@ -347,7 +299,21 @@ def build_chain_model(params, gravity: float = 9.81) -> ChainModel:
         pivot.  In the bucket layout the cam is above and the bucket weighs on the valve
         tip.  The valve's weight (< 0.5 % of the preload) is neglected so that the seat
         carries exactly the installed preload at rest.
+    bore_damping : float, optional
+        Viscous coefficient of the tappet's bore [N s/m], >= 0.  Default: Petroff's shear of the oil in
+        the bore, eta0 pi d L / c_r with the lubricant's eta0, the tappet's ``bore_length`` L,
+        d = :data:`BORE_DIAMETER` and c_r = :data:`BORE_RADIAL_CLEARANCE` (0.39 N s/m for the default
+        engine: 0.08 N at 0.2 m/s, a third of the tappet side's weight).  The Coulomb part of the bore
+        friction (the side load of the cam friction times ``bore_friction_coefficient``) vanishes in
+        flight, where the cam carries no friction; the viscous part acts in contact and in flight.
     """
+    from contact import validation as check
+    from contact.squeeze import petroff_bore_damping
+
+    if bore_damping is None:
+        bore_damping = petroff_bore_damping(params.lubricant.eta0, BORE_DIAMETER, params.tappet.bore_length,
+                                            BORE_RADIAL_CLEARANCE)
+    bore_damping = check.in_range("bore_damping", bore_damping, "N s/m", 0.0, 1e4)
     layout = params.layout
     valve, spring, seat = params.valve, params.spring, params.seat
     ratio = params.rocker_ratio
@@ -404,7 +370,7 @@ def build_chain_model(params, gravity: float = 9.81) -> ChainModel:
         valve=valve_index, cam_clearance=cam_clearance, ratio=ratio, spring_preload=spring.preload,
         spring_rest=spring_rest, bore_friction_coefficient=params.tappet.bore_friction_coefficient,
         base_radius=params.cam.base_radius, cam_width=params.cam.width,
-        names={"tip_contact": 0, "seat_contact": 1})
+        names={"tip_contact": 0, "seat_contact": 1}, bore_damping=bore_damping)
 
 
 # --- Exudyn assembly ----------------------------------------------------------------
@@ -519,7 +485,7 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
         node, marker = _add_mass_point(mbs, items, body.name, body.mass, q0[index], v0[index])
         nodes.append(node)
         markers.append(marker)
-    symbolic_cam_on = _symbolic_cam_possible(law, drive, symbolic_cam)
+    symbolic_cam_on = symbolic_cam_possible(law, drive, symbolic_cam)
     cam_node = cam_marker = None
     if symbolic_cam_on:
         s0, ds0, _ = drive.table(drive.start_angle)
@@ -539,11 +505,11 @@ def add_chain_to_exudyn(mbs, model: ChainModel, law, drive: CamDrive, initial_co
             name=contact.name, markerNumbers=[marker_of(contact.driven), marker_of(contact.driver)],
             springForceUserFunction=python_function))
         if symbolic_contacts:
-            symbolic.append(_make_symbolic(mbs, connectors[contact.name], contact))
+            symbolic.append(make_symbolic_contact(mbs, connectors[contact.name], contact))
     cam_tracking = None
     frictionless = False
     if symbolic_cam_on:
-        cam_connector, cam_tracking, frictionless = _add_symbolic_cam(mbs, model, law, drive, markers[model.tappet],
+        cam_connector, cam_tracking, frictionless = add_symbolic_cam(mbs, model, law, drive, markers[model.tappet],
                                                                       cam_marker, symbolic)
     else:
         cam_connector = mbs.AddObject(items.CoordinateSpringDamper(
@@ -568,8 +534,8 @@ def _add_mass_point(mbs, items, name, mass, position, velocity):
 def linear_element_matrices(model: ChainModel, cam_speed=None):
     """Stiffness, damping and constant force of the chain's linear elements: K q + D q' = f.
 
-    The linear springs (pushrod halves, valve spring with its preload offset), the weights, and,
-    with ``cam_speed`` given, the tracking terms of the driven cam coordinate (last row,
+    The linear springs (pushrod halves, valve spring with its preload offset), the tappet bore damping, the
+    weights, and, with ``cam_speed`` given, the tracking terms of the driven cam coordinate (last row,
     :mod:`vtmodel.symbolic_drive`: M w^2 q + 2 M w q' with w = TRACKING_RATE omega).  Returns
     (K [N/m], D [N s/m], f [N]) over the body coordinates (and the cam coordinate).
     """
@@ -585,6 +551,7 @@ def linear_element_matrices(model: ChainModel, cam_speed=None):
             force[spring.upper] -= spring.stiffness * spring.offset
     if model.weights:
         force[:model.size] += np.asarray(model.weights, dtype=float)
+    damping[model.tappet, model.tappet] += model.bore_damping
     if cam_speed is not None:
         rate = TRACKING_RATE * cam_speed
         stiffness[-1, -1] = CAM_MASS * rate * rate
@@ -608,74 +575,6 @@ def _add_linear_elements(mbs, items, model: ChainModel, nodes, cam_speed):
         visualization=items.VObjectGenericODE2(show=False)))
 
 
-def _symbolic_cam_possible(law, drive: CamDrive, demanded) -> bool:
-    """Whether the cam-tappet element can be symbolic (see :func:`add_chain_to_exudyn`)."""
-    from .symbolic_drive import first_derivative_jumps
-
-    if demanded is False:
-        return False
-    reasons = []
-    if drive.cam is None:
-        reasons.append("the CamDrive has no cam law")
-    elif first_derivative_jumps(drive.cam) > 1e-9:
-        reasons.append("the cam's s' jumps (a constant-velocity ramp starting from rest)")
-    if not law.has_symbolic_forces():
-        reasons.append(f"contact law {law.name!r} has no symbolic form")
-    if reasons and demanded:
-        raise ParameterError("symbolic_cam", demanded, "", "False or None here", "; ".join(reasons))
-    return not reasons
-
-
-def _add_symbolic_cam(mbs, model: ChainModel, law, drive: CamDrive, tappet_marker, cam_marker, keep: list):
-    """The drive load of the cam coordinate and the symbolic cam-tappet element (:mod:`vtmodel.symbolic_drive`).
-
-    The cam coordinate's tracking terms are in the linear elements (:func:`linear_element_matrices`).
-    Returns (cam connector object, PiecewisePolynomial of the drive, whether the law is frictionless).
-    """
-    import exudyn as exu
-    import exudyn.itemInterface as items
-    from exudyn.utilities import CreateSymbolicUserFunction
-
-    from .symbolic_drive import drive_acceleration, fit_piecewise, symbolic_wrapped_angle
-
-    esym = exu.symbolic
-    cam = drive.cam
-    omega, start = drive.cam_speed, drive.start_angle
-    tracking = drive_acceleration(cam)
-    # M omega^2 g(theta(t)) on the cam coordinate; -M w^2 q - 2 M w q' come from the linear elements
-    load = mbs.AddLoad(items.LoadCoordinate(name="cam_drive", markerNumber=cam_marker, load=0.0, loadUserFunction=0))
-
-    def drive_load(mbs, t, load):
-        return tracking.symbolic(esym, symbolic_wrapped_angle(esym, t, omega, start), CAM_MASS * omega * omega)
-
-    function = CreateSymbolicUserFunction(mbs, drive_load, "loadUserFunction", load)
-    mbs.SetLoadParameter(load, "loadUserFunction", function)
-    keep.append(function)
-    connector = mbs.AddObject(items.CoordinateSpringDamper(
-        name="cam_contact", markerNumbers=[tappet_marker, cam_marker], springForceUserFunction=0))
-    clearance = model.cam_clearance
-    bore = model.bore_friction_coefficient
-    frictionless = law.symbolic_forces(esym, esym.Real(1e-6), esym.Real(0.0))[1] is None
-    first = fit_piecewise(cam, order=1) if bore > 0.0 and not frictionless else None
-
-    def contact_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, offset):  # noqa: N803
-        # deltaL = q_cam - q_tappet = s - z_tappet; the approach subtracts the cam-side lash
-        approach = deltaL - clearance if clearance != 0.0 else deltaL
-        normal, coefficient = law.symbolic_forces(esym, approach, deltaL_t)
-        if coefficient is None or first is None:
-            return normal
-        # Coulomb friction in the bore against the tappet velocity, tanh-regularised (as the Python path):
-        # normal + bore |mu normal| tanh(-v_tappet / V), with -v_tappet = deltaL_t - omega s'
-        minus_tappet_velocity = deltaL_t - first.symbolic(esym, symbolic_wrapped_angle(esym, t, omega, start)) * omega
-        bore_term = esym.abs(coefficient) * esym.tanh(minus_tappet_velocity * (1.0 / BORE_FRICTION_VELOCITY)) * bore
-        return normal * (bore_term + 1.0)
-
-    function = CreateSymbolicUserFunction(mbs, contact_force, "springForceUserFunction", connector)
-    mbs.SetObjectParameter(connector, "springForceUserFunction", function)
-    keep.append(function)
-    return connector, tracking, frictionless
-
-
 def _unilateral_user_function(stiffness: float, damping: float, clearance: float):
     """Spring-force user function of a unilateral penalty contact (markers [driven, driver])."""
 
@@ -689,25 +588,6 @@ def _unilateral_user_function(stiffness: float, damping: float, clearance: float
     return force
 
 
-def _make_symbolic(mbs, object_number, contact: Contact):
-    """Replace the Python user function of a unilateral contact by an Exudyn symbolic one (same law)."""
-    import exudyn as exu
-    from exudyn.utilities import CreateSymbolicUserFunction
-
-    esym = exu.symbolic
-    stiffness, damping, clearance = contact.stiffness, contact.damping, contact.clearance
-
-    def force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness_, damping_, offset):  # noqa: N803 (Exudyn names)
-        zero = esym.Real(0.0)
-        closure = deltaL - clearance
-        value = stiffness * closure + damping * deltaL_t
-        return esym.IfThenElse(closure > zero, esym.max(value, zero), zero)
-
-    function = CreateSymbolicUserFunction(mbs, force, "springForceUserFunction", object_number)
-    mbs.SetObjectParameter(object_number, "springForceUserFunction", function)
-    return function
-
-
 def _cam_user_function(model: ChainModel, law, drive: CamDrive, failure: list):
     """Spring-force user function of the cam-tappet element (markers [tappet, ground])."""
     table = drive.table
@@ -718,6 +598,7 @@ def _cam_user_function(model: ChainModel, law, drive: CamDrive, failure: list):
     width = model.cam_width
     bore = model.bore_friction_coefficient
     evaluate = law.evaluate
+    tension = bool(getattr(law, "allows_tension", False))
 
     def force(mbs, t, item_number, displacement, velocity, unused_stiffness, unused_damping, unused_offset):
         theta = start + omega * t
@@ -726,7 +607,7 @@ def _cam_user_function(model: ChainModel, law, drive: CamDrive, failure: list):
         radius = base_radius + s + d2s
         normal, friction = evaluate(t, theta, approach, omega * ds + velocity, radius,
                                     0.5 * omega * (radius + d2s), omega * (base_radius + s), width)
-        if not (math.isfinite(normal) and math.isfinite(friction)) or normal < 0.0:
+        if not (math.isfinite(normal) and math.isfinite(friction)) or (normal < 0.0 and not tension):
             if not failure:
                 failure.append(f"cam contact law {law.name!r} returned normal force {normal!r}, friction "
                                f"{friction!r} at t = {t!r} s, cam angle {theta!r} rad, approach {approach!r} m")

@@ -9,7 +9,8 @@ Exudyn's post-step user function.  A law sees only scalars, in SI units:
 overlap), ``approach_rate`` [m/s], ``radius_of_curvature`` Rc [m],
 ``entrainment_speed`` u [m/s, signed], ``sliding_speed`` us [m/s] and ``width``
 B [m] (SPEC section 3).  It returns ``(normal_force, friction_force)`` [N, N];
-the normal force must be >= 0 (the chain checks it), the friction force acts
+the normal force must be >= 0 unless the law sets ``allows_tension`` (the chain
+checks it), the friction force acts
 on the tappet face along the entrainment direction and enters the tappet-bore
 friction and the camshaft torque.
 
@@ -52,6 +53,12 @@ from dataclasses import dataclass
 
 from contact import validation as check
 from contact.errors import ParameterError
+from contact.squeeze import (
+    DEFAULT_CAVITATION_TENSION,
+    MARTIN_COEFFICIENT,
+    handover_film_coefficient,
+    separated_film_load,
+)
 
 __all__ = [
     "CamContactLaw",
@@ -103,6 +110,8 @@ class CamContactLaw:
     needs_step_hook = False
     default_step_angle = None
     """Largest chain step in cam angle the law asks for [rad] (None: the chain's own bound)."""
+    allows_tension = False
+    """Whether the normal force may be negative (an oil film holding an opening gap, bounded by cavitation)."""
 
     def setup(self, context: ContactContext) -> None:
         """Called once before the first step; default: nothing."""
@@ -208,6 +217,20 @@ class HertzContact(CamContactLaw):
     d(delta)/dt acts only while the bodies overlap, and the total force is
     clipped at zero: no tension (a separating contact carries no force).
 
+    The oil in the open gap (``viscosity`` given; ``from_parameters`` gives the lubricant's eta0 by
+    default).  While cam and tappet are apart by the rigid gap g = -approach, the tappet feels the
+    film of the gap h = h_s + g (:mod:`contact.squeeze`): the rigid isoviscous squeeze load at the
+    closing speed d(approach)/dt, its pressure clipped at the cavitation tension when opening, plus
+    Martin's rolling load at the entrainment speed, both for the local cam radius Rc over the width
+    B.  In contact the force is the larger of the dry law (unclipped: elastic + damping) and the
+    film load at h_s.  The handover film h_s = Rc (3 sqrt(2) pi eta B / c)^(2/3) is where the squeeze
+    damping of the film equals the contact damping c (3.1 um for the default engine on the base
+    circle), so the two agree at approach = 0: the force is continuous through re-contact and
+    separation.  Heavily loaded, the dry law exceeds the film load and decides alone (for the EHL
+    law, which takes its normal force from this law, the same holds).  Limits: rigid isoviscous
+    film (no elastic or piezoviscous effect, right for the light loads of an open gap), squeeze
+    and rolling superposed, fully flooded.
+
     Parameters
     ----------
     reduced_modulus : float
@@ -217,13 +240,18 @@ class HertzContact(CamContactLaw):
     local_stiffness : float
         k_local [N/m] (in series with the Hertzian compliance).
     damping : float
-        c [N s/m].
+        c [N s/m] (> 0 with an oil film).
+    viscosity : float, optional
+        Oil viscosity eta [Pa s] in the open gap (None: dry, no force while apart).
+    cavitation_tension : float
+        Largest tension of the film [Pa] (default 1e5: cavitation at zero absolute pressure).
     """
 
     name = "hertz"
     needs_step_hook = False
 
-    def __init__(self, reduced_modulus, width, local_stiffness, damping):
+    def __init__(self, reduced_modulus, width, local_stiffness, damping, *, viscosity=None,
+                 cavitation_tension=DEFAULT_CAVITATION_TENSION):
         self.reduced_modulus = check.in_range("HertzContact.reduced_modulus", reduced_modulus, "Pa", 1e8, 2.4e12)
         self.width = check.in_range("HertzContact.width", width, "m", 1e-4, 1.0)
         self.local_stiffness = check.in_range("HertzContact.local_stiffness", local_stiffness, "N/m", 1e4, 1e12)
@@ -231,16 +259,43 @@ class HertzContact(CamContactLaw):
         eta = 2.0 / self.reduced_modulus
         # delta_hertz = c_h Q^0.9; with y = Q^0.1: delta = y^10 / k + c_h y^9
         self._hertz_coefficient = PALMGREN_COEFFICIENT * eta**0.9 / self.width**0.8
+        self.viscosity = None
+        self.cavitation_tension = check.positive("HertzContact.cavitation_tension", cavitation_tension, "Pa")
+        if viscosity is not None:
+            self.viscosity = check.in_range("HertzContact.viscosity", viscosity, "Pa s", 0.0, 10.0,
+                                            low_inclusive=False)
+            if not self.damping > 0.0:
+                raise ParameterError("HertzContact.damping", damping, "N s/m",
+                                     "> 0 with an oil film (the handover film is where the squeeze damping "
+                                     "equals it)")
+            self.handover_coefficient = handover_film_coefficient(self.viscosity, self.width, self.damping)
+            # Martin's load at the handover film, per unit |u|: 4.895 eta |u| R B / (h_s/R R)
+            self._martin_at_handover = MARTIN_COEFFICIENT * self.viscosity * self.width / self.handover_coefficient
+        self.allows_tension = self.viscosity is not None
+
+    @property
+    def has_film(self) -> bool:
+        """Whether the open gap carries its oil film (a viscosity was given)."""
+        return self.viscosity is not None
 
     @classmethod
     def from_parameters(cls, params, **options):
-        """Build from an :class:`~vtmodel.parameters.EngineParameters` (options: none accepted)."""
+        """Build from an :class:`~vtmodel.parameters.EngineParameters`.
+
+        Options: ``separated_film`` (bool, default True: the open gap keeps its oil, with the
+        lubricant's eta0) and ``cavitation_tension`` [Pa] (default 1e5).
+        """
+        film = options.pop("separated_film", True)
+        tension = options.pop("cavitation_tension", DEFAULT_CAVITATION_TENSION)
         if options:
             name = sorted(options)[0]
             raise ParameterError(f"contact option {name!r}", options[name], "",
-                                 "no options for the 'hertz' contact law")
+                                 "separated_film or cavitation_tension for the 'hertz' contact law")
+        if not isinstance(film, bool):
+            raise ParameterError("contact option 'separated_film'", film, "", "True or False")
         return cls(params.reduced_modulus, params.cam.width, params.cam_contact.local_stiffness,
-                   params.cam_contact.damping)
+                   params.cam_contact.damping, viscosity=params.lubricant.eta0 if film else None,
+                   cavitation_tension=tension)
 
     def elastic_force(self, approach):
         """Elastic force Q(delta) [N] for an approach delta [m] (0 for delta <= 0)."""
@@ -273,24 +328,57 @@ class HertzContact(CamContactLaw):
 
     def evaluate(self, time, cam_angle, approach, approach_rate, radius_of_curvature,
                  entrainment_speed, sliding_speed, width):
+        if self.viscosity is None or not radius_of_curvature > 0.0:
+            if approach <= 0.0:
+                return 0.0, 0.0
+            force = self.elastic_force(approach) + self.damping * approach_rate
+            return (force if force > 0.0 else 0.0), 0.0
+        return self.lubricated_force(approach, approach_rate, radius_of_curvature, entrainment_speed), 0.0
+
+    def film_force(self, gap, approach_rate, radius_of_curvature, entrainment_speed):
+        """Force [N] of the oil in the open gap ``gap`` >= 0 [m] (film h = h_s + gap, module docstring).
+
+        Clipped rigid squeeze at the closing speed ``approach_rate`` [m/s] plus Martin's rolling load at
+        the entrainment speed [m/s], over the width B; negative (tension) only while opening, bounded by
+        the cavitation tension.
+        """
+        radius = radius_of_curvature
+        film = self.handover_coefficient * radius + max(gap, 0.0)
+        return self.width * separated_film_load(film, approach_rate, entrainment_speed, radius, self.viscosity,
+                                                self.cavitation_tension)
+
+    def lubricated_force(self, approach, approach_rate, radius_of_curvature, entrainment_speed):
+        """Normal force [N] with the oil film: the film force while apart, the larger of it and the dry law
+        (elastic + damping) in contact; continuous at ``approach`` = 0 (see the class docstring)."""
+        film = self.film_force(max(-approach, 0.0), approach_rate, radius_of_curvature, entrainment_speed)
         if approach <= 0.0:
-            return 0.0, 0.0
-        force = self.elastic_force(approach) + self.damping * approach_rate
-        return (force if force > 0.0 else 0.0), 0.0
+            return film
+        dry = self.elastic_force(approach) + self.damping * approach_rate
+        return dry if dry > film else film
 
     def stiffness_bound(self) -> float:
         return self.local_stiffness
 
-    def symbolic_forces(self, esym, approach, approach_rate):
-        from .symbolic_drive import symbolic_hertz_force
+    def symbolic_forces(self, esym, approach, approach_rate, kinematics=None):
+        from .symbolic_drive import symbolic_hertz_force, symbolic_lubricated_force
 
-        return symbolic_hertz_force(esym, self, approach, approach_rate), None
+        if self.viscosity is None:
+            return symbolic_hertz_force(esym, self, approach, approach_rate), None
+        if kinematics is None:
+            raise ParameterError("kinematics", None, "", "(radius, entrainment speed, largest |u|) expressions "
+                                 "for a law with an oil film")
+        return symbolic_lubricated_force(esym, self, approach, approach_rate, *kinematics), None
 
     def describe(self) -> dict:
         return {"name": self.name, "type": type(self).__name__, "reduced_modulus": self.reduced_modulus,
                 "width": self.width, "local_stiffness": self.local_stiffness, "damping": self.damping,
                 "compliance": "delta = Q/k_local + 1.36 (2Q/E')^0.9 / B^0.8 (Palmgren; Harris & Kotzalas "
-                              "2007 eq. 6.44)"}
+                              "2007 eq. 6.44)",
+                "separated_film": None if self.viscosity is None else {
+                    "viscosity": self.viscosity, "cavitation_tension": self.cavitation_tension,
+                    "handover_film_per_radius": self.handover_coefficient,
+                    "model": "open gap h = h_s + gap: clipped rigid squeeze + Martin rolling (contact.squeeze); in "
+                             "contact max(dry law, film load at h_s); h_s = R (3 sqrt(2) pi eta B / c)^(2/3)"}}
 
 
 _REGISTRY: dict[str, Callable] = {"hertz": HertzContact.from_parameters}

@@ -353,8 +353,17 @@ class EhlContact(CamContactLaw):
         return self._window[0] <= wrap_angle(float(cam_angle)) <= self._window[1]
 
     # ---------------------------------------------------------------- forces
-    def _dry_force(self, approach, rate):
-        return self.dry.evaluate(0.0, 0.0, approach, rate, 0.0, 0.0, 0.0, self.width)[0]
+    def _dry_force(self, approach, rate, radius=0.0, u=0.0):
+        return self.dry.evaluate(0.0, 0.0, approach, rate, radius, u, 0.0, self.width)[0]
+
+    @property
+    def has_film(self) -> bool:
+        """Whether the open gap keeps its oil (the normal-force law's film, :class:`HertzContact`)."""
+        return self.dry.has_film
+
+    @property
+    def allows_tension(self) -> bool:
+        return self.dry.allows_tension
 
     def __getstate__(self):
         state = dict(self.__dict__)
@@ -373,16 +382,16 @@ class EhlContact(CamContactLaw):
         if getattr(self, "_mu_symbol", None) is not None:
             self._mu_symbol.SetValue(self._mu)
 
-    def symbolic_forces(self, esym, approach, approach_rate):
+    def symbolic_forces(self, esym, approach, approach_rate, kinematics=None):
         # the dry law in C++; the committed coefficient of friction enters through a named variable
         # that accept_step updates (a fresh name per law object: runs stay independent)
         if getattr(self, "_mu_symbol", None) is None:
             self._mu_symbol = esym.Real(f"ehl_friction_coefficient_{id(self):x}", self._mu)
-        return self.dry.symbolic_forces(esym, approach, approach_rate)[0], self._mu_symbol
+        return self.dry.symbolic_forces(esym, approach, approach_rate, kinematics)[0], self._mu_symbol
 
     def evaluate(self, time, cam_angle, approach, approach_rate, radius_of_curvature,
                  entrainment_speed, sliding_speed, width):
-        force = self._dry_force(approach, approach_rate)
+        force = self._dry_force(approach, approach_rate, radius_of_curvature, entrainment_speed)
         return force, self._mu * force
 
     # ---------------------------------------------------------------- accepted steps
@@ -391,7 +400,7 @@ class EhlContact(CamContactLaw):
         self.accepted_steps += 1
         if self.error is not None:
             return math.nan, math.nan
-        force = self._dry_force(approach, approach_rate)
+        force = self._dry_force(approach, approach_rate, radius_of_curvature, entrainment_speed)
         try:
             self._advance(time, cam_angle, force, radius_of_curvature, entrainment_speed, sliding_speed)
         except ContactSolverError as error:

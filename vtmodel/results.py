@@ -13,7 +13,9 @@ unwrapped], ``cam_lift`` [m], ``tappet_lift``, ``tappet_velocity``,
 rocker moves as its pushrod cup), ``cam_contact_force``, ``cam_friction_force``,
 ``tip_contact_force``, ``seat_force``, ``spring_force`` [N], the states
 ``cam_contact_closed``, ``tip_contact_closed``, ``valve_seated`` [0/1],
-``camshaft_torque`` [N m] and ``kinematic_valve_lift`` [m] = r (s - lash), plus any
+``camshaft_torque`` [N m], ``kinematic_valve_lift`` [m] (r s - lash with the lash at the valve tip,
+r (s - lash) at the cam: :func:`vtmodel.separations.kinematic_valve_lift`), ``cam_rest_gap`` [m] (the
+gap of the oil film the follower rides on at rest, the zero of the cam-tappet separations), plus any
 channels the contact law adds.
 
 ``fields`` (with ``field_units``) holds distributions the contact law stored at
@@ -27,11 +29,13 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 
 import numpy as np
 
 from contact.errors import ParameterError, SimulationError
+
+from .separations import EVENT_KINDS, SeparationEvent, detect_events, landing_velocities  # noqa: F401 (public names)
 
 FORMAT = "valvetrain-results"
 FORMAT_VERSION = 1
@@ -39,47 +43,6 @@ FORMAT_VERSION = 1
 REQUIRED = ("time", "cam_angle", "cam_lift", "tappet_lift", "tappet_velocity", "valve_lift", "valve_velocity",
             "cam_contact_force", "seat_force")
 
-EVENT_KINDS = ("cam_tappet_jump", "valve_float", "tip_bounce", "seat_bounce")
-
-
-@dataclass(frozen=True)
-class SeparationEvent:
-    """A separation interval.
-
-    Attributes
-    ----------
-    kind : str
-        ``"cam_tappet_jump"`` (tappet off the cam), ``"valve_float"`` (the valve runs ahead
-        of its cam-given path r (s - lash) by more than the float threshold: the spring no
-        longer holds the train on the cam), ``"tip_bounce"`` (valve off the rocker or bucket
-        while off its seat, not floating: e.g. a rebound of the lash take-up impact) or
-        ``"seat_bounce"`` (valve off its seat again after closing, while the cam does not
-        lift it).  ``max_gap`` is the largest gap, or for a float the largest lead [m].
-    start_angle, end_angle : float
-        Cam angles [rad, unwrapped] where the separation starts and ends (interpolated
-        between samples; ``end_angle`` is the last sample if it had not ended).
-    start_time, end_time : float  [s]
-    max_gap : float  Largest separation during the event [m].
-    ended : bool  False if the run ended during the separation.
-    """
-
-    kind: str
-    start_angle: float
-    end_angle: float
-    start_time: float
-    end_time: float
-    max_gap: float
-    ended: bool = True
-
-    @property
-    def duration(self) -> float:
-        """end_time - start_time [s]."""
-        return self.end_time - self.start_time
-
-    @property
-    def angular_duration(self) -> float:
-        """end_angle - start_angle [rad]."""
-        return self.end_angle - self.start_angle
 
 
 class Results:
@@ -169,12 +132,13 @@ class Results:
 
     @property
     def seating_velocities(self) -> np.ndarray:
-        """Valve velocity [m/s] (negative: closing) at every landing on the seat, interpolated."""
-        return _landing_velocities(self.time, self.valve_lift, self.valve_velocity)
+        """Valve velocity [m/s] at every landing on the seat, interpolated; negative (closing), the sign
+        convention of every seating velocity in the project (:func:`vtmodel.separations.landing_velocities`)."""
+        return landing_velocities(self.time, self.valve_lift, self.valve_velocity)
 
     @property
     def valve_seating_velocity(self) -> float:
-        """Valve velocity [m/s] at the first landing after the main opening (NaN if none)."""
+        """Valve velocity [m/s] at the first landing after the main opening (negative: closing; NaN if none)."""
         values = self.seating_velocities
         return float(values[0]) if values.size else math.nan
 
@@ -263,87 +227,3 @@ def _json_default(value):
     if isinstance(value, np.ndarray):
         return value.tolist()
     return repr(value)
-
-
-# --- event detection --------------------------------------------------------------
-
-
-def _crossing(time, angle, values, index):
-    """Interpolated (time, angle) where ``values`` changes sign between index-1 and index."""
-    if index <= 0:
-        return float(time[0]), float(angle[0])
-    a, b = values[index - 1], values[index]
-    w = 0.0 if b == a else float(np.clip(a / (a - b), 0.0, 1.0))
-    return (float(time[index - 1] + w * (time[index] - time[index - 1])),
-            float(angle[index - 1] + w * (angle[index] - angle[index - 1])))
-
-
-def _intervals(mask):
-    """(start, stop) index pairs of the True runs of a boolean array (stop exclusive)."""
-    padded = np.concatenate([[False], mask, [False]])
-    edges = np.flatnonzero(np.diff(padded.astype(np.int8)))
-    return list(zip(edges[::2], edges[1::2], strict=True))
-
-
-def detect_events(time, angle, cam_gap, tip_gap, valve_lift, kinematic_valve_lift, threshold, float_threshold,
-                  cam_engaged=None):
-    """Separation events from sampled gaps.
-
-    Parameters
-    ----------
-    time, angle : 1-D arrays  [s], [rad]
-    cam_gap : array  Tappet above the cam surface (-approach) [m].
-    tip_gap : array  Valve tip away from the rocker/bucket (-closure of the tip contact, physical) [m].
-    valve_lift : array  [m]
-    kinematic_valve_lift : array  r (s - lash) [m]: > 0 where the cam lifts the valve.
-    threshold : float  A separation counts where a gap exceeds it [m].
-    float_threshold : float
-        The valve floats where it runs ahead of its cam-given path, valve_lift - max(r (s - lash), 0),
-        by more than this [m].
-    cam_engaged : array of bool, optional
-        Where a cam-tappet gap counts as a jump (default everywhere; with the lash at the
-        cam, only where the lift exceeds the lash).
-
-    Returns
-    -------
-    list of SeparationEvent, sorted by start time
-    """
-    events = []
-
-    def add(kind, mask, gap, level):
-        for start, stop in _intervals(mask):
-            t0, a0 = _crossing(time, angle, gap - level, start)
-            ended = bool(stop < mask.size)
-            if ended:
-                t1, a1 = _crossing(time, angle, gap - level, stop)
-            else:
-                t1, a1 = float(time[-1]), float(angle[-1])
-            events.append(SeparationEvent(kind, a0, a1, t0, t1, float(np.max(gap[start:stop])), ended))
-
-    jump = cam_gap > threshold
-    if cam_engaged is not None:
-        jump &= np.asarray(cam_engaged, dtype=bool)
-    add("cam_tappet_jump", jump, cam_gap, threshold)
-    off_seat = valve_lift > threshold
-    ahead = valve_lift - np.maximum(kinematic_valve_lift, 0.0)
-    floating = off_seat & (ahead > float_threshold)
-    add("valve_float", floating, ahead, float_threshold)
-    add("tip_bounce", (tip_gap > threshold) & off_seat & ~floating, tip_gap, threshold)
-    driven = kinematic_valve_lift > 0.0
-    bounce = np.zeros_like(off_seat)
-    for start, stop in _intervals(off_seat):
-        if not np.any(driven[start:stop]):
-            bounce[start:stop] = True
-    add("seat_bounce", bounce, valve_lift, threshold)
-    events.sort(key=lambda event: (event.start_time, event.kind))
-    return events
-
-
-def _landing_velocities(time, lift, velocity):
-    """Velocity interpolated where ``lift`` crosses 0 downward."""
-    down = np.flatnonzero((lift[:-1] > 0.0) & (lift[1:] <= 0.0))
-    out = []
-    for i in down:
-        w = lift[i] / (lift[i] - lift[i + 1])
-        out.append(velocity[i] + w * (velocity[i + 1] - velocity[i]))
-    return np.asarray(out, dtype=float)

@@ -39,7 +39,13 @@ def scenario_speeds(engine: str) -> tuple:
 
 @dataclass(frozen=True)
 class RunSummary:
-    """Key scalars of one coupled run (SI; angles in rad from the nose)."""
+    """Key scalars of one coupled run (SI; angles in rad from the nose).
+
+    ``separations`` holds (kind, start angle) of each event, ``events`` the events themselves,
+    ``jump_onset_estimate_rpm`` the quasi-static jump onset of the engine
+    (:func:`vtmodel.separations.quasi_static_jump_onset`) and ``loses_control`` whether a follower jump
+    or valve float reaches the shared ``control_gap`` (:data:`vtmodel.separations.DEFAULT_THRESHOLDS`).
+    """
 
     engine_speed_rpm: float
     film_min: float
@@ -50,9 +56,30 @@ class RunSummary:
     mean_friction_torque: float
     valve_seating_velocity: float
     separations: tuple
+    events: tuple = ()
+    jump_onset_estimate_rpm: float = math.nan
+    loses_control: bool = False
+
+    def event_lines(self) -> list[str]:
+        """The events grouped by kind (:mod:`vtmodel.separations`): count, largest gap, valve state, angles."""
+        from .separations import EVENT_KINDS
+
+        lines = []
+        kinds = [k for k in EVENT_KINDS if any(e.kind == k for e in self.events)]
+        kinds += sorted({e.kind for e in self.events} - set(kinds))
+        for kind in kinds:
+            group = [e for e in self.events if e.kind == kind]
+            states = "/".join(sorted({e.valve_state or "?" for e in group}))
+            where = ", ".join(f"{math.degrees(float(wrapped_angle(e.start_angle))):+.1f}" for e in group[:6])
+            more = f" +{len(group) - 6} more" if len(group) > 6 else ""
+            lines.append(f"  {kind:<19s} {len(group):3d} x, largest gap {max(e.max_gap for e in group) * 1e6:7.1f} um, "
+                         f"valve {states}, from {where}{more} deg")
+        return lines
 
     def lines(self) -> list[str]:
-        seps = ", ".join(f"{kind} at {math.degrees(angle):+.1f} deg" for kind, angle in self.separations) or "none"
+        verdict = ("LOST (follower jump / valve float)" if self.loses_control else "kept")
+        onset = (f"quasi-static jump onset {self.jump_onset_estimate_rpm:.0f} rpm"
+                 if math.isfinite(self.jump_onset_estimate_rpm) else "no quasi-static jump onset")
         return [
             f"--- {self.engine_speed_rpm:.0f} rpm",
             f"minimum film                {self.film_min * 1e9:.1f} nm at "
@@ -61,8 +88,10 @@ class RunSummary:
             f"maximum friction coeff.     {self.friction_coefficient_max:.4f}",
             f"friction energy / rev       {self.friction_energy_per_revolution * 1e3:.3f} mJ "
             f"(mean friction torque {self.mean_friction_torque * 1e3:.2f} N mm)",
-            f"valve seating velocity      {self.valve_seating_velocity:+.3f} m/s",
-            f"separations                 {seps}",
+            f"valve seating velocity      {self.valve_seating_velocity:+.3f} m/s (negative: closing)",
+            f"cam control of the train    {verdict}; {onset}",
+            f"separations                 {'none' if not self.events else ''}",
+            *self.event_lines(),
         ]
 
 
@@ -88,7 +117,13 @@ def summarise(results) -> RunSummary:
     torque_friction = np.asarray(results.friction_force) * arm
     mean_torque = float(np.trapezoid(torque_friction, time) / (time[-1] - time[0]))
     seating = results.valve_seating_velocity
+    from .separations import DEFAULT_THRESHOLDS, quasi_static_jump_onset
+
     seps = tuple((e.kind, float(wrapped_angle(e.start_angle))) for e in results.events)
+    onset = results.metadata.get("quasi_static_jump_onset_rpm")
+    if onset is None and results.metadata.get("engine") in engines.available():  # a file from before it was stored
+        onset = quasi_static_jump_onset(engines.get(results.metadata["engine"]))
+    onset = float(onset) if onset is not None else math.nan
     return RunSummary(
         engine_speed_rpm=float(results.metadata["engine_speed_rpm"]),
         film_min=float(results.film_thickness_min[i_min]),
@@ -97,7 +132,8 @@ def summarise(results) -> RunSummary:
         friction_coefficient_max=float(np.max(results.friction_coefficient[loaded])),
         friction_energy_per_revolution=energy, mean_friction_torque=mean_torque,
         valve_seating_velocity=float(seating) if math.isfinite(seating) else 0.0,
-        separations=seps)
+        separations=seps, events=tuple(results.events), jump_onset_estimate_rpm=onset,
+        loses_control=DEFAULT_THRESHOLDS.loses_control(results.events))
 
 
 def build_parser(engine: str) -> argparse.ArgumentParser:

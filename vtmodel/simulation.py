@@ -54,7 +54,14 @@ from contact.errors import ParameterError, SimulationError
 from .cam import derived
 from .chain import CamDrive, add_chain_to_exudyn, build_chain_model, cam_table
 from .contact_laws import ContactContext, make_contact_law
-from .results import Results, detect_events
+from .results import Results
+from .separations import (
+    DEFAULT_THRESHOLDS,
+    SeparationThresholds,
+    detect_events,
+    kinematic_valve_lift,
+    quasi_static_jump_onset,
+)
 
 INTEGRATORS = ("dopri5", "rk44", "generalized_alpha")
 DEFAULT_STEP_ANGLE = math.radians(1.0)
@@ -62,8 +69,8 @@ DEFAULT_STEP_ANGLE = math.radians(1.0)
 DEFAULT_OUTPUT_ANGLE = math.radians(0.1)
 STABILITY_FRACTION = 0.15
 STABILITY_FRACTION_ADAPTIVE = 2.0
-SEPARATION_THRESHOLD = 1.0e-6
-FLOAT_THRESHOLD = 0.15e-3
+SEPARATION_THRESHOLD = DEFAULT_THRESHOLDS.gap
+FLOAT_THRESHOLD = DEFAULT_THRESHOLDS.float_lead
 CAM_DRIVE_TOLERANCE = 1.0e-8
 """Largest allowed deviation of the driven cam coordinate from the cam lift [m] (10 nm; 10x that for the
 second-order fixed-step integrators)."""
@@ -108,11 +115,12 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     solution_file : str or Path, optional
         Write Exudyn's solution file there (for :mod:`vtmodel.replay`).
     separation_threshold : float
-        Gap that counts as a separation in the event detection [m] (default 1 um).
+        Gap that counts as a separation in the event detection [m] (default 1 um; kinds and
+        definitions: :mod:`vtmodel.separations`).
     float_threshold : float
-        Lead of the valve over its cam-given path r (s - lash) that counts as valve float [m]
-        (default 0.15 mm, 2.5 % of the default lift; smaller leads are impact rebounds of the
-        chain, reported as ``tip_bounce``).
+        Lead of the valve over its kinematic lift that counts as valve float [m] (default 0.15 mm,
+        2.5 % of the default lift; :class:`vtmodel.separations.SeparationThresholds`, whose other
+        fields keep their defaults).
     initial_coordinates, initial_velocities : array_like, optional
         Referred chain coordinates [m] / velocities [m/s] at t = 0 (default: at rest).
     gravity : float
@@ -269,6 +277,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
             "statistics": statistics,
             "separation_threshold": separation_threshold,
             "float_threshold": float_threshold,
+            "quasi_static_jump_onset_rpm": quasi_static_jump_onset(params, gravity),
             "parameters": params.to_dict(),
             "chain": {**_chain_description(model),
                       "cam_coordinate": model.size if chain.cam_node is not None else None,
@@ -475,6 +484,26 @@ class _Recorder:
                 return False
         return True
 
+    def _rest_gap(self, s, d2s, kinematic):
+        """Gap [m] at which the oil's rolling load carries the follower side's weight, on the base circle.
+
+        The follower rides on this film at rest (Martin: 4.895 eta |u| R B / h = W, less the handover film
+        h_s that the approach counts from); cam-tappet separations are counted beyond it.  Zero for a law
+        without an oil film, where the cam lifts the valve (the contact then carries the spring) and
+        where the weight does not press the follower on the cam (bucket).
+        """
+        law = getattr(self.law, "dry", self.law)
+        weight = -sum(w for i, w in enumerate(self.model.weights or ()) if i != self.model.valve)
+        if not getattr(law, "has_film", False) or not weight > 0.0:
+            return np.zeros_like(s)
+        from contact.squeeze import MARTIN_COEFFICIENT
+
+        omega, rb = self.drive.cam_speed, self.model.base_radius
+        radius = rb + s + d2s
+        speed = 0.5 * omega * np.abs(radius + d2s)
+        film = MARTIN_COEFFICIENT * law.viscosity * speed * radius * law.width / weight
+        return np.where(kinematic > 0.0, 0.0, np.maximum(film - law.handover_coefficient * radius, 0.0))
+
     def results(self, params, metadata, threshold, float_threshold) -> Results:
         model = self.model
         time = np.asarray(self.times)
@@ -501,8 +530,8 @@ class _Recorder:
         rb = model.base_radius
         approach = s - model.cam_clearance - q[:, model.tappet]
         tip_gap = -model.contact_closure(tip, q.T) * tip.scale
-        lash = params.valve.lash
-        kinematic = model.ratio * (s - lash)
+        kinematic = kinematic_valve_lift(s, model.ratio, params.valve.lash, params.lash_location)
+        rest_gap = self._rest_gap(s, d2s, kinematic)
         more = {
             "cam_contact_force": (normal, "N"), "cam_friction_force": (friction, "N"),
             "tip_contact_force": (tip_force, "N"), "seat_force": (seat_force, "N"),
@@ -514,6 +543,7 @@ class _Recorder:
             "cam_approach": (approach, "m"),
             "tip_gap": (tip_gap, "m"),
             "kinematic_valve_lift": (kinematic, "m"),
+            "cam_rest_gap": (rest_gap, "m"),
             "contact_offset": (ds, "m"),
         }
         for name, (values, unit) in more.items():
@@ -527,15 +557,20 @@ class _Recorder:
                     raise ParameterError("contact law result channel", name, "", "a name not used by the chain")
                 channels[name] = extra[:, column]
                 units[name] = unit
-        events = detect_events(time, theta, -approach, tip_gap, channels["valve_lift"], kinematic, threshold,
-                               float_threshold,
-                               cam_engaged=s > model.cam_clearance if model.cam_clearance > 0 else None)
+        thresholds = SeparationThresholds(gap=threshold, float_lead=float_threshold)
+        events = detect_events(time, theta, -approach - rest_gap, tip_gap, channels["valve_lift"], kinematic,
+                               thresholds, cam_engaged=s > model.cam_clearance if model.cam_clearance > 0 else None,
+                               lash_at_cam=model.cam_clearance > 0)
         metadata = dict(metadata)
-        metadata["events_note"] = (f"separations with gaps > {threshold:g} m; cam_tappet_jump: tappet above the "
-                                   f"cam; valve_float: valve ahead of r (s - lash) by > {float_threshold:g} m; "
-                                   "tip_bounce: valve off its driver while off the seat and not floating; "
-                                   "seat_bounce: "
-                                   "valve off the seat while the cam does not lift it")
+        metadata["separation_thresholds"] = {"gap": thresholds.gap, "float_lead": thresholds.float_lead,
+                                             "takeup_angle": thresholds.takeup_angle}
+        metadata["events_note"] = (
+            f"separations with gaps > {threshold:g} m (docs/separations.md, vtmodel.separations): follower_jump "
+            "(cam and tappet apart beyond the rest film, valve off its seat), valve_float (valve ahead of its "
+            f"kinematic lift by > {float_threshold:g} m), valve_bounce (off the seat again while the cam does not "
+            f"lift it), lash_takeup_bounce (a separation starting within {math.degrees(thresholds.takeup_angle):g} "
+            "deg after the lash closes), base_circle_hop (cam and tappet apart, valve seated), tip_separation "
+            "(valve off its driver while off the seat otherwise); seating velocities are negative (closing)")
         return Results(channels, units, events, metadata)
 
 

@@ -31,15 +31,19 @@ import numpy as np
 from contact import validation as check
 from contact.errors import ParameterError, SimulationError
 
+from .separations import DEFAULT_THRESHOLDS, LOSS_OF_CONTROL_KINDS, landing_velocities
+
 TWO_PI = 2.0 * math.pi
-#: Event kinds (``vtmodel.results.EVENT_KINDS``) that mean the chain has lost control of the valve (jump / float).
-FLOAT_KINDS = ("cam_tappet_jump", "valve_float")
-#: Smallest gap [m] of a separation that counts as jump / float in the onset search.  Contact chatter at the
-#: lash take-up and the seat, which the penalty contacts produce at every speed, opens gaps of the order of the
-#: lash (tip bounces up to 0.25 mm and cam gaps up to 0.14 mm in the gx160_ohv chain up to 6000 rpm, 1 revolution);
-#: a jump of the tappet off the cam opens millimetres (4 mm at 7000 rpm).  0.5 mm, about 8 % of the gx160_ohv lift,
-#: separates the two.
-FLOAT_MIN_GAP = 0.5e-3
+#: Event kinds that mean the cam has lost control of the train (follower jump / valve float,
+#: :data:`vtmodel.separations.LOSS_OF_CONTROL_KINDS`).
+FLOAT_KINDS = LOSS_OF_CONTROL_KINDS
+#: Smallest largest-gap [m] of a jump / float that counts in the onset search and the separation column: the
+#: shared ``control_gap`` of :data:`vtmodel.separations.DEFAULT_THRESHOLDS` (0.1 mm).  Base-circle hops, lash
+#: take-up bounces and tip separations are other kinds and never count.
+FLOAT_MIN_GAP = DEFAULT_THRESHOLDS.control_gap
+#: Cam angle past the nose [rad] up to which a quick onset run integrates: the valve has closed (+72 deg for
+#: the default engine) and any jump or float, which starts while the cam lifts the valve, has reached its gap.
+QUICK_END_MARGIN = math.radians(25.0)
 REQUIRED_ARRAYS = ("time", "cam_angle", "valve_lift", "valve_velocity", "seat_force", "cam_contact_force")
 
 
@@ -68,6 +72,7 @@ def _event_dict(event) -> dict:
     for name in ("start_angle", "end_angle", "max_gap"):
         value = get(name)
         out[name] = float(value) if value is not None and math.isfinite(float(value)) else None
+    out["valve_state"] = str(get("valve_state") or "")
     return out
 
 
@@ -93,8 +98,9 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
         ``engine_speed_rpm`` [rpm], ``cam_speed`` [rad/s], ``revolutions_analysed`` [-] (the last camshaft
         revolution of the run, or the whole run if shorter), ``valve_lift_max``, ``tappet_lift_max`` [m],
         ``cam_contact_force_max``, ``seat_force_max`` [N]; ``seat_impacts`` [-] (landings: the valve lift crosses 0
-        downward), ``seating_velocity`` (closing speed at the first landing of the window, interpolated, as
-        ``Results.seating_velocities``) and ``seating_velocity_max`` [m/s]; ``events`` (kind, start/end angle
+        downward), ``seating_velocity`` (valve velocity at the first landing of the window, interpolated, as
+        ``Results.seating_velocities``: negative, closing) and ``seating_velocity_max`` (the hardest landing,
+        the most negative) [m/s]; ``events`` (kind, start/end angle
         [rad], max_gap [m]), ``event_counts``, ``separation_angle`` (total per kind [rad]) and
         ``separation_max_gap`` (per kind [m]).  With a non-zero friction force (``friction_force``, else
         ``cam_friction_force``): ``friction_energy`` [J] over the analysed window (the time integral of
@@ -142,13 +148,11 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
 
     lift, velocity = arrays["valve_lift"][window], arrays["valve_velocity"][window]
     summary["seat_force_max"] = float(arrays["seat_force"][window].max())
-    landings = np.flatnonzero((lift[:-1] > 0.0) & (lift[1:] <= 0.0))
+    landings = landing_velocities(time[window], lift, velocity)
     summary["seat_impacts"] = int(landings.size)
     if landings.size:
-        weight = lift[landings] / (lift[landings] - lift[landings + 1])
-        speeds = np.abs(velocity[landings] + weight * (velocity[landings + 1] - velocity[landings]))
-        summary["seating_velocity"] = float(speeds[0])
-        summary["seating_velocity_max"] = float(speeds.max())
+        summary["seating_velocity"] = float(landings[0])
+        summary["seating_velocity_max"] = float(landings.min())
     else:
         reason = "the valve does not land on its seat in the analysed window"
         unavailable["seating_velocity"] = unavailable["seating_velocity_max"] = reason
@@ -166,6 +170,7 @@ def summarize_results(results, *, params, engine_speed_rpm: float) -> dict:
     summary["event_counts"] = counts
     summary["separation_angle"] = separation
     summary["separation_max_gap"] = gaps
+    summary["loses_control"] = DEFAULT_THRESHOLDS.loses_control(events)
 
     friction, friction_channel = arrays["friction_force"], "friction_force"
     if friction is None:
@@ -301,8 +306,18 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
                      tolerance_rpm: float = 10.0, bracket_points: int | None = None,
                      kinds: Sequence[str] = FLOAT_KINDS, min_gap: float = FLOAT_MIN_GAP,
                      simulate: Callable | None = None, scheduler=None, n_workers: int | None = None,
-                     progress: bool = False, shared_filesystem: bool = True) -> FloatOnset:
-    """The valve jump / float onset speed by a bracketing scan and parallel bisection.
+                     progress: bool = False, shared_filesystem: bool = True, strategy: str = "quick") -> FloatOnset:
+    """The follower jump / valve float onset speed by bracketing and parallel bisection.
+
+    ``strategy="quick"`` (default) reuses what the physics already says: it brackets outwards from the
+    quasi-static jump onset estimate (:func:`vtmodel.separations.quasi_static_jump_onset`; the dynamic
+    onset of the default engine lies within 1 % of it), in steps that double from 4 tolerances, and it stops each run
+    once separation is decided: a jump or float starts while the cam lifts the valve, so a run ends
+    :data:`QUICK_END_MARGIN` after the valve event closes (0.78 of a revolution for the default engine,
+    from the same settled start on the base circle as a whole revolution, so its decision is the whole
+    revolution's).  ``strategy="full"`` scans ``bracket_points`` evenly spaced speeds over the range with
+    whole runs first.  Both bisect the bracket to ``tolerance_rpm``; with the same runs they find the same
+    bracket (tested).
 
     Parameters
     ----------
@@ -324,6 +339,8 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
         Smallest gap that counts as separation [m] (default :data:`FLOAT_MIN_GAP`; 0 counts every event).
     simulate, scheduler, n_workers, progress, shared_filesystem
         As in :func:`vtmodel.sweep.run_sweep`; one cluster serves every round.
+    strategy : str
+        ``"quick"`` (default) or ``"full"`` (see above; ``bracket_points`` applies to ``"full"``).
 
     Returns
     -------
@@ -365,22 +382,36 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
                                       f"{error.get('message')} (record {sweep.record_path(results_dir, case.key)})")
             seen[case.engine_speed_rpm] = separates(record["summary"], kinds, min_gap)
 
+    strategy = check.choice("strategy", strategy, ("quick", "full"))
+    if strategy == "quick":
+        settings = _quick_settings(sweep.Case(scenario, low, overrides=overrides or (), contact=contact,
+                                              settings=settings).parameters(), settings)
     with sweep.open_client(scheduler, n_workers=n_workers) as client:
         workers = sweep.worker_count(client)
-        points = bracket_points if bracket_points is not None else max(5, 2 * workers + 1)
-        points = int(check.in_range("bracket_points", points, "-", 2, 10000))
-        evaluate(np.linspace(low, high, points), client, "float onset: bracketing")
-        rounds = 1
-        grid = sorted(seen)
-        flags = [seen[s] for s in grid]
-        if not any(flags):
-            return FloatOnset("above_range", high, None, None, tolerance, tuple((s, seen[s]) for s in grid), kinds,
-                              min_gap, rounds)
-        first = flags.index(True)
-        if first == 0:
-            return FloatOnset("below_range", None, low, None, tolerance, tuple((s, seen[s]) for s in grid), kinds,
-                              min_gap, rounds)
-        lower, upper = grid[first - 1], grid[first]
+        if strategy == "quick":
+            bracket = _bracket_from_estimate(scenario, low, high, tolerance, overrides, settings, seen, evaluate,
+                                             client, workers)
+            rounds = bracket[2]
+            if bracket[0] is None or bracket[1] is None:
+                status = "below_range" if bracket[0] is None else "above_range"
+                return FloatOnset(status, bracket[0], bracket[1], None, tolerance,
+                                  tuple((s, seen[s]) for s in sorted(seen)), kinds, min_gap, rounds)
+            lower, upper = bracket[0], bracket[1]
+        else:
+            points = bracket_points if bracket_points is not None else max(5, 2 * workers + 1)
+            points = int(check.in_range("bracket_points", points, "-", 2, 10000))
+            evaluate(np.linspace(low, high, points), client, "float onset: bracketing")
+            rounds = 1
+            grid = sorted(seen)
+            flags = [seen[s] for s in grid]
+            if not any(flags):
+                return FloatOnset("above_range", high, None, None, tolerance, tuple((s, seen[s]) for s in grid),
+                                  kinds, min_gap, rounds)
+            first = flags.index(True)
+            if first == 0:
+                return FloatOnset("below_range", None, low, None, tolerance, tuple((s, seen[s]) for s in grid),
+                                  kinds, min_gap, rounds)
+            lower, upper = grid[first - 1], grid[first]
         while upper - lower > tolerance:
             interior = list(np.linspace(lower, upper, workers + 2)[1:-1])
             rounds += 1
@@ -394,6 +425,52 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
     evaluations = tuple((s, seen[s]) for s in sorted(seen))
     return FloatOnset("bracketed", lower, upper, 0.5 * (lower + upper), tolerance, evaluations, kinds, min_gap,
                       rounds)
+
+
+def _quick_settings(params, settings):
+    """The case settings of a quick onset run: the whole revolutions asked for, the last one cut
+    :data:`QUICK_END_MARGIN` after the valve event closes (unless the settings start elsewhere)."""
+    settings = dict(settings or {})
+    if "start_angle" in settings or "initial_coordinates" in settings:
+        return settings
+    revolutions = float(settings.get("revolutions", 1.0))
+    whole = max(math.ceil(revolutions - 1e-9) - 1, 0)
+    law = params.cam.law
+    end = min(float(law.theta_close) + QUICK_END_MARGIN, math.pi)
+    settings["revolutions"] = round(min(whole + (end + math.pi) / TWO_PI, revolutions), 6)
+    return settings
+
+
+def _bracket_from_estimate(scenario, low, high, tolerance, overrides, settings, seen, evaluate, client, workers):
+    """(lower, upper, rounds): the onset bracketed outwards from the quasi-static estimate (None: off range)."""
+    from . import sweep
+    from .separations import quasi_static_jump_onset
+
+    params = sweep.Case(scenario, low, overrides=overrides or (), settings=settings).parameters()
+    estimate = quasi_static_jump_onset(params)
+    start = min(max(estimate if math.isfinite(estimate) else high, low), high)
+    step = 4.0 * tolerance
+    rounds = 0
+    evaluate([start], client, "float onset: at the quasi-static estimate")
+    rounds += 1
+    going_down = seen[round(float(start), 6)]
+    edge = round(float(start), 6)
+    while True:
+        targets = [edge + (-1.0 if going_down else 1.0) * step * 2.0**k for k in range(workers)]
+        targets = [min(max(t, low), high) for t in targets]
+        evaluate(targets, client, f"float onset: bracketing {'down' if going_down else 'up'}")
+        rounds += 1
+        ordered = sorted({round(float(t), 6) for t in targets}, reverse=going_down)
+        for speed in ordered:
+            if seen[speed] != going_down:
+                # the first speed on the other side closes the bracket with the nearest one before it
+                near = [s for s in seen if (s > speed if going_down else s < speed) and seen[s] == going_down]
+                other = min(near) if going_down else max(near)
+                return (speed, other, rounds) if going_down else (other, speed, rounds)
+        edge = ordered[-1]
+        if edge in (round(low, 6), round(high, 6)):
+            return (None, round(low, 6), rounds) if going_down else (round(high, 6), None, rounds)
+        step *= 2.0**workers
 
 
 # --- speed curves --------------------------------------------------------------------------------------------
@@ -517,104 +594,12 @@ def summary_table(curves: Sequence[SpeedCurve], kinds: Sequence[str] = FLOAT_KIN
     return "\n".join(lines)
 
 
-# --- plots (matplotlib Figure + Agg canvas: no pyplot state) -------------------------------------------------
-
-
-def _figure(rows: int = 1):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    figure = Figure(figsize=(7.0, 3.2 * rows), layout="constrained")
-    FigureCanvasAgg(figure)
-    return figure, [figure.add_subplot(rows, 1, i + 1) for i in range(rows)]
-
-
-def _plot_metric(ax, curves, metric, scale, ylabel) -> bool:
-    drawn = False
-    for curve in curves:
-        speeds, values = curve.values(metric)
-        if speeds.size:
-            ax.plot(speeds, values * scale, marker="o", ms=3, label=curve.label)
-            drawn = True
-    ax.set_xlabel("engine speed [rpm]")
-    ax.set_ylabel(ylabel)
-    ax.grid(True, alpha=0.3)
-    return drawn
-
-
-def _mark_onset(ax, onset: FloatOnset | None):
-    if onset is not None and onset.status == "bracketed":
-        ax.axvspan(onset.lower_rpm, onset.upper_rpm, color="tab:red", alpha=0.25)
-        ax.axvline(onset.speed_rpm, color="tab:red", lw=1, ls="--", label=f"float onset {onset.speed_rpm:.0f} rpm")
+# --- plots ----------------------------------------------------------------------------------------------------
 
 
 def plot_sweep(source, out_dir, *, onset: FloatOnset | None = None, kinds: Sequence[str] = FLOAT_KINDS,
                min_gap: float = FLOAT_MIN_GAP) -> list:
-    """Write the sweep figures as PNG files; a figure whose metric no case has is skipped.
+    """Write the sweep figures as PNG files (:func:`vtmodel.sweep_plots.plot_sweep`)."""
+    from .sweep_plots import plot_sweep as plot
 
-    Parameters
-    ----------
-    source : str, Path, SweepReport or records
-        The sweep (see :func:`speed_curves`).
-    out_dir : str or Path
-        Folder for ``seating_velocity.png``, ``friction.png``, ``film_thickness.png``, ``separation.png``.
-    onset : FloatOnset, optional
-        Drawn as a band on the separation and seating plots.
-    kinds : sequence of str
-        Event kinds counted as separation.
-    min_gap : float
-        Smallest gap that counts as separation in the separation-angle plot [m].
-
-    Returns
-    -------
-    list of Path
-        The files written.
-    """
-    curves = speed_curves(source)
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    written = []
-
-    def save(figure, name, ax):
-        handles, _ = ax.get_legend_handles_labels()
-        if handles:
-            ax.legend(fontsize=7)
-        path = out_dir / name
-        figure.savefig(path, dpi=120)
-        written.append(path)
-
-    figure, (ax,) = _figure()
-    if _plot_metric(ax, curves, "seating_velocity", 1.0, "seating velocity [m/s]"):
-        _mark_onset(ax, onset)
-        ax.set_title("Valve seating velocity vs engine speed")
-        save(figure, "seating_velocity.png", ax)
-
-    figure, (top, bottom) = _figure(2)
-    if _plot_metric(top, curves, "friction_energy_per_revolution", 1e3, "friction energy / cam rev [mJ]"):
-        _plot_metric(bottom, curves, "mean_friction_torque", 1.0, "mean friction torque [N m]")
-        top.set_title("Cam-tappet friction loss vs engine speed")
-        save(figure, "friction.png", top)
-
-    figure, (ax,) = _figure()
-    if _plot_metric(ax, curves, "film_thickness_min", 1e6, "minimum film thickness [um]"):
-        ax.set_title("Minimum cam-tappet film thickness vs engine speed")
-        save(figure, "film_thickness.png", ax)
-
-    figure, (top, bottom) = _figure(2)
-    if curves:
-        for curve in curves:
-            speeds, angles = curve.separation_angle(kinds, min_gap)
-            top.plot(speeds, np.degrees(angles), marker="o", ms=3, label=curve.label)
-            speeds, gaps = curve.max_gap(kinds)
-            bottom.plot(speeds, gaps * 1e3, marker="o", ms=3, label=curve.label)
-        bottom.axhline(min_gap * 1e3, color="0.4", lw=1, ls=":", label=f"float threshold {min_gap * 1e3:g} mm")
-        for ax in (top, bottom):
-            _mark_onset(ax, onset)
-            ax.set_xlabel("engine speed [rpm]")
-            ax.grid(True, alpha=0.3)
-        top.set_ylabel("separation [cam deg]")
-        bottom.set_ylabel("largest gap [mm]")
-        top.set_title(f"Valve jump / float ({', '.join(kinds)}) vs engine speed")
-        bottom.legend(fontsize=7)
-        save(figure, "separation.png", top)
-    return written
+    return plot(source, out_dir, onset=onset, kinds=kinds, min_gap=min_gap)

@@ -56,6 +56,7 @@ import numpy as np
 from numpy.polynomial import Chebyshev
 
 from contact.errors import ParameterError
+from contact.squeeze import MARTIN_COEFFICIENT, SQUEEZE_COEFFICIENT
 
 from .cam import derived
 
@@ -250,20 +251,72 @@ def hertz_scales(law):
     return -(10.0 * math.log(c) + 9.0 * math.log(k)), math.log(c * k)
 
 
+def symbolic_elastic_force(esym, law, approach, iterations=HERTZ_ITERATIONS):
+    """Symbolic elastic force Q(delta) of a HertzContact for delta > 0 (undefined for delta <= 0) [N]."""
+    log_inverse_scale, log_ck = hertz_scales(law)
+    scale, ck = math.exp(log_inverse_scale), math.exp(log_ck)
+    # z = (D / (1 + z))^(1/9), D = scale * delta, from z0 = (D / (1 + D^0.1))^(1/9); only evaluated for delta > 0
+    scaled = approach * scale
+    z = esym.pow(scaled / (esym.pow(scaled, 0.1) + 1.0), 1.0 / 9.0)
+    for _ in range(iterations):
+        z = esym.pow(scaled / (z + 1.0), 1.0 / 9.0)
+    return esym.pow(z * ck, 10.0)
+
+
 def symbolic_hertz_force(esym, law, approach, approach_rate, iterations=HERTZ_ITERATIONS):
     """Symbolic dry contact force max(0, Q(delta) + c d(delta)/dt) for delta > 0, else 0 [N].
 
     ``approach`` and ``approach_rate`` should be cheap expressions (leaves): they are
     referenced once per iteration.
     """
-    log_inverse_scale, log_ck = hertz_scales(law)
-    scale, ck = math.exp(log_inverse_scale), math.exp(log_ck)
     zero = esym.Real(0.0)
-    # z = (D / (1 + z))^(1/9), D = scale * delta, from z0 = (D / (1 + D^0.1))^(1/9); only evaluated for delta > 0
-    scaled = approach * scale
-    z = esym.pow(scaled / (esym.pow(scaled, 0.1) + 1.0), 1.0 / 9.0)
-    for _ in range(iterations):
-        z = esym.pow(scaled / (z + 1.0), 1.0 / 9.0)
-    elastic = esym.pow(z * ck, 10.0)
-    total = elastic + law.damping * approach_rate
+    total = symbolic_elastic_force(esym, law, approach, iterations) + law.damping * approach_rate
     return esym.IfThenElse(approach > zero, esym.max(total, zero), zero)
+
+
+def symbolic_film_force(esym, law, gap, approach_rate, radius, entrainment_speed):
+    """Symbolic :meth:`~vtmodel.contact_laws.HertzContact.film_force` for a gap >= 0 [N] (same formulas as
+    :func:`contact.squeeze.separated_film_load`, tested against it).
+
+    ``radius`` [m] and ``entrainment_speed`` [m/s] are expressions or plain floats; floats (the base
+    circle) fold into constants, which keeps the recorded tree small (every node costs at each call).
+    """
+    eta, p_c, width = law.viscosity, law.cavitation_tension, law.width
+    constant = isinstance(radius, float) and isinstance(entrainment_speed, float)
+    zero = esym.Real(0.0)
+    film = (gap + radius * law.handover_coefficient) if constant else (radius * law.handover_coefficient + gap)
+    inverse_power = 1.0 / (film * esym.sqrt(film))  # h^-1.5
+    if constant:
+        full = approach_rate * inverse_power * (SQUEEZE_COEFFICIENT * eta * radius**1.5 * width)
+        peak = esym.abs(approach_rate) * (6.0 * eta * radius)  # |p| h^2 of the full film
+        root_radius = math.sqrt(2.0 * radius)
+        rolling = (MARTIN_COEFFICIENT * eta * abs(entrainment_speed) * radius * width) / film
+    else:
+        full = approach_rate * esym.pow(radius, 1.5) * inverse_power * (SQUEEZE_COEFFICIENT * eta * width)
+        peak = esym.abs(approach_rate) * radius * (6.0 * eta)
+        root_radius = esym.sqrt(radius * 2.0)
+        rolling = esym.abs(entrainment_speed) * radius / film * (MARTIN_COEFFICIENT * eta * width)
+    x_c = esym.sqrt(esym.max(esym.sqrt(peak * (1.0 / p_c)) / film - 1.0, zero))
+    clipped = (x_c * esym.sqrt(film) * root_radius * (-2.0 * p_c * width)
+               - peak * root_radius * inverse_power * (2.0 * width)
+               * (0.25 * math.pi - esym.atan(x_c) * 0.5 - x_c * 0.5 / (x_c * x_c + 1.0)))
+    squeeze = esym.IfThenElse(approach_rate < zero, clipped, full)
+    return squeeze + rolling
+
+
+def symbolic_lubricated_force(esym, law, approach, approach_rate, radius, entrainment_speed, speed_bound):
+    """Symbolic :meth:`~vtmodel.contact_laws.HertzContact.lubricated_force` [N].
+
+    ``radius`` and ``entrainment_speed`` are expressions of time (pieces of the cam, evaluated only
+    in the branches that need them); ``speed_bound`` [m/s] bounds |u| over the revolution: in contact
+    the film load at h_s is at most c max(rate, 0) + 4.895 eta B |u| / (h_s / R), so where the dry
+    force exceeds that bound the film is not evaluated (Exudyn evaluates only the branch taken).
+    """
+    zero = esym.Real(0.0)
+    dry = symbolic_elastic_force(esym, law, approach) + law.damping * approach_rate
+    bound = law.damping * esym.max(approach_rate, zero) + law._martin_at_handover * float(speed_bound)
+    in_contact = esym.IfThenElse(
+        dry > bound, dry,
+        esym.max(dry, symbolic_film_force(esym, law, zero, approach_rate, radius, entrainment_speed)))
+    apart = symbolic_film_force(esym, law, -approach, approach_rate, radius, entrainment_speed)
+    return esym.IfThenElse(approach > zero, in_contact, apart)
