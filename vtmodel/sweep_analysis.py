@@ -385,7 +385,7 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
     strategy = check.choice("strategy", strategy, ("quick", "full"))
     if strategy == "quick":
         settings = _quick_settings(sweep.Case(scenario, low, overrides=overrides or (), contact=contact,
-                                              settings=settings).parameters(), settings)
+                                              settings=settings).parameters(), settings, simulate)
     with sweep.open_client(scheduler, n_workers=n_workers) as client:
         workers = sweep.worker_count(client)
         if strategy == "quick":
@@ -427,11 +427,18 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
                       rounds)
 
 
-def _quick_settings(params, settings):
+def _quick_settings(params, settings, simulate):
     """The case settings of a quick onset run: the whole revolutions asked for, the last one cut
-    :data:`QUICK_END_MARGIN` after the valve event closes (unless the settings start elsewhere)."""
+    :data:`QUICK_END_MARGIN` after the valve event closes (unless the settings start elsewhere or the
+    simulate function takes no ``revolutions``)."""
+    import inspect
+
     settings = dict(settings or {})
-    if "start_angle" in settings or "initial_coordinates" in settings:
+    if simulate is None:
+        from .simulation import simulate
+    parameters = inspect.signature(simulate).parameters
+    accepts = "revolutions" in parameters or any(p.kind is p.VAR_KEYWORD for p in parameters.values())
+    if not accepts or "start_angle" in settings or "initial_coordinates" in settings:
         return settings
     revolutions = float(settings.get("revolutions", 1.0))
     whole = max(math.ceil(revolutions - 1e-9) - 1, 0)

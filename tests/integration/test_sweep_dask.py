@@ -217,7 +217,12 @@ def test_float_onset_matches_brute_force_scan(client, tmp_path):
 
     onset = sweep_analysis.find_float_onset("gx160_ohv", 4000.0, 12000.0, tmp_path,
                                             overrides={"spring.preload": 30.0}, tolerance_rpm=10.0,
+                                            simulate=rigid_chain, scheduler=client, strategy="full")
+    quick = sweep_analysis.find_float_onset("gx160_ohv", 4000.0, 12000.0, tmp_path / "quick",
+                                            overrides={"spring.preload": 30.0}, tolerance_rpm=10.0,
                                             simulate=rigid_chain, scheduler=client)
+    assert quick.status == "bracketed" and quick.upper_rpm - quick.lower_rpm <= 10.0
+    assert abs(quick.speed_rpm - exact) <= 5.0
     assert onset.status == "bracketed", onset
     assert onset.upper_rpm - onset.lower_rpm <= 10.0
     assert onset.lower_rpm < brute and onset.upper_rpm > brute - step
@@ -277,10 +282,10 @@ def test_real_hertz_sweep_on_two_workers(client, tmp_path):
     slow, fast = (report.records[c.key]["summary"] for c in cases)
     assert not sweep_analysis.separates(slow, min_gap=sweep_analysis.FLOAT_MIN_GAP)
     assert sweep_analysis.separates(fast, min_gap=sweep_analysis.FLOAT_MIN_GAP)
-    assert fast["seating_velocity"] > slow["seating_velocity"] > 0.0
+    assert fast["seating_velocity"] < slow["seating_velocity"] < 0.0  # landings are negative (closing)
     assert "frictionless" in slow["unavailable"]["mean_friction_torque"]
     loaded = vtmodel.load_results(tmp_path / report.records[cases[0].key]["results_file"])
-    assert abs(loaded.seating_velocities[0]) == pytest.approx(slow["seating_velocity"], rel=1e-12)
+    assert loaded.seating_velocities[0] == pytest.approx(slow["seating_velocity"], rel=1e-12)
     assert slow["event_counts"] == {k: len(loaded.events_of(k)) for k in slow["event_counts"]}
 
 

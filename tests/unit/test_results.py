@@ -6,6 +6,7 @@ import pytest
 
 from contact.errors import ParameterError, SimulationError
 from vtmodel.results import REQUIRED, Results, SeparationEvent, detect_events, load_results
+from vtmodel.separations import SeparationThresholds
 
 
 def synthetic(n=50, **extra):
@@ -81,23 +82,24 @@ def test_detect_events_finds_jump_float_bounce_with_interpolated_angles():
     zero = np.zeros_like(time)
     cam_gap = np.where((time > 0.2) & (time < 0.3), 1e-5, -1e-6)
     valve = np.where((time > 0.1) & (time < 0.6), 5e-3, -1e-6)
-    valve[(time > 0.7) & (time < 0.75)] = 2e-5  # lifts again while not driven: seat bounce
+    valve[(time > 0.7) & (time < 0.75)] = 2e-5  # lifts again while not driven: valve bounce
     kinematic = np.where((time > 0.1) & (time < 0.6), 4.7e-3, -1e-4)  # valve 0.3 mm ahead: float
-    events = detect_events(time, angle, cam_gap, zero - 1e-6, valve, kinematic, 1e-6, 0.15e-3)
+    events = detect_events(time, angle, cam_gap, zero - 1e-6, valve, kinematic, SeparationThresholds())
     kinds = [e.kind for e in events]
-    assert kinds == ["valve_float", "cam_tappet_jump", "seat_bounce"]
+    assert kinds == ["valve_float", "follower_jump", "valve_bounce"]
     jump = events[1]
     assert jump.start_angle == pytest.approx(0.4, abs=0.003) and jump.end_angle == pytest.approx(0.6, abs=0.003)
     assert events[2].max_gap == pytest.approx(2e-5)
-    assert all(e.ended for e in events)
+    assert all(e.ended for e in events) and {e.valve_state for e in events} == {"off_seat"}
 
 
 def test_unfinished_separation_is_marked():
     time = np.linspace(0.0, 1.0, 101)
     gap = np.where(time > 0.5, 1e-5, -1e-6)
     events = detect_events(time, time, gap, -np.ones_like(time), -np.ones_like(time) * 1e-6,
-                           -np.ones_like(time), 1e-6, 1e-4)
+                           -np.ones_like(time), SeparationThresholds(float_lead=1e-4))
     assert len(events) == 1 and not events[0].ended and events[0].end_time == 1.0
+    assert events[0].kind == "base_circle_hop" and events[0].valve_state == "seated"
 
 
 def test_seating_velocity_is_interpolated_at_the_landing():

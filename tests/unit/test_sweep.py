@@ -139,7 +139,8 @@ def test_make_cases_grid_parse_speeds():
 
 
 def test_seating_velocity_is_the_closing_speed_at_landing():
-    """Rigid synthetic valve: it lands where s(theta_c) = SEAT_OFFSET on the closing flank, at omega |s'(theta_c)|."""
+    """Rigid synthetic valve: it lands where s(theta_c) = SEAT_OFFSET on the closing flank, at -omega |s'(theta_c)|
+    (negative: closing, the sign of Results.valve_seating_velocity)."""
     params = engines.get()
     law = params.cam.law
     closing = brentq(lambda t: float(law.lift(np.array([t]))[0]) - SEAT_OFFSET, 0.0, law.theta_close)
@@ -149,7 +150,7 @@ def test_seating_velocity_is_the_closing_speed_at_landing():
                                                    params=params, engine_speed_rpm=rpm)
         assert summary["seat_impacts"] == 1
         # linear interpolation between samples 0.018 deg apart: relative error ~1e-5; 1e-4 stated
-        assert summary["seating_velocity"] == pytest.approx(rpm * math.pi / 60.0 * abs(slope), rel=1e-4)
+        assert summary["seating_velocity"] == pytest.approx(-rpm * math.pi / 60.0 * abs(slope), rel=1e-4)
     assert summary["valve_lift_max"] == pytest.approx(law.max_lift - SEAT_OFFSET, rel=1e-6)
     assert summary["seat_force_max"] == params.spring.preload
     assert {"friction_energy_per_revolution", "film_thickness_min"} <= set(summary["unavailable"])
@@ -190,12 +191,12 @@ def test_summary_rejects_non_finite_and_counts_events():
     results = tiny_simulate(params, engine_speed_rpm=3000.0)
     results.events = [{"kind": "valve_float", "start_angle": 0.1, "end_angle": 0.3, "max_gap": 2e-4},
                       types.SimpleNamespace(kind="valve_float", start_angle=0.5, end_angle=0.6, max_gap=1e-3),
-                      types.SimpleNamespace(kind="seat_bounce", start_angle=1.5, end_angle=1.6, max_gap=5e-3)]
+                      types.SimpleNamespace(kind="valve_bounce", start_angle=1.5, end_angle=1.6, max_gap=5e-3)]
     summary = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3000.0)
-    assert summary["event_counts"] == {"valve_float": 2, "seat_bounce": 1}
+    assert summary["event_counts"] == {"valve_float": 2, "valve_bounce": 1}
     assert summary["separation_angle"]["valve_float"] == pytest.approx(0.3)
-    assert summary["separation_max_gap"] == {"valve_float": 1e-3, "seat_bounce": 5e-3}
-    assert sweep_analysis.separates(summary) and not sweep_analysis.separates(summary, kinds=("cam_tappet_jump",))
+    assert summary["separation_max_gap"] == {"valve_float": 1e-3, "valve_bounce": 5e-3}
+    assert sweep_analysis.separates(summary) and not sweep_analysis.separates(summary, kinds=("follower_jump",))
     assert sweep_analysis.separates(summary, min_gap=1e-3) and not sweep_analysis.separates(summary, min_gap=2e-3)
     with pytest.raises(ParameterError, match="min_gap"):
         sweep_analysis.separates(summary, min_gap=-1.0)
@@ -287,7 +288,7 @@ def test_curves_table_and_plots(tmp_path):
     assert [c.label for c in curves] == ["gx160_ohv [hertz] spring.preload=50.0",
                                          "gx160_ohv [hertz] spring.preload=60.0"]
     speeds, velocity = curves[0].values("seating_velocity")
-    assert list(speeds) == [1000.0, 2000.0, 3000.0] and np.all(np.diff(velocity) > 0)
+    assert list(speeds) == [1000.0, 2000.0, 3000.0] and np.all(np.diff(velocity) < 0)  # harder landings (< 0)
     assert curves[0].values("film_thickness_min")[0].size == 0
     table = sweep_analysis.summary_table(curves)
     assert "v_seat[m/s]" in table and table.count("\n") == 2 * (1 + 1 + 3) - 1
@@ -318,11 +319,11 @@ def test_film_minimum_only_where_the_ehl_solver_is_active():
 
 def test_separation_angle_is_the_union_of_large_events():
     summary = {"engine_speed_rpm": 5000.0, "events": [
-        {"kind": "cam_tappet_jump", "start_angle": 0.0, "end_angle": 1.0, "max_gap": 2e-3},
+        {"kind": "follower_jump", "start_angle": 0.0, "end_angle": 1.0, "max_gap": 2e-3},
         {"kind": "valve_float", "start_angle": 0.5, "end_angle": 1.5, "max_gap": 3e-3},  # overlaps the jump
         {"kind": "valve_float", "start_angle": 2.0, "end_angle": 2.1, "max_gap": 1e-4},  # chatter: below min_gap
-        {"kind": "seat_bounce", "start_angle": 3.0, "end_angle": 4.0, "max_gap": 5e-3}],  # not a float kind
-        "separation_max_gap": {"cam_tappet_jump": 2e-3, "valve_float": 3e-3, "seat_bounce": 5e-3}}
+        {"kind": "valve_bounce", "start_angle": 3.0, "end_angle": 4.0, "max_gap": 5e-3}],  # not a float kind
+        "separation_max_gap": {"follower_jump": 2e-3, "valve_float": 3e-3, "valve_bounce": 5e-3}}
     curve = sweep_analysis.SpeedCurve("k", "label", np.array([5000.0]), (summary,))
     assert curve.separation_angle(min_gap=5e-4)[1][0] == pytest.approx(1.5)
     assert curve.separation_angle()[1][0] == pytest.approx(1.6)
@@ -354,11 +355,17 @@ def step_float_simulate(params, *, engine_speed_rpm, contact="hertz", onset_rpm=
 
 def test_float_onset_bisection_logic_and_input_checks(tmp_path):
     onset = sweep_analysis.find_float_onset("gx160_ohv", 1000.0, 8000.0, tmp_path, tolerance_rpm=1.0,
-                                            simulate=step_float_simulate, scheduler="synchronous")
+                                            simulate=step_float_simulate, scheduler="synchronous", strategy="full")
     assert onset.status == "bracketed" and onset.lower_rpm < 4321.0 <= onset.upper_rpm
     assert onset.upper_rpm - onset.lower_rpm <= 1.0 and abs(onset.speed_rpm - 4321.0) <= 0.5
     assert onset.rounds == 1 + math.ceil(math.log2(1750.0 / 1.0))  # 5-point scan, then halving 1750 rpm to 1
     assert "float onset 43" in str(onset)
+    # the quick search starts at the quasi-static estimate (6668 rpm), far from this synthetic onset: same answer
+    quick = sweep_analysis.find_float_onset("gx160_ohv", 1000.0, 8000.0, tmp_path / "quick", tolerance_rpm=1.0,
+                                            simulate=step_float_simulate, scheduler="synchronous")
+    assert quick.status == "bracketed" and quick.lower_rpm < 4321.0 <= quick.upper_rpm
+    assert quick.upper_rpm - quick.lower_rpm <= 1.0 and abs(quick.speed_rpm - onset.speed_rpm) <= 1.0
+    assert quick.evaluations[-1][0] <= 6669.0  # it never ran above its start, the estimate (which separates)
     below = sweep_analysis.find_float_onset("gx160_ohv", 5000.0, 6000.0, tmp_path, simulate=step_float_simulate,
                                             scheduler="synchronous")
     assert below.status == "below_range" and below.upper_rpm == 5000.0 and below.speed_rpm is None
@@ -380,4 +387,7 @@ def test_float_onset_bisection_logic_and_input_checks(tmp_path):
 def test_float_onset_stops_on_a_failed_run(tmp_path):
     with pytest.raises(SimulationError, match="float-onset run .* failed: SimulationError: synthetic failure"):
         sweep_analysis.find_float_onset("gx160_ohv", 1000.0, 3000.0, tmp_path, simulate=tiny_simulate,
-                                        settings={"fail_at": [2000.0]}, scheduler="synchronous")
+                                        settings={"fail_at": [2000.0]}, scheduler="synchronous", strategy="full")
+    with pytest.raises(SimulationError, match="float-onset run .* failed: SimulationError: synthetic failure"):
+        sweep_analysis.find_float_onset("gx160_ohv", 1000.0, 3000.0, tmp_path / "quick", simulate=tiny_simulate,
+                                        settings={"fail_at": [3000.0]}, scheduler="synchronous")

@@ -35,9 +35,9 @@ def test_at_low_speed_tappet_follows_cam_and_valve_lift_is_ratio_times_tappet_li
     assert np.all(results.cam_contact_closed[open_] == 1)
     gap = results.cam_lift[open_] - results.tappet_lift[open_]
     assert np.all(gap > 0.0) and gap.max() < 3e-6
-    assert not results.events_of("cam_tappet_jump") or all(
+    assert not results.events_of("follower_jump") or all(
         e.end_angle < math.radians(-60.0) or e.start_angle > math.radians(70.0)
-        for e in results.events_of("cam_tappet_jump"))
+        for e in results.events_of("follower_jump"))
     # quasi-static elastic deflection: pushrod (carries r F) and rocker + stem in series (carry F)
     force = results.tip_contact_force[open_]
     k_tip = series(params.rocker.stiffness, params.valve.stem_stiffness)
