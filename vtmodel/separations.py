@@ -54,6 +54,7 @@ __all__ = [
     "kinematic_valve_lift",
     "landing_velocities",
     "quasi_static_jump_onset",
+    "rest_film_gap",
 ]
 
 EVENT_KINDS = ("follower_jump", "valve_float", "valve_bounce", "lash_takeup_bounce", "base_circle_hop",
@@ -308,3 +309,33 @@ def quasi_static_jump_onset(params, gravity: float = 9.81) -> float:
         return math.inf
     squared = (model.ratio * spring[decelerating] + weight) / (mass * -d2s[decelerating])
     return float(math.sqrt(squared.min()) * 60.0 / math.pi)
+
+
+def rest_film_gap(law, model, cam_speed, cam_lift, cam_curvature, kinematic_lift):
+    """Gap [m] at which the oil's rolling load carries the follower side's weight, on the base circle.
+
+    The follower rides on this film at rest (Martin: 4.895 eta |u| R B / h = W, less the handover film
+    h_s that the approach counts from); cam-tappet separations are counted beyond it.  Zero for a law
+    without an oil film, where the cam lifts the valve (the contact then carries the spring) and where
+    the weight does not press the follower on the cam (bucket).
+
+    Parameters
+    ----------
+    law : CamContactLaw  (its ``dry`` law for an EHL law)
+    model : vtmodel.chain.ChainModel
+    cam_speed : float  omega [rad/s].
+    cam_lift, cam_curvature : arrays  s [m], s'' [m/rad^2].
+    kinematic_lift : array  :func:`kinematic_valve_lift` [m].
+    """
+    from contact.squeeze import MARTIN_COEFFICIENT
+
+    s = np.asarray(cam_lift, dtype=float)
+    d2s = np.asarray(cam_curvature, dtype=float)
+    law = getattr(law, "dry", law)
+    weight = -sum(w for i, w in enumerate(model.weights or ()) if i != model.valve)
+    if not getattr(law, "has_film", False) or not weight > 0.0:
+        return np.zeros_like(s)
+    radius = model.base_radius + s + d2s
+    speed = 0.5 * cam_speed * np.abs(radius + d2s)
+    film = MARTIN_COEFFICIENT * law.viscosity * speed * radius * law.width / weight
+    return np.where(np.asarray(kinematic_lift) > 0.0, 0.0, np.maximum(film - law.handover_coefficient * radius, 0.0))

@@ -61,6 +61,7 @@ from .separations import (
     detect_events,
     kinematic_valve_lift,
     quasi_static_jump_onset,
+    rest_film_gap,
 )
 
 INTEGRATORS = ("dopri5", "rk44", "generalized_alpha")
@@ -80,7 +81,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
              integrator="dopri5", step_angle=None, output_angle=None, start_angle=-math.pi, tolerance=1e-7,
              solution_file=None, separation_threshold=SEPARATION_THRESHOLD, float_threshold=FLOAT_THRESHOLD,
              initial_coordinates=None,
-             initial_velocities=None, gravity=9.81, exudyn_settings=None, max_steps=None,
+             initial_velocities=None, gravity=9.81, bore_damping=None, exudyn_settings=None, max_steps=None,
              symbolic_cam=None, step_fraction=None, verbose=False) -> Results:
     """Simulate the valve train over whole or partial camshaft revolutions.
 
@@ -126,6 +127,9 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
     gravity : float
         Gravitational acceleration [m/s^2] on the chain masses (orientation: see
         :func:`vtmodel.chain.build_chain_model`); 0 neglects the weights.
+    bore_damping : float, optional
+        Viscous coefficient of the oil in the tappet bore [N s/m] (default: Petroff's estimate,
+        :func:`vtmodel.chain.build_chain_model`); 0 removes it.
     exudyn_settings : dict, optional
         Overrides of Exudyn's ``SimulationSettings.timeIntegration`` by dotted name, e.g.
         ``{"minimumStepSize": 1e-8, "discontinuous.iterationTolerance": 1.0}`` (to reproduce
@@ -177,7 +181,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                                  f"the chain starts at rest; the lift there is {start_lift:.3g} m "
                                  "(or give initial_coordinates)")
     omega = params.operating_point.cam_speed
-    model = build_chain_model(params, check.non_negative("gravity", gravity, "m/s^2"))
+    model = build_chain_model(params, check.non_negative("gravity", gravity, "m/s^2"), bore_damping)
     table = cam_table(params.cam.law)
     drive = CamDrive(table, omega, start_angle, params.cam.base_radius, cam=params.cam.law)
     end_time = revolutions * 2.0 * math.pi / omega
@@ -484,26 +488,6 @@ class _Recorder:
                 return False
         return True
 
-    def _rest_gap(self, s, d2s, kinematic):
-        """Gap [m] at which the oil's rolling load carries the follower side's weight, on the base circle.
-
-        The follower rides on this film at rest (Martin: 4.895 eta |u| R B / h = W, less the handover film
-        h_s that the approach counts from); cam-tappet separations are counted beyond it.  Zero for a law
-        without an oil film, where the cam lifts the valve (the contact then carries the spring) and
-        where the weight does not press the follower on the cam (bucket).
-        """
-        law = getattr(self.law, "dry", self.law)
-        weight = -sum(w for i, w in enumerate(self.model.weights or ()) if i != self.model.valve)
-        if not getattr(law, "has_film", False) or not weight > 0.0:
-            return np.zeros_like(s)
-        from contact.squeeze import MARTIN_COEFFICIENT
-
-        omega, rb = self.drive.cam_speed, self.model.base_radius
-        radius = rb + s + d2s
-        speed = 0.5 * omega * np.abs(radius + d2s)
-        film = MARTIN_COEFFICIENT * law.viscosity * speed * radius * law.width / weight
-        return np.where(kinematic > 0.0, 0.0, np.maximum(film - law.handover_coefficient * radius, 0.0))
-
     def results(self, params, metadata, threshold, float_threshold) -> Results:
         model = self.model
         time = np.asarray(self.times)
@@ -531,7 +515,7 @@ class _Recorder:
         approach = s - model.cam_clearance - q[:, model.tappet]
         tip_gap = -model.contact_closure(tip, q.T) * tip.scale
         kinematic = kinematic_valve_lift(s, model.ratio, params.valve.lash, params.lash_location)
-        rest_gap = self._rest_gap(s, d2s, kinematic)
+        rest_gap = rest_film_gap(self.law, model, self.drive.cam_speed, s, d2s, kinematic)
         more = {
             "cam_contact_force": (normal, "N"), "cam_friction_force": (friction, "N"),
             "tip_contact_force": (tip_force, "N"), "seat_force": (seat_force, "N"),

@@ -296,27 +296,37 @@ def symbolic_film_force(esym, law, gap, approach_rate, radius, entrainment_speed
         peak = esym.abs(approach_rate) * radius * (6.0 * eta)
         root_radius = esym.sqrt(radius * 2.0)
         rolling = esym.abs(entrainment_speed) * radius / film * (MARTIN_COEFFICIENT * eta * width)
-    x_c = esym.sqrt(esym.max(esym.sqrt(peak * (1.0 / p_c)) / film - 1.0, zero))
-    clipped = (x_c * esym.sqrt(film) * root_radius * (-2.0 * p_c * width)
-               - peak * root_radius * inverse_power * (2.0 * width)
-               * (0.25 * math.pi - esym.atan(x_c) * 0.5 - x_c * 0.5 / (x_c * x_c + 1.0)))
-    squeeze = esym.IfThenElse(approach_rate < zero, clipped, full)
+    # opening: clipped where h < h_c = sqrt(peak / p_c).  With w = h_c / h - 1 = X_c^2 and p_c h_c^2 = peak the
+    # clipped load of contact.squeeze is -2 p_c sqrt(2 R h) [(1 + w)^2 (pi/4 - atan(sqrt w)/2) + sqrt(w) (1 - w)/2]
+    # (fewer references to w: each reference re-evaluates its subtree)
+    w = esym.sqrt(peak * (1.0 / p_c)) / film - 1.0
+    root_w = esym.sqrt(w)
+    one_plus = w + 1.0
+    clipped = (esym.sqrt(film) * root_radius * (-2.0 * p_c * width)
+               * (esym.pow(one_plus, 2.0) * (0.25 * math.pi - esym.atan(root_w) * 0.5) + root_w * (1.0 - w) * 0.5))
+    cavitating = esym.IfThenElse(w > zero, clipped, full)
+    squeeze = esym.IfThenElse(approach_rate < zero, cavitating, full)
     return squeeze + rolling
 
 
 def symbolic_lubricated_force(esym, law, approach, approach_rate, radius, entrainment_speed, speed_bound):
     """Symbolic :meth:`~vtmodel.contact_laws.HertzContact.lubricated_force` [N].
 
-    ``radius`` and ``entrainment_speed`` are expressions of time (pieces of the cam, evaluated only
-    in the branches that need them); ``speed_bound`` [m/s] bounds |u| over the revolution: in contact
-    the film load at h_s is at most c max(rate, 0) + 4.895 eta B |u| / (h_s / R), so where the dry
-    force exceeds that bound the film is not evaluated (Exudyn evaluates only the branch taken).
+    ``radius`` and ``entrainment_speed`` are expressions of time or floats (pieces of the cam, evaluated
+    only in the branches that need them); ``speed_bound`` [m/s] bounds |u| over the revolution: in
+    contact the film load at h_s is at most c max(rate, 0) + M, M = 4.895 eta B |u| / (h_s / R), so
+    where the dry force exceeds that bound the film is not evaluated (Exudyn evaluates only the branch
+    taken).
     """
     zero = esym.Real(0.0)
     dry = symbolic_elastic_force(esym, law, approach) + law.damping * approach_rate
-    bound = law.damping * esym.max(approach_rate, zero) + law._martin_at_handover * float(speed_bound)
+    # the dry law decides alone where Q(delta) + c rate > c max(rate, 0) + M, i.e. Q(delta) > M + c max(-rate, 0):
+    # tested on the approach through the explicit compliance delta(Q) = Q / k + c_h Q^0.9, so that the
+    # Hertz inversion is recorded (and evaluated) once per branch
+    needed = esym.max(-approach_rate, zero) * law.damping + law._martin_at_handover * float(speed_bound)
+    threshold = needed * (1.0 / law.local_stiffness) + esym.pow(needed, 0.9) * law._hertz_coefficient
     in_contact = esym.IfThenElse(
-        dry > bound, dry,
+        approach > threshold, dry,
         esym.max(dry, symbolic_film_force(esym, law, zero, approach_rate, radius, entrainment_speed)))
     apart = symbolic_film_force(esym, law, -approach, approach_rate, radius, entrainment_speed)
     return esym.IfThenElse(approach > zero, in_contact, apart)

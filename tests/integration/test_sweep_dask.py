@@ -234,7 +234,7 @@ def test_float_onset_matches_brute_force_scan(client, tmp_path):
     runs = len(sweep.read_records(tmp_path))
     rerun = sweep_analysis.find_float_onset("gx160_ohv", 4000.0, 12000.0, tmp_path,
                                             overrides={"spring.preload": 30.0}, tolerance_rpm=10.0,
-                                            simulate=rigid_chain, scheduler=client)
+                                            simulate=rigid_chain, scheduler=client, strategy="full")
     assert rerun == onset and len(sweep.read_records(tmp_path)) == runs  # all taken from the results folder
     serial = sweep_analysis.find_float_onset("gx160_ohv", 4000.0, 12000.0, tmp_path,
                                              overrides={"spring.preload": 30.0}, tolerance_rpm=10.0,

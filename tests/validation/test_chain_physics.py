@@ -96,8 +96,10 @@ def test_undamped_free_vibration_conserves_energy():
     params = _undamped(engines.get())
     # on the base circle the cam is a fixed flat: throw the tappet side up into the lash and the valve
     start_velocity = np.array([0.6, 0.6, 0.6, 0.0])
+    # no oil: the squeeze film and the bore's oil dissipate, like the contact damping set to zero above
+    dry = {"contact_options": {"separated_film": False}, "bore_damping": 0.0}
     results = vtmodel.simulate(params, engine_speed_rpm=600.0, revolutions=0.12, gravity=0.0,
-                               initial_velocities=start_velocity)
+                               initial_velocities=start_velocity, **dry)
     assert np.all(results.cam_lift == 0.0)
     assert results.valve_lift.max() > 20e-6  # the valve is knocked off its seat
     assert results.cam_contact_closed.sum() > 0 and results.tip_contact_closed.sum() > 0
@@ -105,7 +107,7 @@ def test_undamped_free_vibration_conserves_energy():
     drift = np.max(np.abs(energy - energy[0])) / energy[0]
     assert drift < 5e-4, f"energy drift {drift:.2e}"
     tight = vtmodel.simulate(params, engine_speed_rpm=600.0, revolutions=0.12, gravity=0.0,
-                             initial_velocities=start_velocity, tolerance=1e-10)
+                             initial_velocities=start_velocity, tolerance=1e-10, **dry)
     energy = mechanical_energy(params, tight)
     drift = np.max(np.abs(energy - energy[0])) / energy[0]
     assert drift < 2e-6, f"energy drift {drift:.2e} at rtol 1e-10"
