@@ -18,7 +18,10 @@ so even without a single error-control step a revolution needs end_time omega_ma
 default row's cost per step.
 
 Rows:
-  default            symbolic (C++) cam contact with the driven cam coordinate, DOPRI5, step bound 2/omega_max
+  default            symbolic (C++) cam contact with the driven cam coordinate, DOPRI5, step bound 2/omega_max;
+                     the open gap keeps its oil film and the tappet bore its viscous shear
+  no oil film        the default without the oil in the open gap and the bore (the dry law of before; its errors
+                     against the reference are the oil's effect, not an integration error)
   python cam         the same with the cam contact as a Python user function (the law's evaluate)
   0.02 deg           the default with the step bound of the first version (0.02 deg of cam)
   dopri5 loose       DOPRI5 with the step bound 3/omega_max (stability limit 3.3) and tolerance 1e-6
@@ -43,6 +46,7 @@ from vtmodel import engines
 
 ROWS = (
     ("default", {}),
+    ("no oil film", {"contact_options": {"separated_film": False}, "bore_damping": 0.0}),
     ("python cam", {"symbolic_cam": False}),
     ("0.02 deg", {"step_angle": math.radians(0.02)}),
     ("dopri5 loose", {"step_fraction": 3.0, "tolerance": 1e-6}),
@@ -97,17 +101,21 @@ def main(argv=None):
     print(f"{'row':12s} {'solve':>9s} {'total':>9s} {'steps':>7s} {'us/step':>8s} {'RTF solve':>9s} "
           f"{'RTF total':>9s}   {'F max':>8s} {'F rms':>8s} {'v max':>8s} {'lift max':>8s} {'F peak':>9s}  cam contact")
     per_step = None
+    solves = {}
     for label, options in ROWS:
         wall, results = _best(params, {**base, **options}, args.repeat)
         statistics = results.metadata["statistics"]
         solve, steps = statistics["wall_time"], statistics["steps"]
         per_step = per_step or solve / steps
+        solves[label] = solve
         e = _errors(results, reference)
         print(f"{label:12s} {solve * 1e3:7.1f}ms {wall * 1e3:7.1f}ms {steps:7d} {solve / steps * 1e6:8.2f} "
               f"{simulated / solve:9.3f} {simulated / wall:9.3f}   {e['force max']:8.1e} {e['force rms']:8.1e} "
               f"{e['velocity max']:8.1e} {e['lift max']:8.1e} {e['sampled peak']:+9.1e}  {statistics['cam_contact']}")
     print("RTF = simulated time / wall time (> 1: faster than real time); errors at each run's samples against the "
           "reference, relative to its peaks; F peak: difference of the sampled peak force")
+    print(f"cost of the oil film in the open gap: {solves['default'] / solves['no oil film']:.2f} x the solve "
+          "without it (symbolic, C++)")
     fewest = math.ceil(simulated * omega_max / 3.3)
     print(f"DOPRI5 stability bound: at least {fewest} steps (3.3 / omega_max), {fewest * per_step * 1e3:.1f} ms at "
           f"the default's {per_step * 1e6:.2f} us/step, RTF <= {simulated / (fewest * per_step):.2f} without any "

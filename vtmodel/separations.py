@@ -315,9 +315,10 @@ def rest_film_gap(law, model, cam_speed, cam_lift, cam_curvature, kinematic_lift
     """Gap [m] at which the oil's rolling load carries the follower side's weight, on the base circle.
 
     The follower rides on this film at rest (Martin: 4.895 eta |u| R B / h = W, less the handover film
-    h_s that the approach counts from); cam-tappet separations are counted beyond it.  Zero for a law
-    without an oil film, where the cam lifts the valve (the contact then carries the spring) and where
-    the weight does not press the follower on the cam (bucket).
+    h_s that the approach counts from); cam-tappet separations are counted beyond it.  Zero off the base
+    circle (on the ramps and the event the contact carries inertia and spring loads, and its film is
+    thinner), for a law without an oil film and where the weight does not press the follower on the
+    cam (bucket).
 
     Parameters
     ----------
@@ -338,4 +339,5 @@ def rest_film_gap(law, model, cam_speed, cam_lift, cam_curvature, kinematic_lift
     radius = model.base_radius + s + d2s
     speed = 0.5 * cam_speed * np.abs(radius + d2s)
     film = MARTIN_COEFFICIENT * law.viscosity * speed * radius * law.width / weight
-    return np.where(np.asarray(kinematic_lift) > 0.0, 0.0, np.maximum(film - law.handover_coefficient * radius, 0.0))
+    on_base_circle = (s <= 0.0) & (np.asarray(kinematic_lift) <= 0.0)
+    return np.where(on_base_circle, np.maximum(film - law.handover_coefficient * radius, 0.0), 0.0)

@@ -110,7 +110,9 @@ def test_exudyn_chain_agrees_with_independent_solve_ivp_within_one_percent():
     omega = rpm * math.pi / 60.0
     start = math.radians(-85.0)
     revolutions = 175.0 / 360.0
-    results = vtmodel.simulate(params, engine_speed_rpm=rpm, revolutions=revolutions, start_angle=start)
+    # the reference writes the dry chain: no oil in the open cam-tappet gap, none in the tappet bore
+    results = vtmodel.simulate(params, engine_speed_rpm=rpm, revolutions=revolutions, start_angle=start,
+                               contact_options={"separated_film": False}, bore_damping=0.0)
     rhs, z_rest = pushrod_chain_rhs(params, omega, start)
     y0 = np.zeros(8)
     y0[3] = z_rest
