@@ -90,7 +90,7 @@ class RunSummary:
             f"(mean friction torque {self.mean_friction_torque * 1e3:.2f} N mm)",
             f"valve seating velocity      {self.valve_seating_velocity:+.3f} m/s (negative: closing)",
             f"cam control of the train    {verdict}; {onset}",
-            f"separations                 {'none' if not self.events else ''}",
+            f"separations                 {'none' if not self.events else 'by kind:'}",
             *self.event_lines(),
         ]
 

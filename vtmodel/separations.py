@@ -4,8 +4,8 @@ Kinds (:data:`EVENT_KINDS`):
 
 ``follower_jump``
     Cam and tappet apart (the gap beyond the oil film the follower rides on exceeds
-    ``SeparationThresholds.gap``) while the cam lifts the valve (kinematic lift > 0) and the valve is
-    off its seat, outside the lash take-up window: the cam has lost control of the follower.
+    ``SeparationThresholds.gap``), starting while the cam lifts the valve (kinematic lift > 0) and the
+    valve is off its seat, outside the lash take-up window: the cam has lost control of the follower.
 ``valve_float``
     The valve leads its kinematic path (the lift the cam commands, :func:`kinematic_valve_lift`) by
     more than ``SeparationThresholds.float_lead``, starting while the cam lifts it: the spring no longer
@@ -17,16 +17,17 @@ Kinds (:data:`EVENT_KINDS`):
     angle after the lash closes (the kinematic valve lift turns positive): the rebound of the take-up
     impact.
 ``base_circle_hop``
-    Cam and tappet apart while the cam does not lift the valve (kinematic lift <= 0: the valve on its
-    seat, or bouncing on it, which ``valve_state`` tells): the unloaded follower group thrown off its
-    rest, flying within the lash.  With the lash at the cam, also the bucket off the valve tip with the
-    valve seated.
+    Cam and tappet apart, starting while the cam does not lift the valve (kinematic lift <= 0: the
+    valve on its seat, or bouncing on it, which ``valve_state`` tells) or with the valve still seated:
+    the unloaded follower group thrown off its rest, flying within the lash.  With the lash at the cam,
+    also the bucket off the valve tip with the valve seated.
 ``tip_separation``
     The valve off its rocker (or bucket) while off its seat, neither floating nor in the take-up window
     (e.g. the rocker leaving the valve as it lands).
 
-Each event carries its largest gap, its start and end cam angle and time, and the state of the valve
-during it (``"seated"``, ``"off_seat"`` or ``"both"``).  The thresholds are one
+An event keeps the kind it has at its start to its end (a jump that lasts into the base circle is a
+jump).  Each event carries its largest gap, its start and end cam angle and time, and the state of the
+valve during it (``"seated"``, ``"off_seat"`` or ``"both"``).  The thresholds are one
 :class:`SeparationThresholds`, shared by the run's event detection, the scenario summary, the sweep
 and the float-onset search (:data:`DEFAULT_THRESHOLDS`).
 
@@ -246,12 +247,16 @@ def detect_events(time, angle, cam_gap, tip_gap, valve_lift, kinematic_lift, thr
         _, start_angle = _crossing(time, angle, kinematic_lift, index)
         takeup |= (angle >= start_angle) & (angle <= start_angle + thresholds.takeup_angle)
 
-    def split_by_start(mask):
-        """(mask of the intervals starting in the take-up window, mask of the others)."""
-        early, late = np.zeros_like(mask), np.zeros_like(mask)
+    def by_start(mask, *rules):
+        """Masks of the intervals of ``mask`` split by the first rule (a boolean array) true at their start;
+        an interval keeps the kind of its start to its end (a jump that lasts into the base circle is a jump)."""
+        out = [np.zeros_like(mask) for _ in rules]
         for start, stop in _intervals(mask):
-            (early if takeup[start] else late)[start:stop] = True
-        return early, late
+            for index, rule in enumerate(rules):
+                if rule[start]:
+                    out[index][start:stop] = True
+                    break
+        return out
 
     cam_apart = cam_gap > level
     if cam_engaged is not None:
@@ -265,13 +270,14 @@ def detect_events(time, angle, cam_gap, tip_gap, valve_lift, kinematic_lift, thr
             floating[start:stop] = False
     add("valve_float", floating, ahead, thresholds.float_lead)
 
-    cam_takeup, cam_late = split_by_start(cam_apart & driven)
-    add("follower_jump", cam_late & off_seat, cam_gap, level)
+    everywhere = np.ones_like(off_seat)
+    cam_takeup, cam_jump, cam_hop = by_start(cam_apart, driven & takeup, driven & off_seat, everywhere)
+    add("follower_jump", cam_jump, cam_gap, level)
     add("lash_takeup_bounce", cam_takeup, cam_gap, level)
-    tip_takeup, tip_other = split_by_start(tip_apart & off_seat & ~floating)
+    add("base_circle_hop", cam_hop, cam_gap, level)
+    tip_takeup, tip_other = by_start(tip_apart & off_seat & ~floating, takeup, everywhere)
     add("lash_takeup_bounce", tip_takeup, tip_gap, level)
     add("tip_separation", tip_other, tip_gap, level)
-    add("base_circle_hop", (cam_apart & ~driven) | (cam_late & ~off_seat), cam_gap, level)
     if lash_at_cam:
         add("base_circle_hop", tip_apart & ~off_seat, tip_gap, level)
 
@@ -292,8 +298,8 @@ def quasi_static_jump_onset(params, gravity: float = 9.81) -> float:
     side's weight, and the referred inertia M omega^2 s'' with M the sum of the referred masses
     (valve with a third of the spring).  Where s'' < 0 and the valve is open the force reaches zero at
     omega^2 = (r F_spring + W) / (M (-s'')); the smallest over the event is the estimate (Norton 2009,
-    Cam Design and Manufacturing Handbook, ch. 10).  The elasticity of the train is neglected: the
-    dynamic onset lies below it.
+    Cam Design and Manufacturing Handbook, ch. 10).  The elasticity and damping of the train are
+    neglected: the dynamic onset of the default engine (6730 +- 20 rpm) lies 1 % above the 6668 rpm here.
     """
     from .chain import build_chain_model
 

@@ -25,9 +25,9 @@ def test_idle_speeds_report_no_jump_or_float(rpm):
     kinds = {e.kind for e in results.events}
     assert not kinds & {"follower_jump", "valve_float"}
     assert not DEFAULT_THRESHOLDS.loses_control(results.events)
-    for event in results.events_of("base_circle_hop"):  # what the old taxonomy called jumps: valve seated
-        assert event.valve_state == "seated"
-        assert event.max_gap < engines.get().valve.lash  # within the lash
+    hops = results.events_of("base_circle_hop")  # what the old taxonomy called jumps
+    assert hops and all(event.valve_state in ("seated", "both") for event in hops)  # seated, or landing
+    assert all(event.max_gap < engines.get().valve.lash for event in hops)  # within the lash
     assert results.valve_seating_velocity < 0.0  # closing: negative, everywhere
 
 
