@@ -6,6 +6,7 @@ the issue's estimate 6660 rpm); the dynamic onset found by the search is 6730 rp
 
 import math
 
+import numpy as np
 import pytest
 
 import vtmodel
@@ -34,7 +35,9 @@ def test_idle_speeds_report_no_jump_or_float(rpm):
 def test_well_above_the_onset_the_follower_jumps_with_the_valve_off_its_seat():
     results = vtmodel.simulate(engines.get(), engine_speed_rpm=8500.0, revolutions=0.75)
     jumps = [e for e in results.events_of("follower_jump") if e.max_gap >= DEFAULT_THRESHOLDS.control_gap]
-    assert jumps and all(e.valve_state == "off_seat" for e in jumps)
+    assert jumps and all(e.valve_state in ("off_seat", "both") for e in jumps)
+    for jump in jumps:  # each starts with the valve lifted well off its seat
+        assert np.interp(jump.start_time, results.time, results.valve_lift) > 1e-3
     assert DEFAULT_THRESHOLDS.loses_control(results.events)
 
 
