@@ -175,7 +175,7 @@ class CamContactLaw:
         symbolic = owner("symbolic_forces")
         return symbolic is not CamContactLaw and issubclass(symbolic, owner("evaluate"))
 
-    def symbolic_forces(self, esym, approach, approach_rate):
+    def symbolic_forces(self, esym, approach, approach_rate, kinematics=None):
         """The forces of :meth:`evaluate` as Exudyn symbolic expressions (optional).
 
         Parameters
@@ -184,6 +184,10 @@ class CamContactLaw:
             ``exudyn.symbolic``.
         approach, approach_rate : exudyn.symbolic.Real
             Symbolic approach [m] and its rate [m/s] (cheap to reference repeatedly).
+        kinematics : tuple, optional
+            ``(radius_of_curvature, entrainment_speed, speed_bound)`` for a law with ``has_film``: Rc [m]
+            and u [m/s] as expressions of time or floats, and a bound of |u| [m/s] over the run (the
+            chain passes it only to such laws).
 
         Returns
         -------
@@ -269,8 +273,8 @@ class HertzContact(CamContactLaw):
                                      "> 0 with an oil film (the handover film is where the squeeze damping "
                                      "equals it)")
             self.handover_coefficient = handover_film_coefficient(self.viscosity, self.width, self.damping)
-            # Martin's load at the handover film, per unit |u|: 4.895 eta |u| R B / (h_s/R R)
-            self._martin_at_handover = MARTIN_COEFFICIENT * self.viscosity * self.width / self.handover_coefficient
+            #: Martin's load at the handover film per unit |u| [N s/m]: 4.895 eta R B / h_s, independent of R
+            self.rolling_load_at_handover = MARTIN_COEFFICIENT * self.viscosity * self.width / self.handover_coefficient
         self.allows_tension = self.viscosity is not None
 
     @property
@@ -328,6 +332,7 @@ class HertzContact(CamContactLaw):
 
     def evaluate(self, time, cam_angle, approach, approach_rate, radius_of_curvature,
                  entrainment_speed, sliding_speed, width):
+        """Dry law, or with the oil film :meth:`lubricated_force` (Rc <= 0, i.e. not given: the dry law)."""
         if self.viscosity is None or not radius_of_curvature > 0.0:
             if approach <= 0.0:
                 return 0.0, 0.0

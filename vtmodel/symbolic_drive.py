@@ -323,7 +323,7 @@ def symbolic_lubricated_force(esym, law, approach, approach_rate, radius, entrai
     # the dry law decides alone where Q(delta) + c rate > c max(rate, 0) + M, i.e. Q(delta) > M + c max(-rate, 0):
     # tested on the approach through the explicit compliance delta(Q) = Q / k + c_h Q^0.9, so that the
     # Hertz inversion is recorded (and evaluated) once per branch
-    needed = esym.max(-approach_rate, zero) * law.damping + law._martin_at_handover * float(speed_bound)
+    needed = esym.max(-approach_rate, zero) * law.damping + law.rolling_load_at_handover * float(speed_bound)
     threshold = needed * (1.0 / law.local_stiffness) + esym.pow(needed, 0.9) * law._hertz_coefficient
     in_contact = esym.IfThenElse(
         approach > threshold, dry,
