@@ -299,3 +299,33 @@ def test_a_failing_stress_stream_warns_and_the_fields_are_mapped_again():
     with pytest.warns(RuntimeWarning, match="stress maps made during the run failed"):
         fields = vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=law, revolutions=1.0).fields
     assert fields["stress_x"].size == 120 and np.all(np.isfinite(fields["stress_tau1_max"]))
+
+
+def test_scenario_summary_and_sweep_agree_on_the_events_of_a_coupled_run(rated):
+    """The same coupled run through the scenario summary and the sweep summary: the same events (kind, start,
+    gap, valve state), the same verdict and the same (negative) seating velocity; no jump or float at 3600 rpm."""
+    from vtmodel import sweep_analysis
+
+    params, _, results = rated
+    summary = summarise(results)
+    swept = sweep_analysis.summarize_results(results, params=params, engine_speed_rpm=3600.0)
+    assert [(e.kind, e.start_angle, e.max_gap, e.valve_state) for e in summary.events] == [
+        (e["kind"], e["start_angle"], e["max_gap"], e["valve_state"]) for e in swept["events"]]
+    assert {line.split()[0]: int(line.split()[1]) for line in summary.event_lines()} == swept["event_counts"]
+    assert summary.loses_control is swept["loses_control"] is False
+    assert summary.valve_seating_velocity == pytest.approx(swept["seating_velocity"], rel=1e-12)
+    assert summary.valve_seating_velocity < 0.0
+    assert summary.jump_onset_estimate_rpm == pytest.approx(6668.0, rel=1e-3)
+    assert not {e.kind for e in summary.events} & {"follower_jump", "valve_float"}
+
+
+def test_the_ehl_law_keeps_the_oil_of_the_open_gap(rated):
+    """The EHL law takes its normal force from the dry law with its film: the same force while apart
+    (1e-12), and the follower rides on the rest film on the base circle."""
+    params, law, results = rated
+    assert law.has_film and law.allows_tension
+    for approach, rate in ((-5e-6, 0.1), (-30e-6, -0.2), (2e-6, 0.05)):
+        expected = law.dry.evaluate(0.0, 0.0, approach, rate, 0.012, 0.9, 0.0, law.width)[0]
+        assert law.evaluate(0.0, 0.0, approach, rate, 0.012, 0.9, 0.0, law.width)[0] == pytest.approx(
+            expected, rel=1e-12)
+    assert 10e-6 < results.cam_rest_gap.max() < 60e-6
