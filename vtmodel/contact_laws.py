@@ -271,7 +271,7 @@ class HertzContact(CamContactLaw):
             if not self.damping > 0.0:
                 raise ParameterError("HertzContact.damping", damping, "N s/m",
                                      "> 0 with an oil film (the handover film is where the squeeze damping "
-                                     "equals it)")
+                                     "equals it); without damping use contact_options={'separated_film': False}")
             self.handover_coefficient = handover_film_coefficient(self.viscosity, self.width, self.damping)
             #: Martin's load at the handover film per unit |u| [N s/m]: 4.895 eta R B / h_s, independent of R
             self.rolling_load_at_handover = MARTIN_COEFFICIENT * self.viscosity * self.width / self.handover_coefficient
