@@ -13,24 +13,27 @@ For N = 256, 512 and 1024 nodes it prints
 Targets (issue 3): steady at N = 512 under 0.25 s; a transient step at N = 256
 under 2 ms; step cost growing no faster than N^1.3.
 
-Run: ``python benchmarks/ehl.py``.  BLAS is limited to one thread (set before
-numpy is imported) because the matrices are small and threads only add noise.
+Threads: the solvers limit BLAS to one thread themselves (:mod:`contact.threads`);
+the last lines compare the same workload run as a plain script (no thread
+variable in the environment) against ``OPENBLAS_NUM_THREADS=1`` set before numpy
+loads, and against the limiter switched off, each in its own subprocess.
+
+Run: ``python benchmarks/ehl.py``.
 """
 
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
+import time
+from pathlib import Path
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-os.environ.setdefault("MKL_NUM_THREADS", "1")
+import numpy as np
 
-import time  # noqa: E402
-
-import numpy as np  # noqa: E402
-
-from contact.ehl import TransientLineContact, moes_central_film, moes_parameters, solve_steady  # noqa: E402
-from contact.rheology import Lubricant  # noqa: E402
+from contact.ehl import TransientLineContact, moes_central_film, moes_parameters, solve_steady
+from contact.rheology import Lubricant
+from contact.threads import THREAD_ENVIRONMENT
 
 REDUCED_MODULUS = 2.3e11  # [Pa] steel on steel
 RADIUS = 0.01  # [m]
@@ -99,6 +102,48 @@ def main():
     print()
     print(f"Transient step cost grows as N^{slope:.2f} over N = {NODES[0]}..{NODES[-1]}"
           f" ({STEPS} steps of {DT:g} s per N, the LU refreshes included).")
+    print()
+    threading_comparison()
+
+
+#: Workload of the threading comparison: a steady solve at N = 512 and the cam-like sequence at N = 256.
+_WORKLOAD = """
+import sys, time
+sys.path.insert(0, {root!r})
+if {unlimited}:
+    from contact.threads import set_solver_blas_threads
+    set_solver_blas_threads(None)
+import benchmarks.ehl as bench
+best = float("inf")
+for _ in range(3):
+    start = time.perf_counter()
+    bench.solve_steady(bench.LOAD, bench.RADIUS, bench.REDUCED_MODULUS, bench.SPEED, bench.OIL, nodes=512)
+    bench.transient_figures(256)
+    best = min(best, time.perf_counter() - start)
+print(best)
+"""
+
+
+def _workload_time(env_threads, unlimited=False):
+    env = {k: v for k, v in os.environ.items() if k not in THREAD_ENVIRONMENT}
+    if env_threads is not None:
+        env["OPENBLAS_NUM_THREADS"] = env["OMP_NUM_THREADS"] = env["MKL_NUM_THREADS"] = str(env_threads)
+    code = _WORKLOAD.format(root=str(Path(__file__).resolve().parents[1]), unlimited=unlimited)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    return float(out.stdout.split()[-1])
+
+
+def threading_comparison():
+    """Plain script against an environment-limited one (two subprocesses; best of 3 in each)."""
+    plain = limited = unlimited = np.inf
+    for _ in range(2):  # interleaved rounds: the machine's load drifts
+        plain = min(plain, _workload_time(None))
+        limited = min(limited, _workload_time(1))
+        unlimited = min(unlimited, _workload_time(None, unlimited=True))
+    print("BLAS threads (steady N = 512 + 200 transient steps at N = 256, best of 6, separate processes):")
+    print(f"  plain script (library limits BLAS itself): {plain:.3f} s")
+    print(f"  OPENBLAS_NUM_THREADS=1 in the environment: {limited:.3f} s  (plain / limited = {plain / limited:.2f})")
+    print(f"  limiter switched off (default BLAS threads): {unlimited:.3f} s  (x{unlimited / limited:.2f})")
 
 
 if __name__ == "__main__":

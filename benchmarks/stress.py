@@ -7,15 +7,14 @@ Prints the measured times and the harmonic plan; never asserts a timing.
 
 The field is EHL-like (Hertz dome, pressure spike near the outlet, surface shear
 with non-zero ends) on a uniform 512-node grid from -4 b to 1.5 b; the map spans
-|x| <= 2 b and 0 <= y <= 3 b (the surface row included).  BLAS threads default to
-one: the matrix products are small enough that thread start-up and contention on a
-busy machine cost more than they gain.
+|x| <= 2 b and 0 <= y <= 3 b (the surface row included).  The stress functions run
+on one BLAS thread by themselves (:mod:`contact.threads`); ``--threads`` chooses
+another count inside them.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import time
 
 
@@ -23,15 +22,16 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=20)
     parser.add_argument("--tolerance", type=float, default=1e-3)
-    parser.add_argument("--threads", type=int, default=1, help="BLAS threads (set before numpy loads)")
+    parser.add_argument("--threads", type=int, default=1, help="BLAS threads inside the stress functions")
     args = parser.parse_args(argv)
-    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(name, str(args.threads))
 
     import numpy as np
 
     from contact.subsurface import harmonic_plan, stress_field
     from contact.subsurface_cycle import stress_maps, summarize_maps
+    from contact.threads import set_solver_blas_threads
+
+    set_solver_blas_threads(args.threads)
 
     b, p_hertz = 30e-6, 0.8e9
     x = np.linspace(-4 * b, 1.5 * b, 512)
@@ -55,7 +55,7 @@ def main(argv=None):
     with_summary = (time.perf_counter() - start) * 1e3
 
     print("subsurface stress map 200 x 100 from a 512-node field "
-          f"(BLAS threads {os.environ['OPENBLAS_NUM_THREADS']})")
+          f"(BLAS threads {args.threads} inside the stress functions)")
     print(f"  plan: L = {plan.half_period / b:.1f} b, up to {plan.harmonics} harmonics, "
           f"FFT = {plan.uses_fft}, error estimate {plan.error_estimate / plan.reference_stress:.1e} p_ref")
     print(f"  stress_field: median {np.median(times):.1f} ms, min {times.min():.1f} ms, "

@@ -40,8 +40,10 @@ Design choices of the transient solver (for the multibody coupling)
   (film + asperity = applied); where the film collapses (u ~ 0 under load)
   the mean-plane separation may become negative down to -4 sigma, with a
   regularised positive flow film (see ReynoldsSystem.flow_film).
-* BLAS threads only add overhead at these sizes: run with
-  OPENBLAS_NUM_THREADS=1 (or the MKL equivalent) for the best step times.
+* BLAS threads only add overhead at these sizes: the solves run with one
+  BLAS thread for their duration (:mod:`contact.threads`; a user's own
+  OPENBLAS_NUM_THREADS / OMP_NUM_THREADS / threadpool_limits setting wins,
+  and :func:`contact.threads.set_solver_blas_threads` overrides it).
   A contact object is not thread-safe (scratch buffers); separate objects are
   independent.
 
@@ -78,6 +80,7 @@ from .elasticity import hertz_half_width
 from .errors import ContactSolverError, ParameterError
 from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
 from .rheology import Lubricant
+from .threads import limits_blas_threads
 
 __all__ = ["LineContactSolution", "TransientLineContact", "solve_steady", "transient_grid", "moes_central_film",
            "moes_parameters", "moes_dimensionless_film", "martin_load", "rigid_squeeze_load",
@@ -297,6 +300,7 @@ def _steady_discrete(system: ReynoldsSystem, load, h_est, b, curvature, kappa_u,
     return result, iterations
 
 
+@limits_blas_threads
 def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lubricant, *, rigid=False,
                  nodes=None, domain=None, sliding_speed=0.0, surfaces=None, tolerance=1e-8,
                  max_iterations=80) -> LineContactSolution:
@@ -465,6 +469,7 @@ class TransientLineContact:
             raise ContactSolverError("TransientLineContact used before initialise()")
 
     # ------------------------------------------------------------ set-up
+    @limits_blas_threads
     def initialise(self, radius, entrainment_speed, *, load_per_length=None, h0=None,
                    sliding_speed=0.0) -> LineContactSolution:
         """Set the grid, the scales and the initial film.
@@ -540,6 +545,7 @@ class TransientLineContact:
         return self.system.mass(result.P, result.evaluation.film)
 
     # ------------------------------------------------------------ re-gridding
+    @limits_blas_threads
     def regrid(self, *, domain=None, nodes=None) -> LineContactSolution:
         """Move the committed state to a new uniform grid (other extent and/or node count).
 
@@ -606,6 +612,7 @@ class TransientLineContact:
             self.workspace = Workspace()
 
     # ------------------------------------------------------------ stepping
+    @limits_blas_threads
     def step(self, dt, *, radius, entrainment_speed, sliding_speed=0.0, load_per_length=None, h0=None,
              commit=True) -> LineContactSolution:
         """Advance by ``dt`` and return the solution at the new time.

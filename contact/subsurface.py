@@ -64,6 +64,7 @@ import scipy.fft
 
 from .errors import ParameterError
 from .hertz_stress import _field_points, hertz_line_stress, uniform_strip_stress
+from .threads import limits_blas_threads
 from .validation import finite_array, in_range, positive
 
 __all__ = [
@@ -517,6 +518,7 @@ def harmonic_plan(x, p, tau, X, Y, *, half_period=None, harmonics=None, toleranc
                         image_error=plan.image_error, truncation_error=worst)
 
 
+@limits_blas_threads
 def stress_field(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance=1e-3):
     """Plane-strain stresses in the tappet from sampled surface pressure and shear.
 

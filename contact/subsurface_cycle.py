@@ -31,6 +31,7 @@ import numpy as np
 from .errors import ParameterError
 from .subsurface import stress_field
 from .subsurface_steps import stress_fields_on_grid
+from .threads import limits_blas_threads
 from .validation import finite_array, in_range
 
 __all__ = [
@@ -122,6 +123,7 @@ def _axis(field, values, unit, *, non_negative=False):
     return array
 
 
+@limits_blas_threads
 def stress_maps(x, p, tau, x_map, depths, *, poisson_ratio=0.3, half_period=None, harmonics=None,
                 tolerance=1e-3):
     """Stress maps under one EHL field by the harmonic method.
@@ -409,6 +411,7 @@ def _workers(workers, steps):
     return max(1, min(int(workers), steps))
 
 
+@limits_blas_threads
 def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_ratio=0.3,
                  map_size=(200, 100), half_period=None, harmonics=None, tolerance=1e-3, workers=None):
     """Per-step stress summary and cycle durability quantities from stored EHL fields.

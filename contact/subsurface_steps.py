@@ -42,6 +42,7 @@ from .subsurface import (
     _half_period,
     _loads,
 )
+from .threads import limits_blas_threads
 from .validation import finite_array, in_range, positive
 
 __all__ = ["stress_fields_on_grid"]
@@ -190,6 +191,7 @@ def _surface_rows(x, p, tau, x_map):
     return np.stack([sigma_x, -p_s, -tau_s], axis=1)
 
 
+@limits_blas_threads
 def stress_fields_on_grid(x, p, tau, x_map, depths, *, half_period=None, harmonics=None, tolerance=1e-3,
                           step_block=STEP_BLOCK, workers=1):
     """sigma_x, sigma_y, tau_xy of many load steps on one tensor grid, by the harmonic method.

@@ -6,14 +6,9 @@ short version, ``--out DIR`` chooses the output folder (default ``output/gx160_o
 
 from __future__ import annotations
 
-import os
 import sys
 
-# The EHL's matrices are small (N = 256): BLAS threads only compete for the cores (5 % slower, 1.6x the CPU
-# measured on 2 cores). Set before numpy is imported; an explicit setting by the user wins.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
-from vtmodel.scenario import scenario_main  # noqa: E402 (after the thread setting)
+from vtmodel.scenario import scenario_main
 
 ENGINE = "gx160_ohv"
 #: The paper's Fig. 5(b) shows three engine speeds; idle, mid and rated of this engine class.

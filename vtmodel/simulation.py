@@ -50,6 +50,7 @@ import numpy as np
 
 from contact import validation as check
 from contact.errors import ParameterError, SimulationError
+from contact.threads import limits_blas_threads
 
 from .cam import derived
 from .chain import CamDrive, add_chain_to_exudyn, build_chain_model, cam_table
@@ -69,6 +70,7 @@ CAM_DRIVE_TOLERANCE = 1.0e-8
 second-order fixed-step integrators)."""
 
 
+@limits_blas_threads
 def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=None, contact_options=None,
              integrator="dopri5", step_angle=None, output_angle=None, start_angle=-math.pi, tolerance=1e-7,
              solution_file=None, separation_threshold=SEPARATION_THRESHOLD, float_threshold=FLOAT_THRESHOLD,
