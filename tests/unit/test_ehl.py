@@ -159,7 +159,7 @@ def test_uninitialised_and_u_zero_initialisation():
 
 def test_failure_raises_contact_solver_error_with_state(monkeypatch, transient):
     """A Newton failure at every substep level ends in ContactSolverError carrying inputs and state."""
-    import contact.ehl as ehl_module
+    import contact.ehl_transient as ehl_module
     from contact.reynolds import NewtonFailure
 
     def failing(*args, **kwargs):

@@ -1,0 +1,393 @@
+"""Transient EHL line contact marched in time (:class:`TransientLineContact`; see :mod:`contact.ehl`)."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+from . import validation as check
+from .ehl_setup import (
+    ELASTIC_MIN_INLET,
+    RIGID_INLET,
+    TRANSIENT_HALF_LENGTH,
+    _check_domain,
+    _check_lubricant,
+    _check_nodes,
+    _check_surfaces,
+    _ensure_finite,
+    _film_estimate,
+    _grid,
+    _steady_discrete,
+)
+from .ehl_solution import LineContactSolution, build_solution
+from .elasticity import hertz_half_width
+from .errors import ContactSolverError, ParameterError
+from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
+from .threads import limits_blas_threads
+
+__all__ = ["TransientLineContact"]
+
+_SCHEMES = ("bdf2", "euler")
+
+
+class TransientLineContact:
+    """Transient line contact marched in time with an implicit scheme.
+
+    The grid is fixed in physical size (metres) from :meth:`initialise` on;
+    the radius of curvature, the entrainment speed and the load (or h0) may
+    change at every step.  Choose ``domain`` to cover the widest contact of the
+    event on both sides (the inlet swaps ends when u changes sign) and
+    ``nodes`` to resolve the narrowest; :attr:`LineContactSolution.nodes_per_half_width`
+    and ``boundary_pressure_ratio`` report whether a given state is resolved.
+    Resolution: the scheme converges at second order but with a large
+    constant at high load parameter M (the film is a small difference of
+    large deflections).  At a cam nose (R = 2 mm, w = 3e5 N/m, u = 3 m/s,
+    M ~ 60) the film error is -50 % at 15 nodes per Hertz semi-width, -13 %
+    at 30, -5 % at 50 and -2 % at 80; at moderate M (~15) 256 nodes over
+    +-4.5 b are within 1 %.  Below ~15 nodes per semi-width the outlet
+    constriction is under-resolved and a step may end in ContactSolverError.
+    :meth:`regrid` moves the state to another grid when the event requires it
+    (the design choice is a grid fixed in metres, re-gridded on request).
+
+    Parameters
+    ----------
+    reduced_modulus : float
+        E' [Pa].
+    lubricant : Lubricant
+        Rheology.
+    rigid : bool
+        Omit the elastic deflection.
+    nodes : int, optional
+        Number of uniform nodes (default 256).
+    domain : (float, float), optional
+        (x_start, x_end) [m]; default symmetric +-max(4.5 b, 12 a), a = sqrt(2 R h_est),
+        for the state given to :meth:`initialise` (rigid: +-30 a; from h0: +-30 sqrt(2 R h0)).
+    surfaces : Surfaces, optional
+        Greenwood-Tripp roughness (None = smooth surfaces).
+    scheme : str
+        ``"bdf2"`` (variable-step BDF2, backward Euler for the first step and
+        after a step-size jump > 2) or ``"euler"``.
+    tolerance : float
+        Newton tolerance [-].
+    max_iterations : int
+        Newton iteration limit per (sub)step.
+    max_substep_levels : int
+        On failure the step is retried with 2, 4, ... 2^levels substeps.
+    load_stiffness : bool
+        Compute ``load_stiffness`` of every step (one more linear solve per step); False leaves it
+        None in the solutions of :meth:`step` (the coupled chain does not use it).
+    """
+
+    def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
+                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True):
+        self.load_stiffness = bool(load_stiffness)
+        self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
+        self.lubricant = _check_lubricant(lubricant)
+        self.rigid = bool(rigid)
+        self.nodes = _check_nodes(nodes, 256)
+        self._domain_override = _check_domain(domain)
+        self.surfaces = _check_surfaces(surfaces)
+        self.scheme = check.choice("scheme", scheme, _SCHEMES)
+        self.tolerance = check.in_range("tolerance", tolerance, "-", 1e-14, 1e-2)
+        self.max_iterations = int(max_iterations)
+        self.max_substep_levels = int(max_substep_levels)
+        self.system: ReynoldsSystem | None = None
+        self._state: dict | None = None
+        # Cache of LU factors used as the preconditioner (not part of the history).
+        self.workspace = Workspace()
+
+    # ------------------------------------------------------------ properties
+    @property
+    def x(self) -> np.ndarray:
+        """Node positions [m]."""
+        self._require_initialised()
+        return self.system.x
+
+    @property
+    def time(self) -> float:
+        """Time of the committed state [s] (0 at :meth:`initialise`)."""
+        self._require_initialised()
+        return self._state["time"]
+
+    @property
+    def solution(self) -> LineContactSolution:
+        """The committed solution."""
+        self._require_initialised()
+        return self._state["solution"]
+
+    def _require_initialised(self):
+        if self._state is None:
+            raise ContactSolverError("TransientLineContact used before initialise()")
+
+    # ------------------------------------------------------------ set-up
+    @limits_blas_threads
+    def initialise(self, radius, entrainment_speed, *, load_per_length=None, h0=None,
+                   sliding_speed=0.0) -> LineContactSolution:
+        """Set the grid, the scales and the initial film.
+
+        Parameters
+        ----------
+        radius : float
+            R [m].
+        entrainment_speed : float
+            u [m/s].
+        load_per_length : float, optional
+            Start from the steady solution for this load [N/m] (u must be nonzero).
+        h0 : float, optional
+            Start from a rigid gap h0 [m] with no pressure and no deflection (for
+            example at u = 0, where no steady film exists).  Exactly one of
+            ``load_per_length`` and ``h0`` is given.
+        sliding_speed : float
+            u_s [m/s] for the reported friction.
+        """
+        radius = check.positive("radius", radius, "m")
+        speed = check.finite("entrainment_speed", entrainment_speed, "m/s")
+        sliding = check.finite("sliding_speed", sliding_speed, "m/s")
+        if (load_per_length is None) == (h0 is None):
+            raise ParameterError("load_per_length/h0", (load_per_length, h0), "N/m | m", "exactly one given")
+        e_red = self.reduced_modulus
+        lub = self.lubricant
+        if load_per_length is not None:
+            load = check.positive("load_per_length", load_per_length, "N/m")
+            if speed == 0.0:
+                raise ParameterError("entrainment_speed", speed, "m/s",
+                                     "nonzero when starting from a load (use h0= at u = 0)")
+            b = hertz_half_width(load, radius, e_red)
+            a = np.sqrt(2.0 * radius * _film_estimate(load, radius, e_red, speed, lub, self.rigid))
+            length = a if self.rigid else b
+            half = RIGID_INLET * a if self.rigid else max(TRANSIENT_HALF_LENGTH * b, ELASTIC_MIN_INLET * a)
+        else:
+            gap = check.positive("h0", h0, "m")
+            a = np.sqrt(2.0 * radius * gap)
+            length = a
+            half = RIGID_INLET * a
+        domain = self._domain_override or (-half, half)
+        scales = Scales(length=length, radius=radius, reduced_modulus=e_red)
+        self.workspace = Workspace()
+        self.system = ReynoldsSystem(_grid(domain, self.nodes), scales, lub, rigid=self.rigid,
+                                     surfaces=self.surfaces)
+        curvature = scales.radius / (2.0 * radius)
+        if load_per_length is not None:
+            h_est = _film_estimate(load, radius, e_red, speed, lub, self.rigid)
+            try:
+                result, _ = _steady_discrete(self.system, load, h_est, b, curvature,
+                                             scales.kappa_u(lub.eta0, speed), self.tolerance, 80,
+                                             workspace=self.workspace)
+            except NewtonFailure as err:
+                raise ContactSolverError(f"transient initialisation failed: {err}",
+                                         inputs=dict(stage="initialise", radius=radius, entrainment_speed=speed,
+                                                     load_per_length=load), state=err.state) from None
+            mode_value = ("load", load)
+        else:
+            P = np.zeros(self.nodes)
+            H0 = gap / scales.film
+            ev = self.system.evaluate(P, H0, Operating(curvature, 0.0), jacobian=False)
+            result = NewtonResult(P, H0, ev, 0, 0.0, active=np.ones(self.nodes, bool), stiffness=0.0)
+            mode_value = ("h0", gap)
+        q = self._mass(result)
+        solution = build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding)
+        self._state = {"time": 0.0, "q": q, "q_old": None, "dt_old": None, "P": result.P.copy(),
+                       "H0": float(result.H0), "H": result.evaluation.film.copy(), "radius": radius,
+                       "speed": speed, "load": solution.load_per_length, "h0": solution.h0,
+                       "mode": mode_value, "solution": solution, "steps": 0}
+        return solution
+
+    def _mass(self, result: NewtonResult) -> np.ndarray:
+        return self.system.mass(result.P, result.evaluation.film)
+
+    # ------------------------------------------------------------ re-gridding
+    @limits_blas_threads
+    def regrid(self, *, domain=None, nodes=None) -> LineContactSolution:
+        """Move the committed state to a new uniform grid (other extent and/or node count).
+
+        The pressure is interpolated linearly (zero outside the old domain); the
+        film and the nodal mass are rebuilt on the new grid from that pressure,
+        the rigid separation h0 and the current radius, so the new history is
+        consistent with the new discretisation.  The scales and the deflection
+        datum are kept, so h0 keeps its meaning.  The next step uses backward
+        Euler (the older BDF2 level is not carried over).
+
+        Parameters
+        ----------
+        domain : (float, float), optional
+            New (x_start, x_end) [m]; default the current one.
+        nodes : int, optional
+            New node count; default the current one.
+
+        Returns
+        -------
+        LineContactSolution
+            The committed state on the new grid (its load is recomputed there).
+        """
+        self._require_initialised()
+        old = self.system
+        domain = _check_domain(domain) or (float(old.x[0]), float(old.x[-1]))
+        nodes = _check_nodes(nodes, old.nodes)
+        state = self._state
+        system = ReynoldsSystem(_grid(domain, nodes), old.scales, old.lubricant, rigid=old.rigid,
+                                surfaces=old.surfaces)
+        P = np.interp(system.x, old.x, state["P"], left=0.0, right=0.0)
+        P[0] = P[-1] = 0.0
+        curvature = old.scales.radius / (2.0 * state["radius"])
+        ev = system.evaluate(P, state["H0"], Operating(curvature, 0.0), jacobian=False)
+        result = NewtonResult(P, state["H0"], ev, 0, state["solution"].residual,
+                              active=np.zeros(nodes, bool), stiffness=0.0)
+        self.system = system
+        self.workspace = Workspace()
+        solution = build_solution(system, result, radius=state["radius"], speed=state["speed"],
+                                   sliding=state["solution"].sliding_speed, time=state["time"])
+        solution.load_stiffness = state["solution"].load_stiffness
+        w_film, w_asp = system.load(P, ev.asperity)
+        state.update(q=self._mass(result), q_old=None, dt_old=None, P=P, P_old=None, H0_old=None,
+                     H=ev.film.copy(), load=(w_film + w_asp) * old.scales.load, solution=solution)
+        self._domain_override = domain
+        self.nodes = nodes
+        return solution
+
+    # ------------------------------------------------------------ history
+    def snapshot(self) -> dict:
+        """A deep copy of the full history state (restore with :meth:`restore`)."""
+        self._require_initialised()
+        # The discrete system is immutable after initialise() (only scratch buffers), so it is
+        # shared, not copied; the history state is deep-copied.
+        return {"state": copy.deepcopy(self._state), "system": self.system}
+
+    def restore(self, snapshot: dict) -> None:
+        """Return to a state saved by :meth:`snapshot` (the snapshot stays reusable)."""
+        if not isinstance(snapshot, dict) or "state" not in snapshot:
+            raise ParameterError("snapshot", type(snapshot).__name__, "", "a dict from snapshot()")
+        self._state = copy.deepcopy(snapshot["state"])
+        if self.system is not snapshot["system"]:
+            self.system = snapshot["system"]
+            self.nodes = self.system.nodes
+            self.workspace = Workspace()
+
+    # ------------------------------------------------------------ stepping
+    @limits_blas_threads
+    def step(self, dt, *, radius, entrainment_speed, sliding_speed=0.0, load_per_length=None, h0=None,
+             commit=True) -> LineContactSolution:
+        """Advance by ``dt`` and return the solution at the new time.
+
+        Parameters
+        ----------
+        dt : float
+            Time step [s], > 0.
+        radius : float
+            R at the new time [m].
+        entrainment_speed : float
+            u at the new time [m/s] (any sign, zero allowed).
+        sliding_speed : float
+            u_s at the new time [m/s] (friction only).
+        load_per_length : float, optional
+            Load per unit length at the new time [N/m] (h0 is then solved for).
+        h0 : float, optional
+            Rigid separation at the new time [m] (the load is then an output).
+            Exactly one of ``load_per_length`` and ``h0`` is given.
+        commit : bool
+            If False, the history is left untouched (trial evaluation).
+
+        Raises
+        ------
+        ContactSolverError
+            No convergence even with 2^max_substep_levels substeps; carries the
+            inputs and the last iterate.  The stored history is unchanged.
+        """
+        self._require_initialised()
+        dt = check.positive("dt", dt, "s")
+        radius = check.positive("radius", radius, "m")
+        speed = check.finite("entrainment_speed", entrainment_speed, "m/s")
+        sliding = check.finite("sliding_speed", sliding_speed, "m/s")
+        if (load_per_length is None) == (h0 is None):
+            raise ParameterError("load_per_length/h0", (load_per_length, h0), "N/m | m", "exactly one given")
+        if load_per_length is not None:
+            mode = ("load", check.positive("load_per_length", load_per_length, "N/m"))
+        else:
+            mode = ("h0", check.finite("h0", h0, "m"))
+        state = self._state
+        last_error = None
+        total_iterations = 0
+        for level in range(self.max_substep_levels + 1):
+            count = 2**level
+            trial = dict(state)
+            try:
+                for k in range(1, count + 1):
+                    fraction = k / count
+                    sub_radius = state["radius"] + fraction * (radius - state["radius"])
+                    sub_speed = state["speed"] + fraction * (speed - state["speed"])
+                    start = state["load"] if mode[0] == "load" else state["h0"]
+                    sub_value = start + fraction * (mode[1] - start)
+                    trial, result = self._advance(trial, dt / count, sub_radius, sub_speed, (mode[0], sub_value),
+                                                  allow_bdf2=(count == 1))
+                    total_iterations += result.iterations
+                break
+            except NewtonFailure as err:
+                last_error = err
+                total_iterations += err.state.get("iteration", 0)
+        else:
+            raise ContactSolverError(
+                f"transient step failed with up to {2 ** self.max_substep_levels} substeps: {last_error}",
+                inputs=dict(dt=dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
+                            load_per_length=load_per_length, h0=h0, time=state["time"]),
+                state=last_error.state)
+        H_old = state["H"]
+        rate = (result.evaluation.film - H_old) * self.system.scales.film / dt
+        solution = build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding,
+                                   time=state["time"] + dt, film_rate=rate, substeps=count,
+                                   iterations=total_iterations)
+        _ensure_finite(solution, dict(dt=dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
+                                      load_per_length=load_per_length, h0=h0, time=state["time"]))
+        if commit:
+            trial["solution"] = solution
+            trial["mode"] = mode
+            self._state = trial
+        return solution
+
+    def _advance(self, state, dt, radius, speed, mode, *, allow_bdf2):
+        """One implicit (sub)step from ``state``; returns the new state dict and the Newton result."""
+        sc = self.system.scales
+        lub = self.lubricant
+        kappa_t = sc.kappa_t(lub.eta0)
+        use_bdf2 = (self.scheme == "bdf2" and allow_bdf2 and state["q_old"] is not None
+                    and dt / state["dt_old"] <= 2.0)
+        if use_bdf2:
+            omega = dt / state["dt_old"]
+            a0 = (1.0 + 2.0 * omega) / (1.0 + omega)
+            a1 = -(1.0 + omega)
+            a2 = omega**2 / (1.0 + omega)
+            history = kappa_t * (a1 * state["q"] + a2 * state["q_old"]) / dt
+        else:
+            a0 = 1.0
+            history = -kappa_t * state["q"] / dt
+        op = Operating(curvature=sc.radius / (2.0 * radius), kappa_u=sc.kappa_u(lub.eta0, speed),
+                       time_coefficient=kappa_t * a0 / dt, history=history)
+        if mode[0] == "load":
+            op.load = mode[1] / sc.load
+            H0 = state["H0"]
+        else:
+            H0 = mode[1] / sc.film
+        guesses = [(state["P"], H0)]
+        if state.get("P_old") is not None and state["dt_old"]:
+            # First try a linear extrapolation of the history (projected on P >= 0).
+            ratio = dt / state["dt_old"]
+            P_guess = np.maximum(state["P"] + ratio * (state["P"] - state["P_old"]), 0.0)
+            H0_guess = state["H0"] + ratio * (state["H0"] - state["H0_old"]) if mode[0] == "load" else H0
+            guesses.insert(0, (P_guess, H0_guess))
+        for k, (P_guess, H0_guess) in enumerate(guesses):
+            try:
+                result = solve(self.system, P_guess, H0_guess, op, tolerance=self.tolerance,
+                               max_iterations=self.max_iterations, workspace=self.workspace,
+                               stiffness=self.load_stiffness)
+                break
+            except NewtonFailure:
+                if k == len(guesses) - 1:
+                    raise
+        new = dict(state)
+        new.update(time=state["time"] + dt, q_old=state["q"], dt_old=dt, q=self._mass(result),
+                   P_old=state["P"], H0_old=state["H0"],
+                   P=result.P.copy(), H0=float(result.H0), H=result.evaluation.film.copy(), radius=radius,
+                   speed=speed, steps=state["steps"] + 1)
+        w_film, w_asp = self.system.load(result.P, result.evaluation.asperity)
+        new["load"] = (w_film + w_asp) * sc.load
+        new["h0"] = float(result.H0) * sc.film
+        return new, result

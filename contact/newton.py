@@ -1,0 +1,311 @@
+"""Damped semismooth Newton solver of the discrete Reynolds-elasticity system (see :mod:`contact.reynolds`).
+
+The complementarity form min(P, -c R) = 0 (Reynolds outlet condition) with the
+load balance in load mode is solved by a primal-dual active-set Newton method
+with a backtracking line search; the linear systems by GMRES preconditioned by
+recent LU factors or the two-grid cycle of :mod:`contact.precondition` (dense
+LU as the fallback).
+
+References
+----------
+Hintermueller, M., Ito, K., Kunisch, K. (2002) The primal-dual active set strategy as a
+    semismooth Newton method. SIAM J. Optim. 13, 865-888.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import lapack
+
+from .precondition import TwoGridPreconditioner, Workspace, gmres
+from .reynolds import (
+    STIFFNESS_TOLERANCE,
+    TWO_GRID_MAX_KRYLOV,
+    TWO_GRID_REFRESH_AFTER,
+    Evaluation,
+    NewtonFailure,
+    Operating,
+    ReynoldsSystem,
+    system_uses_two_grid,
+)
+
+
+@dataclass
+class NewtonResult:
+    """Converged discrete state."""
+
+    P: np.ndarray
+    H0: float
+    evaluation: Evaluation
+    iterations: int
+    residual: float
+    active: np.ndarray
+    stiffness: float | None  # -dW/dH0 (dimensionless); None when not asked for
+
+
+class _NewtonMatrix:
+    """The (scaled, active-set) Newton matrix at one iterate, as an operator and densely."""
+
+    def __init__(self, system: ReynoldsSystem, ev: Evaluation, scale_c, active, load_scale, load_mode):
+        self.system = system
+        self.ev = ev
+        self.scale_c = scale_c
+        self.active = active
+        self.rows = np.flatnonzero(active)
+        self.load_scale = load_scale
+        self.load_mode = load_mode
+        n = system.nodes
+        self.n = n
+        self.size = n + 1 if load_mode else n
+        dRdH0 = ev.jac_h.sum(axis=0)
+        dRdH0[0] = dRdH0[-1] = 0.0
+        self.column = dRdH0
+        # Scaled bands with the active rows replaced by identity rows (for fast products).
+        self._bands_p = ev.jac_p * scale_c
+        self._bands_p[:, self.rows] = 0.0
+        self._bands_p[2, self.rows] = 1.0
+        self._bands_h = ev.jac_h * scale_c
+        self._bands_h[:, self.rows] = 0.0
+        self._column_scaled = dRdH0 * scale_c
+        self._column_scaled[self.rows] = 0.0
+        if load_mode:
+            dpa = ev.asperity_derivative
+            self.load_row = system.dX * (1.0 + system.elastic(dpa))
+            self.load_corner = system.dX * dpa.sum()
+
+    def _banded(self, bands: np.ndarray, v: np.ndarray) -> np.ndarray:
+        self.system._pad[2:-2] = v
+        return np.einsum("ij,ij->j", bands, self.system._window)
+
+    def matvec(self, v: np.ndarray) -> np.ndarray:
+        n = self.n
+        vp = v[:n]
+        out = self._banded(self._bands_p, vp)
+        if self.system.kernel is not None:
+            out += self._banded(self._bands_h, self.system.kernel.apply(vp))
+        if not self.load_mode:
+            return out
+        result = np.empty(n + 1)
+        result[:n] = out + self._column_scaled * v[n]
+        result[n] = (self.load_row @ vp + self.load_corner * v[n]) / self.load_scale
+        return result
+
+    def dense(self, J: np.ndarray | None = None) -> np.ndarray:
+        n = self.n
+        if J is None:
+            J = self.system.dense_jacobian(self.ev)
+        A = np.empty((self.size, self.size))
+        A[:n, :n] = J * self.scale_c[:, None]
+        A[self.rows, :n] = 0.0
+        A[self.rows, self.rows] = 1.0
+        if self.load_mode:
+            A[:n, n] = self.column * self.scale_c
+            A[self.rows, n] = 0.0
+            A[n, :n] = self.load_row / self.load_scale
+            A[n, n] = self.load_corner / self.load_scale
+        return A
+
+
+def _jacobian_diagonal(system: ReynoldsSystem, ev: Evaluation) -> np.ndarray:
+    """Diagonal of dR/dP (local bands plus the elastic part) without forming the matrix."""
+    diag = ev.jac_p[2].copy()
+    if system.kernel is not None:
+        k = system.kernel.column
+        n = system.nodes
+        diag += ev.jac_h[2] * k[0]
+        diag[1:] += ev.jac_h[1, 1:] * k[1]
+        diag[:-1] += ev.jac_h[3, :-1] * k[1]
+        if n > 2:
+            diag[2:] += ev.jac_h[0, 2:] * k[2]
+            diag[:-2] += ev.jac_h[4, :-2] * k[2]
+    return diag
+
+
+def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, stats: dict,
+                  tolerance: float | None = None) -> np.ndarray:
+    """Solve the Newton system.
+
+    On fine elastic grids (N >= TWO_GRID_MIN_NODES) GMRES is preconditioned by a
+    fresh two-grid cycle (:mod:`contact.precondition`); otherwise, or if that
+    fails, by the stored LU factors of a recent Newton matrix, refactored when
+    GMRES is slow or fails.
+    """
+    if system_uses_two_grid(matrix.system) and workspace.two_grid:
+        try:
+            preconditioner = workspace.cycle
+            if preconditioner is None or workspace.cycle_stale or preconditioner.matrix.size != matrix.size:
+                preconditioner = TwoGridPreconditioner(matrix, matrix.system.transfer(),
+                                                       matrix.system.kernel.column)
+                workspace.cycle, workspace.cycle_stale = preconditioner, False
+                workspace.cycles_built += 1
+            x, converged, its = gmres(matrix.matvec, preconditioner, rhs,
+                                      workspace.krylov_tolerance if tolerance is None else tolerance,
+                                      TWO_GRID_MAX_KRYLOV)
+            workspace.krylov_iterations += its
+            stats["krylov"] = stats.get("krylov", 0) + its
+            # Like the LU factors, the cycle of an older matrix is reused until GMRES slows down.
+            workspace.cycle_stale = its > TWO_GRID_REFRESH_AFTER
+            if converged and np.isfinite(x).all():
+                return x
+            workspace.cycle_stale = True
+        except np.linalg.LinAlgError:
+            workspace.cycle_stale = True
+    if workspace.lu is not None and workspace.size == matrix.size and not workspace.stale:
+        lu = workspace.lu
+        # Precondition with the old Jacobian under the current row scaling: the rows of
+        # the stored matrix were scaled by c_old, those of the current one by c_new.
+        ratio = np.ones(matrix.size)
+        both = ~(matrix.active | workspace.active)
+        ratio[: matrix.n][both] = workspace.scale[both] / matrix.scale_c[both]
+
+        def precondition(r):
+            return lapack.dgetrs(lu[0], lu[1], ratio * r)[0]
+
+        x, converged, its = gmres(matrix.matvec, precondition, rhs,
+                                  workspace.krylov_tolerance if tolerance is None else tolerance,
+                                  workspace.max_krylov(matrix.size))
+        workspace.krylov_iterations += its
+        stats["krylov"] = stats.get("krylov", 0) + its
+        if converged and np.isfinite(x).all():
+            # A slowly converging GMRES marks the factors stale: the next Newton system is factorised.
+            workspace.stale = its > workspace.refresh_after(matrix.size)
+            return x
+    A = matrix.dense()
+    if not np.isfinite(A).all():
+        raise np.linalg.LinAlgError("non-finite Newton matrix")
+    factors, pivots, info = lapack.dgetrf(A, overwrite_a=True)
+    if info != 0 or not np.isfinite(np.diag(factors)).all():
+        raise np.linalg.LinAlgError(f"singular Newton matrix (dgetrf info {info})")
+    lu = (factors, pivots)
+    workspace.lu, workspace.size, workspace.stale = lu, matrix.size, False
+    workspace.scale, workspace.active = matrix.scale_c.copy(), matrix.active.copy()
+    workspace.factorisations += 1
+    stats["factorisations"] = stats.get("factorisations", 0) + 1
+    return lapack.dgetrs(factors, pivots, rhs)[0]
+
+
+def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, tolerance: float = 1e-8,
+          max_iterations: int = 60, workspace: Workspace | None = None, stiffness: bool = True) -> NewtonResult:
+    """Damped semismooth Newton for min(P, -c R) = 0 (and the load balance in load mode).
+
+    ``stiffness=False`` skips the extra linear solve of -dW/dH0 (``NewtonResult.stiffness`` is then None).
+
+    Raises
+    ------
+    NewtonFailure
+        No convergence within ``max_iterations``, or a non-finite iterate.
+    """
+    n = system.nodes
+    workspace = Workspace() if workspace is None else workspace
+    load_mode = op.load is not None
+    P = np.maximum(np.asarray(P, dtype=float).copy(), 0.0)
+    P[0] = P[-1] = 0.0
+    H0 = float(H0)
+    interior = np.zeros(n, dtype=bool)
+    interior[1:-1] = True
+    load_scale = max(abs(op.load), 1e-300) if load_mode else 1.0
+    stats: dict = {}
+    if load_mode and not P.any():
+        # With P = 0 the linearised load balance does not see H0 (a uniform shift has no
+        # Couette effect): first find the pressure for the guessed H0, then balance the load.
+        fixed = Operating(op.curvature, op.kappa_u, op.time_coefficient, op.history, None)
+        P = solve(system, P, H0, fixed, tolerance=1e-4, max_iterations=max_iterations,
+                  workspace=Workspace(krylov_tolerance=workspace.krylov_tolerance)).P
+
+    def merit_parts(ev, P_, scale_c):
+        phi = np.minimum(P_, -scale_c * ev.residual)
+        phi[0], phi[-1] = P_[0], P_[-1]
+        if load_mode:
+            w_film, w_asp = system.load(P_, ev.asperity)
+            load_res = (w_film + w_asp - op.load) / load_scale
+        else:
+            load_res = 0.0
+        return phi, load_res
+
+    ev = system.evaluate(P, H0, op)
+    res_value = np.inf
+    for iteration in range(1, max_iterations + 1):
+        diagonal = np.abs(_jacobian_diagonal(system, ev))
+        # local scaling c_i = 1/|J_ii|, bounded to 1e12 times the smallest scaling
+        scale_c = 1.0 / np.maximum(diagonal, 1e-12 * max(float(diagonal.max()), 1e-300))
+        phi, load_res = merit_parts(ev, P, scale_c)
+        p_scale = max(float(P.max()), 1e-12)
+        res_value = max(float(np.abs(phi).max()) / p_scale, abs(load_res))
+        stats.update(iteration=iteration, residual=res_value)
+        if not np.isfinite(res_value):
+            raise NewtonFailure("non-finite residual", _failure_state(P, H0, ev, stats))
+        active = ~interior | (P <= -scale_c * ev.residual)
+        if (res_value <= tolerance and iteration > 1) or res_value <= 0.01 * tolerance:
+            break
+        matrix = _NewtonMatrix(system, ev, scale_c, active, load_scale, load_mode)
+        rhs = -scale_c * ev.residual
+        rhs[matrix.rows] = -P[matrix.rows]
+        if load_mode:
+            rhs = np.append(rhs, -load_res)
+        try:
+            step = _linear_solve(matrix, rhs, workspace, stats)
+        except (ValueError, np.linalg.LinAlgError) as err:
+            raise NewtonFailure(f"Newton linear solve failed: {err}", _failure_state(P, H0, ev, stats)) from None
+        if not np.isfinite(step).all():
+            raise NewtonFailure("non-finite Newton step", _failure_state(P, H0, ev, stats))
+        dP = step[:n]
+        dH0 = step[n] if load_mode else 0.0
+        merit0 = float(np.sum(phi**2) / p_scale**2 + load_res**2)
+        omega = 1.0
+        best = None
+        for _ in range(12):
+            P_try = np.maximum(P + omega * dP, 0.0)
+            H0_try = H0 + omega * dH0
+            with np.errstate(over="ignore", invalid="ignore"):  # wild trial steps are rejected below
+                ev_try = system.evaluate(P_try, H0_try, op, jacobian=False)
+            if np.isfinite(ev_try.residual).all() and ev_try.film.min() > system.film_limit:
+                phi_t, load_t = merit_parts(ev_try, P_try, scale_c)
+                merit_t = float(np.sum(phi_t**2) / p_scale**2 + load_t**2)
+                if best is None or merit_t < best[0]:
+                    best = (merit_t, P_try, H0_try, ev_try)
+                if merit_t <= (1.0 - 1e-4 * omega) * merit0:
+                    break
+            omega *= 0.5
+        if best is None:
+            raise NewtonFailure("line search found no admissible iterate (film <= 0 or non-finite)",
+                                _failure_state(P, H0, ev, stats))
+        _, P, H0, ev = best
+        system.complete(ev)
+    else:
+        raise NewtonFailure(f"no convergence in {max_iterations} iterations (residual {res_value:.3g})",
+                            _failure_state(P, H0, ev, stats))
+    value = None
+    if stiffness:  # the Newton matrix at the solution (not needed otherwise)
+        value = _stiffness(system, _NewtonMatrix(system, ev, scale_c, active, load_scale, load_mode), workspace,
+                           stats)
+    return NewtonResult(P, H0, ev, iteration, res_value, active=active & (P <= 0.0), stiffness=value)
+
+
+def _stiffness(system: ReynoldsSystem, matrix: _NewtonMatrix, workspace: Workspace, stats: dict) -> float:
+    """-dW/dH0 at the solution with the active set frozen (dimensionless).
+
+    Load mode: the bordered matrix M gives M [y; z] = [0; 1] -> dW/dH0 = load_scale / z.
+    H0 mode: A y = -dR/dH0 (scaled), dW/dH0 = dX (sum y + sum dpa (1 + K y)).
+    """
+    n = system.nodes
+    try:
+        if matrix.load_mode:
+            rhs = np.zeros(n + 1)
+            rhs[n] = 1.0
+            z = _linear_solve(matrix, rhs, workspace, stats, STIFFNESS_TOLERANCE)[n]
+            return float(-matrix.load_scale / z) if z != 0.0 and np.isfinite(z) else 0.0
+        rhs = -matrix.column * matrix.scale_c
+        rhs[matrix.rows] = 0.0
+        y = _linear_solve(matrix, rhs, workspace, stats, STIFFNESS_TOLERANCE)
+    except (ValueError, np.linalg.LinAlgError):
+        return 0.0
+    dpa = matrix.ev.asperity_derivative
+    dW = system.dX * (y.sum() + np.sum(dpa * (1.0 + system.elastic(y))))
+    return float(-dW) if np.isfinite(dW) else 0.0
+
+
+def _failure_state(P, H0, ev, stats) -> dict:
+    return {"P": np.array(P, copy=True), "H0": float(H0),
+            "H": None if ev is None else np.array(ev.film, copy=True), **stats}
