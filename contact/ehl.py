@@ -72,6 +72,7 @@ from .ehl_formulas import (  # noqa: F401  (re-exported: part of the contact.ehl
     moes_parameters,
     rigid_squeeze_load,
 )
+from .ehl_grid import STEADY_MAX_NODES, accurate_nodes, check_resolution, grid_error_estimate, moes_l
 from .ehl_setup import (  # noqa: F401  (re-exported: part of the contact.ehl namespace)
     COARSE_GRID_NODES,
     ELASTIC_MIN_INLET,
@@ -125,12 +126,17 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     rigid : bool
         Omit the elastic deflection.
     nodes : int, optional
-        Number of uniform nodes (default 512).
+        Number of uniform nodes.  Default: chosen from the operating point so
+        that the modelled grid error of the films is 1 % (:mod:`contact.ehl_grid`,
+        at most 4097 nodes; rigid: 512).  An explicit count is honoured if it
+        gives at least 3 nodes per max(b, sqrt(2 R h)) over the domain, and
+        refused with ParameterError (naming the minimum) below.
     domain : (float, float), optional
-        (x_start, x_end) [m] relative to the contact centre; default from the
-        Hertz semi-width b and the rigid length sqrt(2 R h_est):
-        inlet max(4.5 b, 12 a), outlet max(1.5 b, 3 a) with a = sqrt(2 R h_est)
-        (h_est from Moes' formula); rigid: inlet 30 a, outlet 3 a (h_est from Martin).
+        (x_start, x_end) [m] relative to the contact centre; default a flooded
+        domain from the Hertz semi-width b and the rigid length a = sqrt(2 R h_est)
+        (h_est from Moes' formula; :func:`contact.ehl_grid.flooded_lengths`:
+        inlet max(2 b, (1 + 24.5 (h R / b^2)^0.58) b, 25 a), outlet max(1.25 b, 3 a));
+        rigid: inlet 30 a, outlet 3 a (h_est from Martin).
     sliding_speed : float
         u_s [m/s] for the friction (signed).
     surfaces : Surfaces, optional
@@ -143,11 +149,21 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     Returns
     -------
     LineContactSolution
+        ``extra["grid_error_estimate"]``: the modelled relative grid error of the films [-].
+
+    Accuracy
+    --------
+    With the default ``nodes`` and ``domain`` the central and minimum films are
+    within 1.5 % of the grid-converged (and domain-converged) solution of the
+    same equations over 0.5 <= M <= 1000, 0 <= L <= 25 (Moes' parameters;
+    Barus and Roelands lubricants; validated in
+    tests/validation/test_ehl_default_accuracy.py).  At M = 1000 this costs
+    about 4000 nodes (a few seconds); below M = 100 a few hundred.
 
     Raises
     ------
     ParameterError
-        Bad input.
+        Bad input, or an explicit ``nodes`` too coarse for the contact.
     ContactSolverError
         No convergence (also after load continuation).
     """
@@ -160,14 +176,21 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     sliding = check.finite("sliding_speed", sliding_speed, "m/s")
     lubricant = _check_lubricant(lubricant)
     surfaces = _check_surfaces(surfaces)
+    explicit_nodes = nodes is not None
     nodes = _check_nodes(nodes, 512)
     domain = _check_domain(domain) or _steady_domain(load, radius, e_red, speed, lubricant, rigid)
     b = hertz_half_width(load, radius, e_red)
+    h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
+    length = domain[1] - domain[0]
+    moes_l_value = moes_l(radius, e_red, speed, lubricant)
+    if explicit_nodes:
+        check_resolution(nodes, length, b, h_est, radius, rigid, "solve_steady")
+    elif not rigid:
+        nodes = accurate_nodes(length, b, h_est, radius, moes_l_value, STEADY_MAX_NODES)
     scales = Scales(length=b, radius=radius, reduced_modulus=e_red)
     system = ReynoldsSystem(_grid(domain, nodes), scales, lubricant, rigid=rigid, surfaces=surfaces)
     curvature = 0.5
     kappa_u = scales.kappa_u(lubricant.eta0, speed)
-    h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
     inputs = dict(load_per_length=load, radius=radius, reduced_modulus=e_red, entrainment_speed=speed,
                   lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces)
     try:
@@ -176,4 +199,6 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     except NewtonFailure as err:
         raise ContactSolverError(f"steady EHL solve failed: {err}", inputs=inputs, state=err.state) from None
     solution = build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)
+    solution.extra["grid_error_estimate"] = grid_error_estimate(
+        system.x[1] - system.x[0], b, solution.h_central, radius, moes_l_value)
     return _ensure_finite(solution, inputs)

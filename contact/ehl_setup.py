@@ -8,21 +8,23 @@ import numpy as np
 from . import validation as check
 from .asperity import Surfaces
 from .ehl_formulas import martin_load, moes_central_film
+from .ehl_grid import OUTLET_RIGID_LENGTHS, flooded_lengths
 from .ehl_solution import LineContactSolution
 from .elasticity import hertz_half_width
 from .errors import ContactSolverError, ParameterError
 from .reynolds import NewtonFailure, Operating, ReynoldsSystem, solve
 from .rheology import Lubricant
 
-#: Default inlet / outlet lengths of the automatic steady domain, in Hertz semi-widths.
+#: Inlet / outlet lengths in Hertz semi-widths of the former fixed rule (kept for callers; the elastic
+#: defaults now follow :func:`contact.ehl_grid.flooded_lengths`).
 STEADY_INLET, STEADY_OUTLET = 4.5, 1.5
-#: Default half-length of the symmetric transient domain, in Hertz semi-widths.
+#: Half-length of the symmetric domain of :func:`transient_grid`, in Hertz semi-widths.
 TRANSIENT_HALF_LENGTH = 4.5
-#: Inlet / outlet lengths in units of the rigid length sqrt(2 R h): for rigid
+#: Inlet / outlet lengths in units of the rigid length sqrt(2 R h) for rigid
 #: solutions (the inlet pressure decays only as |x|^-3, so a 30-length inlet
-#: costs ~0.3 % of the load) and as minimum lengths for elastic ones.
+#: costs ~0.3 % of the load); the elastic minimum lengths are in :mod:`contact.ehl_grid`.
 RIGID_INLET, RIGID_OUTLET = 30.0, 3.0
-ELASTIC_MIN_INLET, ELASTIC_MIN_OUTLET = 12.0, 3.0
+ELASTIC_MIN_INLET, ELASTIC_MIN_OUTLET = 12.0, OUTLET_RIGID_LENGTHS
 
 
 # ---------------------------------------------------------------------- input checks
@@ -144,8 +146,7 @@ def _steady_domain(load, radius, e_red, speed, lubricant, rigid):
     if rigid:
         inlet, outlet = RIGID_INLET * a, RIGID_OUTLET * a
     else:
-        inlet = max(STEADY_INLET * b, ELASTIC_MIN_INLET * a)
-        outlet = max(STEADY_OUTLET * b, ELASTIC_MIN_OUTLET * a)
+        inlet, outlet = flooded_lengths(b, h_est, radius)
     return (-inlet, outlet) if speed > 0 else (-outlet, inlet)
 
 

@@ -7,6 +7,14 @@ import copy
 import numpy as np
 
 from . import validation as check
+from .ehl_grid import (
+    TRANSIENT_MAX_NODES,
+    accurate_nodes,
+    check_resolution,
+    flooded_lengths,
+    grid_error_estimate,
+    moes_l,
+)
 from .ehl_setup import (
     ELASTIC_MIN_INLET,
     RIGID_INLET,
@@ -29,6 +37,11 @@ from .threads import limits_blas_threads
 __all__ = ["TransientLineContact"]
 
 _SCHEMES = ("bdf2", "euler")
+#: A step whose peak film pressure exceeds this multiple of the Hertz pressure of its load is rejected
+#: (elastic contacts; EHL pressure spikes and squeeze peaks stay below about 2 p_H).
+PRESSURE_BOUND = 5.0
+#: Relative load-balance error above which a load-driven step is rejected.
+LOAD_BALANCE_TOLERANCE = 1e-6
 
 
 class TransientLineContact:
@@ -42,13 +55,27 @@ class TransientLineContact:
     and ``boundary_pressure_ratio`` report whether a given state is resolved.
     Resolution: the scheme converges at second order but with a large
     constant at high load parameter M (the film is a small difference of
-    large deflections).  At a cam nose (R = 2 mm, w = 3e5 N/m, u = 3 m/s,
-    M ~ 60) the film error is -50 % at 15 nodes per Hertz semi-width, -13 %
-    at 30, -5 % at 50 and -2 % at 80; at moderate M (~15) 256 nodes over
-    +-4.5 b are within 1 %.  Below ~15 nodes per semi-width the outlet
-    constriction is under-resolved and a step may end in ContactSolverError.
+    large deflections; accuracy model in :mod:`contact.ehl_grid`).  At a cam
+    nose (R = 2 mm, w = 3e5 N/m, u = 3 m/s, M ~ 60) the film error is -50 % at
+    15 nodes per Hertz semi-width, -13 % at 30, -5 % at 50 and -2 % at 80.
     :meth:`regrid` moves the state to another grid when the event requires it
     (the design choice is a grid fixed in metres, re-gridded on request).
+
+    Accuracy by default: with ``nodes`` and ``domain`` left to their defaults,
+    :meth:`initialise` from a load chooses a symmetric flooded domain and the
+    node count for a modelled film error of 1 % at that operating point
+    (at most 2049 nodes), so the films of the initial state and of steps near
+    it are within 1.5 % of the grid-converged solution over 0.5 <= M <= 1000,
+    0 <= L <= 25 (Moes' parameters; the node cap binds above M ~ 300 at L = 0,
+    where about -1.5 % remains).  A grid that cannot resolve a state (fewer
+    than 3 nodes per max(b, sqrt(2 R h))) is refused with ParameterError
+    naming the minimum, at :meth:`initialise` and at every step.
+
+    Checks of every step: the load balance (load mode, 1e-6 relative), a
+    positive film (smooth surfaces; rough: above -4 sigma), a pressure
+    bound (``PRESSURE_BOUND`` times the Hertz pressure of the step's load,
+    elastic contacts) and a Hertz semi-width inside the domain; a failed check is retried with 2, 4, ...
+    2^max_substep_levels substeps and then raises ContactSolverError.
 
     Parameters
     ----------
@@ -59,10 +86,16 @@ class TransientLineContact:
     rigid : bool
         Omit the elastic deflection.
     nodes : int, optional
-        Number of uniform nodes (default 256).
+        Number of uniform nodes; default chosen by :meth:`initialise` from the
+        operating point (accuracy note above; 256 when initialised from h0 or
+        rigid).  An explicit count is honoured unless it is below the
+        resolution floor (ParameterError naming the minimum).
     domain : (float, float), optional
-        (x_start, x_end) [m]; default symmetric +-max(4.5 b, 12 a), a = sqrt(2 R h_est),
-        for the state given to :meth:`initialise` (rigid: +-30 a; from h0: +-30 sqrt(2 R h0)).
+        (x_start, x_end) [m]; default symmetric +-inlet of the flooded domain of
+        :func:`contact.ehl_grid.flooded_lengths` for the state given to
+        :meth:`initialise` with the default ``nodes``, +-max(4.5 b, 12 a) with an
+        explicit ``nodes`` (a = sqrt(2 R h_est)); rigid: +-30 a; from h0:
+        +-30 sqrt(2 R h0).
     surfaces : Surfaces, optional
         Greenwood-Tripp roughness (None = smooth surfaces).
     scheme : str
@@ -85,6 +118,7 @@ class TransientLineContact:
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
         self.lubricant = _check_lubricant(lubricant)
         self.rigid = bool(rigid)
+        self._explicit_nodes = nodes is not None
         self.nodes = _check_nodes(nodes, 256)
         self._domain_override = _check_domain(domain)
         self.surfaces = _check_surfaces(surfaces)
@@ -154,9 +188,21 @@ class TransientLineContact:
                 raise ParameterError("entrainment_speed", speed, "m/s",
                                      "nonzero when starting from a load (use h0= at u = 0)")
             b = hertz_half_width(load, radius, e_red)
-            a = np.sqrt(2.0 * radius * _film_estimate(load, radius, e_red, speed, lub, self.rigid))
+            h_est = _film_estimate(load, radius, e_red, speed, lub, self.rigid)
+            a = np.sqrt(2.0 * radius * h_est)
             length = a if self.rigid else b
-            half = RIGID_INLET * a if self.rigid else max(TRANSIENT_HALF_LENGTH * b, ELASTIC_MIN_INLET * a)
+            if self.rigid:
+                half = RIGID_INLET * a
+            elif self._explicit_nodes:  # the compact domain the explicit node counts were chosen for
+                half = max(TRANSIENT_HALF_LENGTH * b, ELASTIC_MIN_INLET * a)
+            else:
+                half = flooded_lengths(b, h_est, radius)[0]
+            extent = self._domain_override or (-half, half)
+            if self._explicit_nodes:
+                check_resolution(self.nodes, extent[1] - extent[0], b, h_est, radius, self.rigid, "initialise")
+            elif not self.rigid:
+                self.nodes = accurate_nodes(extent[1] - extent[0], b, h_est, radius,
+                                            moes_l(radius, e_red, speed, lub), TRANSIENT_MAX_NODES)
         else:
             gap = check.positive("h0", h0, "m")
             a = np.sqrt(2.0 * radius * gap)
@@ -305,6 +351,11 @@ class TransientLineContact:
         else:
             mode = ("h0", check.finite("h0", h0, "m"))
         state = self._state
+        if mode[0] == "load":  # refuse up front a grid that cannot resolve the contact at the new load and radius
+            x = self.system.x
+            check_resolution(self.nodes, float(x[-1] - x[0]), hertz_half_width(mode[1], radius, self.reduced_modulus),
+                             state["solution"].h_central * min(1.0, radius / state["radius"]), radius, self.rigid,
+                             f"step at t = {state['time'] + dt:.6g} s")
         last_error = None
         total_iterations = 0
         for level in range(self.max_substep_levels + 1):
@@ -320,6 +371,7 @@ class TransientLineContact:
                     trial, result = self._advance(trial, dt / count, sub_radius, sub_speed, (mode[0], sub_value),
                                                   allow_bdf2=(count == 1))
                     total_iterations += result.iterations
+                    self._check_step(trial, result, (mode[0], sub_value))
                 break
             except NewtonFailure as err:
                 last_error = err
@@ -337,11 +389,43 @@ class TransientLineContact:
                                    iterations=total_iterations)
         _ensure_finite(solution, dict(dt=dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
                                       load_per_length=load_per_length, h0=h0, time=state["time"]))
+        x = self.system.x
+        b_now = hertz_half_width(max(solution.load_per_length, 0.0), radius, self.reduced_modulus)
+        if mode[0] == "load":  # a load-driven contact must resolve its film (h0-driven: the load is an output)
+            check_resolution(self.nodes, float(x[-1] - x[0]), b_now, solution.h_central, radius, self.rigid,
+                             f"step at t = {state['time'] + dt:.6g} s")
+        solution.extra["grid_error_estimate"] = grid_error_estimate(
+            float(x[1] - x[0]), b_now, solution.h_central, radius, moes_l(radius, self.reduced_modulus, speed,
+                                                                          self.lubricant))
         if commit:
             trial["solution"] = solution
             trial["mode"] = mode
             self._state = trial
         return solution
+
+    def _check_step(self, state, result, mode):
+        """Reject (NewtonFailure) a (sub)step with a load imbalance, a non-positive film or a pressure beyond bound."""
+        sc = self.system.scales
+        load = state["load"]
+        problems = []
+        balance = max(LOAD_BALANCE_TOLERANCE, 2.0 * self.tolerance)
+        if mode[0] == "load" and abs(load - mode[1]) > balance * mode[1]:
+            problems.append(f"load {load:.6g} N/m against {mode[1]:.6g} N/m")
+        film_min = float(result.evaluation.film.min())
+        if not film_min > self.system.film_limit:
+            problems.append(f"film {film_min * sc.film:.3e} m at or below its limit")
+        x = self.system.x
+        reach = min(-float(x[0]), float(x[-1]))
+        if not self.rigid and hertz_half_width(max(load, 0.0), state["radius"], self.reduced_modulus) > reach:
+            problems.append(f"the Hertz semi-width of the load outgrows the domain (+-{reach:.3e} m)")
+        if not self.rigid and load > 0.0:
+            p_max = float(result.P.max()) * sc.pressure
+            p_hertz = float(np.sqrt(load * self.reduced_modulus / (2.0 * np.pi * state["radius"])))
+            if p_max > PRESSURE_BOUND * p_hertz:
+                problems.append(f"p_max {p_max:.3e} Pa above {PRESSURE_BOUND:g} x the Hertz pressure {p_hertz:.3e} Pa")
+        if problems:
+            raise NewtonFailure("step rejected: " + "; ".join(problems),
+                                {"P": result.P.copy(), "H0": float(result.H0), "iteration": 0})
 
     def _advance(self, state, dt, radius, speed, mode, *, allow_bdf2):
         """One implicit (sub)step from ``state``; returns the new state dict and the Newton result."""

@@ -394,6 +394,9 @@ class EhlContact(CamContactLaw):
         force = self._dry_force(approach, approach_rate)
         try:
             self._advance(time, cam_angle, force, radius_of_curvature, entrainment_speed, sliding_speed)
+        except ParameterError as error:  # a grid the contact solver refuses (contact.ehl_grid)
+            self.error = error
+            return math.nan, math.nan
         except ContactSolverError as error:
             error.inputs.setdefault("cam_angle", cam_angle)
             error.inputs.setdefault("chain_time", time)
