@@ -11,7 +11,9 @@ For N = 256, 512 and 1024 nodes it prints
   log(time) against log(N)).
 
 Targets (issue 3): steady at N = 512 under 0.25 s; a transient step at N = 256
-under 2 ms; step cost growing no faster than N^1.3.
+under 2 ms; step cost growing no faster than N^1.3.  ``step/LU`` is the step time
+over a dense LU factorisation of the same size measured in the same run (issue 20
+target: at most 2.5 at N = 256).
 
 Threads: the solvers limit BLAS to one thread themselves (:mod:`contact.threads`);
 the last lines compare the same workload run as a plain script (no thread
@@ -62,6 +64,17 @@ def steady_figures(nodes):
     return elapsed, solution, solution.h_central / moes - 1.0
 
 
+def lu_time(nodes):
+    """Best wall time of a dense LU factorisation (scipy.linalg.lu_factor) of an (N+1) x (N+1) matrix [s]."""
+    from scipy.linalg import lu_factor
+
+    from contact.threads import single_blas_thread
+
+    matrix = np.random.default_rng(0).standard_normal((nodes + 1, nodes + 1))
+    with single_blas_thread():  # as inside the solvers
+        return best_time(lambda: lu_factor(matrix), repeats=20)[0]
+
+
 def transient_figures(nodes):
     """Mean step time over a cam-like sequence: u from +1 to -0.5 m/s and back, load and R varying."""
     contact = TransientLineContact(REDUCED_MODULUS, CAM_OIL, nodes=nodes)
@@ -90,14 +103,16 @@ def main():
     print(f"Machine: {os.cpu_count()} cores, 1-minute load average {load:.2f} (timings scale with it)")
     print()
     print(f"{'N':>6} {'steady [s]':>11} {'iters':>6} {'residual':>10} {'h_c/Moes-1':>11}"
-          f" {'step [ms]':>10} {'newton/step':>12} {'gmres/step':>11} {'LUs':>5}")
+          f" {'step [ms]':>10} {'step/LU':>8} {'newton/step':>12} {'gmres/step':>11} {'LUs':>5}")
     step_times = []
     for nodes in NODES:
         steady_time, steady, moes_error = steady_figures(nodes)
         step_time, newton, krylov, lus, last = transient_figures(nodes)
         step_times.append(step_time)
+        ratio = step_time / lu_time(nodes)
         print(f"{nodes:>6} {steady_time:>11.3f} {steady.iterations:>6d} {steady.residual:>10.2e}"
-              f" {moes_error:>+11.4f} {1e3 * step_time:>10.2f} {newton:>12.2f} {krylov:>11.1f} {lus:>5d}")
+              f" {moes_error:>+11.4f} {1e3 * step_time:>10.2f} {ratio:>8.2f} {newton:>12.2f} {krylov:>11.1f}"
+              f" {lus:>5d}")
     slope = np.polyfit(np.log(NODES), np.log(step_times), 1)[0]
     print()
     print(f"Transient step cost grows as N^{slope:.2f} over N = {NODES[0]}..{NODES[-1]}"

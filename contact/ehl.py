@@ -108,8 +108,8 @@ __all__ = ["LineContactSolution", "TransientLineContact", "solve_steady", "trans
 @limits_blas_threads
 def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lubricant, *, rigid=False,
                  nodes=None, domain=None, sliding_speed=0.0, surfaces=None, tolerance=1e-8,
-                 max_iterations=80) -> LineContactSolution:
-    """Steady fully flooded EHL (or rigid) line contact with a given load per unit length.
+                 max_iterations=80, inlet_meniscus=None) -> LineContactSolution:
+    """Steady EHL (or rigid) line contact with a given load per unit length, fully flooded by default.
 
     Parameters
     ----------
@@ -145,6 +145,13 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
         Newton tolerance on the scaled residual [-].
     max_iterations : int
         Newton iteration limit per continuation stage.
+    inlet_meniscus : float, optional
+        Starved inlet: distance [m] from the contact centre, upstream, to the
+        inlet meniscus, where the oil layer on the surfaces meets the
+        converging gap (the inlet boundary p = 0 moves there: the meniscus
+        model of Wedeven, Evans & Cameron 1971 and Wolveridge, Baglin & Archard
+        1971, see :mod:`contact.ehl_starvation`).  None (default): fully
+        flooded.  A meniscus beyond the default flooded inlet changes nothing.
 
     Returns
     -------
@@ -178,7 +185,12 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     surfaces = _check_surfaces(surfaces)
     explicit_nodes = nodes is not None
     nodes = _check_nodes(nodes, 512)
-    domain = _check_domain(domain) or _steady_domain(load, radius, e_red, speed, lubricant, rigid)
+    meniscus = None if inlet_meniscus is None else check.positive("inlet_meniscus", inlet_meniscus, "m")
+    domain = _check_domain(domain)
+    if domain is None:
+        domain = _steady_domain(load, radius, e_red, speed, lubricant, rigid)
+        if meniscus is not None:  # the domain starts at the meniscus (p = 0 there)
+            domain = (max(domain[0], -meniscus), domain[1]) if speed > 0 else (domain[0], min(domain[1], meniscus))
     b = hertz_half_width(load, radius, e_red)
     h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
     length = domain[1] - domain[0]
@@ -195,7 +207,7 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
                   lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces)
     try:
         result, iterations = _steady_discrete(system, load, h_est, b, curvature, kappa_u, tolerance,
-                                              max_iterations)
+                                              max_iterations, inlet_meniscus=meniscus)
     except NewtonFailure as err:
         raise ContactSolverError(f"steady EHL solve failed: {err}", inputs=inputs, state=err.state) from None
     solution = build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)

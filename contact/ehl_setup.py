@@ -168,8 +168,16 @@ def _initial_guess(system: ReynoldsSystem, load_scaled, h_est, curvature, b):
 COARSE_GRID_NODES = 200
 
 
+def dry_nodes(x, inlet_meniscus, speed):
+    """Nodes beyond the inlet meniscus at distance ``inlet_meniscus`` [m] upstream of the centre (None: flooded)."""
+    if inlet_meniscus is None:
+        return None
+    dry = x < -inlet_meniscus if speed >= 0.0 else x > inlet_meniscus
+    return dry if dry.any() else None
+
+
 def _steady_discrete(system: ReynoldsSystem, load, h_est, b, curvature, kappa_u, tolerance, max_iterations,
-                     workspace=None):
+                     workspace=None, inlet_meniscus=None):
     """Steady discrete solution in load mode, robustly.
 
     Grid sequencing: on fine grids the initial guess is the solution on a grid
@@ -189,14 +197,15 @@ def _steady_discrete(system: ReynoldsSystem, load, h_est, b, curvature, kappa_u,
     """
     scales = system.scales
     target = load / scales.load
-    op = Operating(curvature, kappa_u, load=target)
+    op = Operating(curvature, kappa_u, load=target, dry=dry_nodes(system.x, inlet_meniscus, kappa_u))
     iterations = 0
     if system.nodes > COARSE_GRID_NODES:
         coarse = ReynoldsSystem(np.linspace(system.x[0], system.x[-1], (system.nodes + 1) // 2), scales,
                                 system.lubricant, rigid=system.rigid, surfaces=system.surfaces)
         try:
             coarse_result, iterations = _steady_discrete(coarse, load, h_est, b, curvature, kappa_u,
-                                                         max(tolerance, 1e-6), max_iterations)
+                                                         max(tolerance, 1e-6), max_iterations,
+                                                         inlet_meniscus=inlet_meniscus)
             P = np.interp(system.x, coarse.x, coarse_result.P)
             result = solve(system, P, coarse_result.H0, op, tolerance=tolerance, max_iterations=max_iterations,
                            workspace=workspace)
@@ -216,7 +225,7 @@ def _steady_discrete(system: ReynoldsSystem, load, h_est, b, curvature, kappa_u,
     radius = scales.radius
     result = None
     for k, fraction in enumerate(fractions):
-        stage = Operating(curvature, kappa_u, load=target * fraction)
+        stage = Operating(curvature, kappa_u, load=target * fraction, dry=op.dry)
         if k == 0:
             h_stage = h_est * fraction ** -0.13 if h_est is not None else None
             P, H0 = _initial_guess(system, stage.load, h_stage, curvature,

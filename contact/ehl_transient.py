@@ -27,6 +27,7 @@ from .ehl_setup import (
     _film_estimate,
     _grid,
     _steady_discrete,
+    dry_nodes,
 )
 from .ehl_solution import LineContactSolution, build_solution
 from .elasticity import hertz_half_width
@@ -110,11 +111,20 @@ class TransientLineContact:
     load_stiffness : bool
         Compute ``load_stiffness`` of every step (one more linear solve per step); False leaves it
         None in the solutions of :meth:`step` (the coupled chain does not use it).
+    inlet_meniscus : float, optional
+        Starved inlet: distance [m] upstream of the contact centre at which the
+        inlet meniscus sits (on the side the entrainment speed comes from at
+        each step; p = 0 beyond it; :mod:`contact.ehl_starvation`).  None
+        (default): fully flooded.  The attribute of the same name may be
+        changed between steps.
     """
 
     def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
-                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True):
+                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True,
+                 inlet_meniscus=None):
         self.load_stiffness = bool(load_stiffness)
+        self.inlet_meniscus = (None if inlet_meniscus is None
+                               else check.positive("inlet_meniscus", inlet_meniscus, "m"))
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
         self.lubricant = _check_lubricant(lubricant)
         self.rigid = bool(rigid)
@@ -219,7 +229,7 @@ class TransientLineContact:
             try:
                 result, _ = _steady_discrete(self.system, load, h_est, b, curvature,
                                              scales.kappa_u(lub.eta0, speed), self.tolerance, 80,
-                                             workspace=self.workspace)
+                                             workspace=self.workspace, inlet_meniscus=self.inlet_meniscus)
             except NewtonFailure as err:
                 raise ContactSolverError(f"transient initialisation failed: {err}",
                                          inputs=dict(stage="initialise", radius=radius, entrainment_speed=speed,
@@ -444,7 +454,8 @@ class TransientLineContact:
             a0 = 1.0
             history = -kappa_t * state["q"] / dt
         op = Operating(curvature=sc.radius / (2.0 * radius), kappa_u=sc.kappa_u(lub.eta0, speed),
-                       time_coefficient=kappa_t * a0 / dt, history=history)
+                       time_coefficient=kappa_t * a0 / dt, history=history,
+                       dry=dry_nodes(self.system.x, self.inlet_meniscus, speed))
         if mode[0] == "load":
             op.load = mode[1] / sc.load
             H0 = state["H0"]

@@ -202,15 +202,19 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
     load_mode = op.load is not None
     P = np.maximum(np.asarray(P, dtype=float).copy(), 0.0)
     P[0] = P[-1] = 0.0
+    if op.dry is not None:
+        P[op.dry] = 0.0
     H0 = float(H0)
     interior = np.zeros(n, dtype=bool)
     interior[1:-1] = True
+    if op.dry is not None:
+        interior &= ~op.dry
     load_scale = max(abs(op.load), 1e-300) if load_mode else 1.0
     stats: dict = {}
     if load_mode and not P.any():
         # With P = 0 the linearised load balance does not see H0 (a uniform shift has no
         # Couette effect): first find the pressure for the guessed H0, then balance the load.
-        fixed = Operating(op.curvature, op.kappa_u, op.time_coefficient, op.history, None)
+        fixed = Operating(op.curvature, op.kappa_u, op.time_coefficient, op.history, None, op.dry)
         P = solve(system, P, H0, fixed, tolerance=1e-4, max_iterations=max_iterations,
                   workspace=Workspace(krylov_tolerance=workspace.krylov_tolerance)).P
 

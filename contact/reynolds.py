@@ -149,6 +149,9 @@ class Operating:
         kappa_t (a1 q^n + a2 q^{n-1}) / dt, the old-time part of the rate [-].
     load : float or None
         Target dimensionless load W / (p_ref l) (load mode), or None (H0 given).
+    dry : ndarray of bool or None
+        Nodes beyond the inlet meniscus (starved inlet): P = 0 there, the
+        Reynolds equation is not solved (None: fully flooded).
     """
 
     curvature: float
@@ -156,6 +159,7 @@ class Operating:
     time_coefficient: float = 0.0
     history: np.ndarray | None = None
     load: float | None = None
+    dry: np.ndarray | None = None
 
 
 @dataclass
@@ -333,6 +337,8 @@ class ReynoldsSystem:
                 residual -= op.history
         residual[0] = P[0]
         residual[-1] = P[-1]
+        if op.dry is not None:
+            residual[op.dry] = P[op.dry]
         pa, dpa = self.asperity(H)
         parts = dict(H=H, Hc=Hc, dHc=dHc, H2=H2, rho=rho, drho=drho, inv_eta=inv_eta, dinv_eta=dinv_eta,
                      rho_inv_eta=rho_inv_eta, face=face, dP=dP, bands=bands, op=op)
@@ -382,6 +388,10 @@ class ReynoldsSystem:
         jac_p[3, 1:-1] += face[1:] * two
         jac_p[2, 0] = 1.0
         jac_p[2, -1] = 1.0
+        if op.dry is not None:  # P = 0 beyond the meniscus: identity rows
+            jac_p[:, op.dry] = 0.0
+            jac_p[2, op.dry] = 1.0
+            jac_h[:, op.dry] = 0.0
         ev.jac_p, ev.jac_h = jac_p, jac_h
         return ev
 
