@@ -250,6 +250,9 @@ class TransientLineContact:
         return solution
 
     def _mass(self, result: NewtonResult) -> np.ndarray:
+        parts = result.evaluation.parts
+        if parts is not None:  # rho_bar and the flow film of this very state, as system.mass would compute them
+            return parts["rho"] * parts["Hc"]
         return self.system.mass(result.P, result.evaluation.film)
 
     # ------------------------------------------------------------ re-gridding

@@ -72,7 +72,8 @@ class _NewtonMatrix:
         self._column_scaled[self.rows] = 0.0
         if load_mode:
             dpa = ev.asperity_derivative
-            self.load_row = system.dX * (1.0 + system.elastic(dpa))
+            self.load_row = (system.dX * (1.0 + system.elastic(dpa)) if system.surfaces is not None
+                             else np.full(n, system.dX))
             self.load_corner = system.dX * dpa.sum()
 
     def _banded(self, bands: np.ndarray, v: np.ndarray) -> np.ndarray:

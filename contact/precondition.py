@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import linalg, sparse
+from scipy import sparse
 from scipy.linalg import lapack
 
 #: Off-diagonals of the influence matrix kept in the smoother.
@@ -306,5 +306,7 @@ def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iteration
             break
         basis[j + 1] = w / norm_w
     k = j + 1
-    y = linalg.solve_triangular(r[:k, :k], np.array(g[:k]), check_finite=False)
+    y, info = lapack.dtrtrs(r[:k, :k], np.array(g[:k]))
+    if info != 0:
+        raise np.linalg.LinAlgError(f"singular GMRES Hessenberg factor (dtrtrs info {info})")
     return size * (y @ directions[:k]), converged, k

@@ -405,9 +405,11 @@ class ReynoldsSystem:
             J[idx[lo:hi], idx[lo:hi] + o] += ev.jac_p[o + 2, lo:hi]
         if self.kernel is not None:
             K = self.kernel.dense
+            buffer = np.empty((n, n))
             for o in range(-2, 3):
                 lo, hi = max(0, -o), min(n, n - o)
-                J[lo:hi] += ev.jac_h[o + 2, lo:hi, None] * K[lo + o:hi + o]
+                product = np.multiply(ev.jac_h[o + 2, lo:hi, None], K[lo + o:hi + o], out=buffer[lo:hi])
+                J[lo:hi] += product
         return J
 
     def transfer(self) -> GridTransfer:
