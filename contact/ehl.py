@@ -2,12 +2,20 @@
 
 Public entry points
 
-* :func:`solve_steady` -- steady fully flooded line contact for a load per unit
-  length (h0 found by load balance);
+* :func:`solve_steady` -- steady line contact for a load per unit length (h0
+  found by load balance), fully flooded unless an ``inlet_meniscus`` is given;
 * :class:`TransientLineContact` -- implicit time marching with the film
   history, driven by the load per unit length or by the rigid separation h0;
 * :func:`moes_central_film` -- Moes' central film thickness formula, and
   :func:`martin_load` / :func:`rigid_squeeze_load` (rigid isoviscous closed forms).
+
+Defaults are a promise: with the default ``nodes`` and ``domain`` both solvers
+choose a flooded domain and a node count from the operating point, and their
+central and minimum films are within 1.5 % of the grid-converged solution over
+0.5 <= M <= 1000, 0 <= L <= 25 (Moes' parameters; :mod:`contact.ehl_grid`).
+Grids too coarse to resolve a contact are refused (ParameterError naming the
+minimum); every transient step is checked (load balance, positive film, a
+pressure bound) and retried with substeps before ContactSolverError.
 
 Conventions: SI throughout; x is measured from the contact centre (the point
 of closest rigid approach) in the direction of positive entrainment speed u;
