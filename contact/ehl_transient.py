@@ -123,8 +123,7 @@ class TransientLineContact:
                  scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True,
                  inlet_meniscus=None):
         self.load_stiffness = bool(load_stiffness)
-        self.inlet_meniscus = (None if inlet_meniscus is None
-                               else check.positive("inlet_meniscus", inlet_meniscus, "m"))
+        self.inlet_meniscus = inlet_meniscus
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
         self.lubricant = _check_lubricant(lubricant)
         self.rigid = bool(rigid)
@@ -142,6 +141,15 @@ class TransientLineContact:
         self.workspace = Workspace()
 
     # ------------------------------------------------------------ properties
+    @property
+    def inlet_meniscus(self) -> float | None:
+        """Distance of the inlet meniscus upstream of the centre [m] (None: fully flooded)."""
+        return self._inlet_meniscus
+
+    @inlet_meniscus.setter
+    def inlet_meniscus(self, value) -> None:
+        self._inlet_meniscus = None if value is None else check.positive("inlet_meniscus", value, "m")
+
     @property
     def x(self) -> np.ndarray:
         """Node positions [m]."""

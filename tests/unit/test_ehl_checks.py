@@ -94,3 +94,12 @@ def test_a_hundredfold_load_jump_in_one_short_step_is_solved_or_refused(nodes):
     assert finer.h_min == pytest.approx(solution.h_min, rel=0.05)
     assert finer.h_central == pytest.approx(solution.h_central, rel=0.05)
     assert np.isfinite(solution.extra["grid_error_estimate"])
+
+
+def test_inlet_meniscus_is_checked():
+    with pytest.raises(ParameterError):
+        solve_steady(LOAD, RADIUS, E_RED, 1.0, OIL, inlet_meniscus=-1e-4)
+    contact = TransientLineContact(E_RED, OIL, nodes=128)
+    with pytest.raises(ParameterError):
+        contact.inlet_meniscus = float("nan")
+    assert contact.inlet_meniscus is None
