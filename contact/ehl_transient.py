@@ -306,7 +306,7 @@ class TransientLineContact:
                                    sliding=state["solution"].sliding_speed, time=state["time"])
         solution.load_stiffness = state["solution"].load_stiffness
         w_film, w_asp = system.load(P, ev.asperity)
-        state.update(q=self._mass(result), q_old=None, dt_old=None, P=P, P_old=None, H0_old=None,
+        state.update(q=self._mass(result), q_old=None, dt_old=None, P=P, P_old=None, H0_old=None, P_old2=None,
                      H=ev.film.copy(), load=(w_film + w_asp) * old.scales.load, solution=solution)
         self._domain_override = domain
         self.nodes = nodes
@@ -479,6 +479,16 @@ class TransientLineContact:
             P_guess = np.maximum(state["P"] + ratio * (state["P"] - state["P_old"]), 0.0)
             H0_guess = state["H0"] + ratio * (state["H0"] - state["H0_old"]) if mode[0] == "load" else H0
             guesses.insert(0, (P_guess, H0_guess))
+            if state.get("P_old2") is not None and state.get("dt_old2"):
+                # then a quadratic one through the last three levels (fewer Newton passes on smooth histories)
+                h, h2, h1 = dt, state["dt_old"], state["dt_old2"]
+                w0 = h * (h + h2) / (h1 * (h1 + h2))
+                w1 = -h * (h + h1 + h2) / (h1 * h2)
+                w2 = (h + h1 + h2) * (h + h2) / ((h1 + h2) * h2)
+                P_guess = np.maximum(w0 * state["P_old2"] + w1 * state["P_old"] + w2 * state["P"], 0.0)
+                H0_guess = (w0 * state["H0_old2"] + w1 * state["H0_old"] + w2 * state["H0"] if mode[0] == "load"
+                            else H0)
+                guesses.insert(0, (P_guess, H0_guess))
         for k, (P_guess, H0_guess) in enumerate(guesses):
             try:
                 result = solve(self.system, P_guess, H0_guess, op, tolerance=self.tolerance,
@@ -491,6 +501,7 @@ class TransientLineContact:
         new = dict(state)
         new.update(time=state["time"] + dt, q_old=state["q"], dt_old=dt, q=self._mass(result),
                    P_old=state["P"], H0_old=state["H0"],
+                   P_old2=state.get("P_old"), H0_old2=state.get("H0_old"), dt_old2=state["dt_old"],
                    P=result.P.copy(), H0=float(result.H0), H=result.evaluation.film.copy(), radius=radius,
                    speed=speed, steps=state["steps"] + 1)
         w_film, w_asp = self.system.load(result.P, result.evaluation.asperity)
