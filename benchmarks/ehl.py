@@ -4,7 +4,7 @@ For N = 256, 512 and 1024 nodes it prints
 
 * the steady solve: wall time, Newton iterations, final residual and the
   central film against Moes' formula (Barus, incompressible lubricant);
-* the transient step: mean wall time per step over a cam-like sequence (the
+* the transient step: mean wall time per step (best of 3 passes) over a cam-like sequence (the
   entrainment speed swept through zero and back, the load and the radius of
   curvature varying), with the Newton, GMRES and LU counts;
 * the growth exponent of the step cost with N (least-squares slope of
@@ -107,7 +107,8 @@ def main():
     step_times = []
     for nodes in NODES:
         steady_time, steady, moes_error = steady_figures(nodes)
-        step_time, newton, krylov, lus, last = transient_figures(nodes)
+        runs = [transient_figures(nodes) for _ in range(3)]  # best of 3 passes: the machine's load drifts
+        step_time, newton, krylov, lus, last = min(runs, key=lambda run: run[0])
         step_times.append(step_time)
         ratio = step_time / lu_time(nodes)
         print(f"{nodes:>6} {steady_time:>11.3f} {steady.iterations:>6d} {steady.residual:>10.2e}"
