@@ -67,8 +67,8 @@ class TransientLineContact:
     node count for a modelled film error of 1 % at that operating point
     (at most 2049 nodes), so the films of the initial state and of steps near
     it are within 1.5 % of the grid-converged solution over 0.5 <= M <= 1000,
-    0 <= L <= 25 (Moes' parameters; the node cap binds above M ~ 300 at L = 0,
-    where about -1.5 % remains).  A grid that cannot resolve a state (fewer
+    0 <= L <= 25 (Moes' parameters; measured worst -1.4 % in h_min, Roelands oil
+    at p_H = 3 GPa).  A grid that cannot resolve a state (fewer
     than 3 nodes per max(b, sqrt(2 R h))) is refused with ParameterError
     naming the minimum, at :meth:`initialise` and at every step.
 

@@ -8,7 +8,9 @@ Richardson extrapolation from three grids halving the spacing ((N+1)/2, N, 2N-1 
 the family when D is lengthened 1.5x at the same spacing (the starvation left by the default inlet).
 
 Tolerance: 1.5 % in the central and the minimum film (the promise of the docstrings) over
-0.5 <= M <= 1000, 0 <= L <= 25; measured worst -1.3 % (M = 1000, L = 0, where the 4097-node cap binds).
+0.5 <= M <= 1000, 0 <= L <= 25.  Measured (h_c, h_min): (0.5, 0) -0.8, -0.7 %; (30, 10) -0.3, -0.2 %;
+(0.5, 25) -0.4, -0.9 %; (150, 8) -0.7, -0.6 %; (1000, 0) -0.6, +0.5 % (4097 nodes, the cap);
+(1000, 25) -0.3, -0.4 %; Roelands + Dowson-Higginson at p_H = 2 GPa -0.7, -0.6 %, at 3 GPa -1.1, -1.4 %.
 """
 
 import numpy as np
