@@ -2,12 +2,20 @@
 
 Public entry points
 
-* :func:`solve_steady` -- steady fully flooded line contact for a load per unit
-  length (h0 found by load balance);
+* :func:`solve_steady` -- steady line contact for a load per unit length (h0
+  found by load balance), fully flooded unless an ``inlet_meniscus`` is given;
 * :class:`TransientLineContact` -- implicit time marching with the film
   history, driven by the load per unit length or by the rigid separation h0;
 * :func:`moes_central_film` -- Moes' central film thickness formula, and
   :func:`martin_load` / :func:`rigid_squeeze_load` (rigid isoviscous closed forms).
+
+Defaults are a promise: with the default ``nodes`` and ``domain`` both solvers
+choose a flooded domain and a node count from the operating point, and their
+central and minimum films are within 1.5 % of the grid-converged solution over
+0.5 <= M <= 1000, 0 <= L <= 25 (Moes' parameters; :mod:`contact.ehl_grid`).
+Grids too coarse to resolve a contact are refused (ParameterError naming the
+minimum); every transient step is checked (load balance, positive film, a
+pressure bound) and retried with substeps before ContactSolverError.
 
 Conventions: SI throughout; x is measured from the contact centre (the point
 of closest rigid approach) in the direction of positive entrainment speed u;
@@ -40,13 +48,17 @@ Design choices of the transient solver (for the multibody coupling)
   (film + asperity = applied); where the film collapses (u ~ 0 under load)
   the mean-plane separation may become negative down to -4 sigma, with a
   regularised positive flow film (see ReynoldsSystem.flow_film).
-* BLAS threads only add overhead at these sizes: run with
-  OPENBLAS_NUM_THREADS=1 (or the MKL equivalent) for the best step times.
+* BLAS threads only add overhead at these sizes: the solves run with one
+  BLAS thread for their duration (:mod:`contact.threads`; a user's own
+  OPENBLAS_NUM_THREADS / OMP_NUM_THREADS / threadpool_limits setting wins,
+  and :func:`contact.threads.set_solver_blas_threads` overrides it).
   A contact object is not thread-safe (scratch buffers); separate objects are
   independent.
 
-The discretisation and the Newton method are described in :mod:`contact.reynolds`,
-the preconditioners in :mod:`contact.precondition`.
+The discretisation is described in :mod:`contact.reynolds`, the Newton method in
+:mod:`contact.newton`, the preconditioners in :mod:`contact.precondition`; the grid
+and domain rules and the steady discrete solve live in :mod:`contact.ehl_setup`,
+the transient class in :mod:`contact.ehl_transient` (all importable from here).
 
 References
 ----------
@@ -59,12 +71,7 @@ Teodorescu, M. et al. (2007) Proc. IMechE K 221, 349-361, eqs (3)-(17).
 
 from __future__ import annotations
 
-import copy
-
-import numpy as np
-
 from . import validation as check
-from .asperity import Surfaces
 from .ehl_formulas import (  # noqa: F401  (re-exported: part of the contact.ehl namespace)
     MARTIN_COEFFICIENT,
     martin_load,
@@ -73,234 +80,44 @@ from .ehl_formulas import (  # noqa: F401  (re-exported: part of the contact.ehl
     moes_parameters,
     rigid_squeeze_load,
 )
+from .ehl_grid import STEADY_MAX_NODES, accurate_nodes, check_resolution, grid_error_estimate, moes_l
+from .ehl_setup import (  # noqa: F401  (re-exported: part of the contact.ehl namespace)
+    COARSE_GRID_NODES,
+    ELASTIC_MIN_INLET,
+    ELASTIC_MIN_OUTLET,
+    RIGID_INLET,
+    RIGID_OUTLET,
+    STEADY_INLET,
+    STEADY_OUTLET,
+    TRANSIENT_HALF_LENGTH,
+    _check_domain,
+    _check_lubricant,
+    _check_nodes,
+    _check_surfaces,
+    _ensure_finite,
+    _film_estimate,
+    _grid,
+    _steady_discrete,
+    _steady_domain,
+    transient_grid,
+)
 from .ehl_solution import LineContactSolution, build_solution
+from .ehl_transient import TransientLineContact  # noqa: F401
 from .elasticity import hertz_half_width
 from .errors import ContactSolverError, ParameterError
-from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
-from .rheology import Lubricant
+from .reynolds import NewtonFailure, ReynoldsSystem, Scales
+from .threads import limits_blas_threads
 
 __all__ = ["LineContactSolution", "TransientLineContact", "solve_steady", "transient_grid", "moes_central_film",
            "moes_parameters", "moes_dimensionless_film", "martin_load", "rigid_squeeze_load",
            "MARTIN_COEFFICIENT"]
 
-#: Default inlet / outlet lengths of the automatic steady domain, in Hertz semi-widths.
-STEADY_INLET, STEADY_OUTLET = 4.5, 1.5
-#: Default half-length of the symmetric transient domain, in Hertz semi-widths.
-TRANSIENT_HALF_LENGTH = 4.5
-#: Inlet / outlet lengths in units of the rigid length sqrt(2 R h): for rigid
-#: solutions (the inlet pressure decays only as |x|^-3, so a 30-length inlet
-#: costs ~0.3 % of the load) and as minimum lengths for elastic ones.
-RIGID_INLET, RIGID_OUTLET = 30.0, 3.0
-ELASTIC_MIN_INLET, ELASTIC_MIN_OUTLET = 12.0, 3.0
 
-
-# ---------------------------------------------------------------------- input checks
-def _check_lubricant(lubricant):
-    if not isinstance(lubricant, Lubricant):
-        raise ParameterError("lubricant", type(lubricant).__name__, "", "a contact.rheology.Lubricant")
-    return lubricant
-
-
-def _check_surfaces(surfaces):
-    if surfaces is not None and not isinstance(surfaces, Surfaces):
-        raise ParameterError("surfaces", type(surfaces).__name__, "", "None or a contact.asperity.Surfaces")
-    return surfaces
-
-
-def _check_nodes(nodes, default):
-    if nodes is None:
-        return default
-    if isinstance(nodes, bool) or not isinstance(nodes, (int, np.integer)) or not 16 <= nodes <= 8192:
-        raise ParameterError("nodes", nodes, "-", "an integer in [16, 8192]")
-    return int(nodes)
-
-
-def _check_domain(domain):
-    if domain is None:
-        return None
-    try:
-        start, end = (check.finite("domain[0]", domain[0], "m"), check.finite("domain[1]", domain[1], "m"))
-    except (TypeError, IndexError):
-        raise ParameterError("domain", domain, "m", "a pair (x_start, x_end)") from None
-    if not (start < 0.0 < end):
-        raise ParameterError("domain", domain, "m", "x_start < 0 < x_end (the contact centre inside)")
-    return start, end
-
-
-def transient_grid(load_per_length, radius, reduced_modulus, *, nodes_per_half_width=30.0,
-                   half_length=TRANSIENT_HALF_LENGTH, max_nodes=4096):
-    """Fixed grid for a transient contact over an event: the domain and the node count.
-
-    The domain is symmetric, +-``half_length`` times the widest Hertz semi-width
-    of the event; the spacing resolves the narrowest one with
-    ``nodes_per_half_width`` nodes (see the resolution note of
-    :class:`TransientLineContact`).
-
-    Parameters
-    ----------
-    load_per_length : array_like
-        Loads per unit length over the event [N/m] (non-positive entries ignored).
-    radius : array_like
-        Radii of curvature at the same instants [m].
-    reduced_modulus : float
-        E' [Pa].
-    nodes_per_half_width : float
-        Nodes per Hertz semi-width at the narrowest loaded state [-].
-    half_length : float
-        Half-length of the domain in widest semi-widths [-].
-    max_nodes : int
-        Upper bound of the node count.
-
-    Returns
-    -------
-    domain : (float, float)
-        (x_start, x_end) [m].
-    nodes : int
-        Node count (odd, so that a node sits at x = 0).
-    """
-    loads = check.finite_array("load_per_length", load_per_length, "N/m", ndim=None)
-    radii = check.finite_array("radius", radius, "m", ndim=None)
-    if loads.shape != radii.shape:
-        raise ParameterError("radius", f"array with shape {radii.shape}", "m",
-                             f"the shape of load_per_length {loads.shape}")
-    e_red = check.positive("reduced_modulus", reduced_modulus, "Pa")
-    resolution = check.in_range("nodes_per_half_width", nodes_per_half_width, "-", 2.0, 1000.0)
-    half_length = check.in_range("half_length", half_length, "-", 1.5, 100.0)
-    loaded = (loads > 0.0) & (radii > 0.0)
-    if not loaded.any():
-        raise ParameterError("load_per_length", "no positive load with a positive radius", "N/m",
-                             "at least one loaded state")
-    widths = np.sqrt(8.0 * loads[loaded] * radii[loaded] / (np.pi * e_red))
-    half = half_length * float(widths.max())
-    nodes = int(np.ceil(2.0 * half / (float(widths.min()) / resolution))) + 1
-    nodes = min(nodes + (nodes + 1) % 2, int(max_nodes) - (int(max_nodes) + 1) % 2)
-    return (-half, half), nodes
-
-
-def _ensure_finite(solution: LineContactSolution, inputs: dict) -> LineContactSolution:
-    """Raise ContactSolverError rather than return a solution with NaN or inf in it."""
-    arrays = ("p", "h", "p_asperity", "tau_viscous", "tau_boundary", "film_rate")
-    scalars = ("h_central", "h_min", "p_max", "h0", "load_per_length", "friction_force",
-               "friction_coefficient", "load_stiffness", "squeeze_velocity_central", "residual")
-    bad = [name for name in arrays if not np.all(np.isfinite(getattr(solution, name)))]
-    bad += [name for name in scalars
-            if getattr(solution, name) is not None and not np.isfinite(getattr(solution, name))]
-    if bad:
-        raise ContactSolverError(f"non-finite solution fields: {', '.join(bad)}", inputs=inputs,
-                                 state={"p": solution.p, "h": solution.h})
-    return solution
-
-
-def _grid(domain, nodes):
-    return np.linspace(domain[0], domain[1], nodes)
-
-
-def _film_estimate(load, radius, e_red, speed, lubricant, rigid):
-    """A cheap film estimate [m] for choosing the domain and the initial guess."""
-    if speed == 0.0:
-        return None
-    if rigid:
-        return martin_load(1.0, radius, speed, lubricant.eta0) / load
-    alpha = 0.0 if lubricant.viscosity == "isoviscous" else lubricant.alpha
-    return moes_central_film(load, radius, e_red, speed, lubricant.eta0, alpha)
-
-
-# ---------------------------------------------------------------------- steady
-def _steady_domain(load, radius, e_red, speed, lubricant, rigid):
-    b = hertz_half_width(load, radius, e_red)
-    h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
-    a = np.sqrt(2.0 * radius * h_est)
-    if rigid:
-        inlet, outlet = RIGID_INLET * a, RIGID_OUTLET * a
-    else:
-        inlet = max(STEADY_INLET * b, ELASTIC_MIN_INLET * a)
-        outlet = max(STEADY_OUTLET * b, ELASTIC_MIN_OUTLET * a)
-    return (-inlet, outlet) if speed > 0 else (-outlet, inlet)
-
-
-def _initial_guess(system: ReynoldsSystem, load_scaled, h_est, curvature, b):
-    sc = system.scales
-    if system.rigid:
-        P = np.zeros(system.nodes)
-        return P, h_est / sc.film
-    ratio = system.x / b
-    P = np.sqrt(np.clip(1.0 - ratio**2, 0.0, None))
-    total = P.sum() * system.dX
-    P *= load_scaled / total if total > 0 else 0.0
-    centre = int(np.argmin(np.abs(system.x)))
-    H0 = h_est / sc.film - system.elastic(P)[centre]
-    return P, H0
-
-
-#: Steady solves on grids finer than this start from the solution on a grid half as fine.
-COARSE_GRID_NODES = 200
-
-
-def _steady_discrete(system: ReynoldsSystem, load, h_est, b, curvature, kappa_u, tolerance, max_iterations,
-                     workspace=None):
-    """Steady discrete solution in load mode, robustly.
-
-    Grid sequencing: on fine grids the initial guess is the solution on a grid
-    half as fine (recursively), which converges from the Hertz guess far more
-    reliably; if that fails, the Hertz guess and then a load continuation from
-    1/64 of the load are tried.
-
-    Returns
-    -------
-    (NewtonResult, int)
-        The result and the Newton iterations spent (all stages).
-
-    Raises
-    ------
-    NewtonFailure
-        When every strategy failed (the last failure).
-    """
-    scales = system.scales
-    target = load / scales.load
-    op = Operating(curvature, kappa_u, load=target)
-    iterations = 0
-    if system.nodes > COARSE_GRID_NODES:
-        coarse = ReynoldsSystem(np.linspace(system.x[0], system.x[-1], (system.nodes + 1) // 2), scales,
-                                system.lubricant, rigid=system.rigid, surfaces=system.surfaces)
-        try:
-            coarse_result, iterations = _steady_discrete(coarse, load, h_est, b, curvature, kappa_u,
-                                                         max(tolerance, 1e-6), max_iterations)
-            P = np.interp(system.x, coarse.x, coarse_result.P)
-            result = solve(system, P, coarse_result.H0, op, tolerance=tolerance, max_iterations=max_iterations,
-                           workspace=workspace)
-            return result, iterations + result.iterations
-        except NewtonFailure as err:
-            iterations += err.state.get("iteration", 0)
-    P, H0 = _initial_guess(system, target, h_est, curvature, b)
-    try:
-        result = solve(system, P, H0, op, tolerance=tolerance, max_iterations=max_iterations,
-                       workspace=workspace)
-        return result, iterations + result.iterations
-    except NewtonFailure as err:
-        iterations += err.state.get("iteration", 0)
-    # Load continuation from a light load, where the Newton iteration converges easily.
-    fractions = (1.0 / 64, 1.0 / 16, 1.0 / 4, 0.5, 1.0)
-    e_red = scales.reduced_modulus
-    radius = scales.radius
-    result = None
-    for k, fraction in enumerate(fractions):
-        stage = Operating(curvature, kappa_u, load=target * fraction)
-        if k == 0:
-            h_stage = h_est * fraction ** -0.13 if h_est is not None else None
-            P, H0 = _initial_guess(system, stage.load, h_stage, curvature,
-                                   hertz_half_width(load * fraction, radius, e_red))
-        else:
-            P, H0 = result.P * (fraction / fractions[k - 1]), result.H0
-        result = solve(system, P, H0, stage, tolerance=tolerance, max_iterations=max_iterations,
-                       workspace=workspace)
-        iterations += result.iterations
-    return result, iterations
-
-
+@limits_blas_threads
 def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lubricant, *, rigid=False,
                  nodes=None, domain=None, sliding_speed=0.0, surfaces=None, tolerance=1e-8,
-                 max_iterations=80) -> LineContactSolution:
-    """Steady fully flooded EHL (or rigid) line contact with a given load per unit length.
+                 max_iterations=80, inlet_meniscus=None) -> LineContactSolution:
+    """Steady EHL (or rigid) line contact with a given load per unit length, fully flooded by default.
 
     Parameters
     ----------
@@ -317,12 +134,17 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     rigid : bool
         Omit the elastic deflection.
     nodes : int, optional
-        Number of uniform nodes (default 512).
+        Number of uniform nodes.  Default: chosen from the operating point so
+        that the modelled grid error of the films is 1 % (:mod:`contact.ehl_grid`,
+        at most 4097 nodes; rigid: 512).  An explicit count is honoured if it
+        gives at least 3 nodes per max(b, sqrt(2 R h)) over the domain, and
+        refused with ParameterError (naming the minimum) below.
     domain : (float, float), optional
-        (x_start, x_end) [m] relative to the contact centre; default from the
-        Hertz semi-width b and the rigid length sqrt(2 R h_est):
-        inlet max(4.5 b, 12 a), outlet max(1.5 b, 3 a) with a = sqrt(2 R h_est)
-        (h_est from Moes' formula); rigid: inlet 30 a, outlet 3 a (h_est from Martin).
+        (x_start, x_end) [m] relative to the contact centre; default a flooded
+        domain from the Hertz semi-width b and the rigid length a = sqrt(2 R h_est)
+        (h_est from Moes' formula; :func:`contact.ehl_grid.flooded_lengths`:
+        inlet max(2 b, (1 + 24.5 (h R / b^2)^0.58) b, 25 a), outlet max(1.25 b, 3 a));
+        rigid: inlet 30 a, outlet 3 a (h_est from Martin).
     sliding_speed : float
         u_s [m/s] for the friction (signed).
     surfaces : Surfaces, optional
@@ -331,15 +153,32 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
         Newton tolerance on the scaled residual [-].
     max_iterations : int
         Newton iteration limit per continuation stage.
+    inlet_meniscus : float, optional
+        Starved inlet: distance [m] from the contact centre, upstream, to the
+        inlet meniscus, where the oil layer on the surfaces meets the
+        converging gap (the inlet boundary p = 0 moves there: the meniscus
+        model of Wedeven, Evans & Cameron 1971 and Wolveridge, Baglin & Archard
+        1971, see :mod:`contact.ehl_starvation`).  None (default): fully
+        flooded.  A meniscus beyond the default flooded inlet changes nothing.
 
     Returns
     -------
     LineContactSolution
+        ``extra["grid_error_estimate"]``: the modelled relative grid error of the films [-].
+
+    Accuracy
+    --------
+    With the default ``nodes`` and ``domain`` the central and minimum films are
+    within 1.5 % of the grid-converged (and domain-converged) solution of the
+    same equations over 0.5 <= M <= 1000, 0 <= L <= 25 (Moes' parameters;
+    Barus and Roelands lubricants; validated in
+    tests/validation/test_ehl_default_accuracy.py).  At M = 1000 this costs
+    about 4000 nodes (a few seconds); below M = 100 a few hundred.
 
     Raises
     ------
     ParameterError
-        Bad input.
+        Bad input, or an explicit ``nodes`` too coarse for the contact.
     ContactSolverError
         No convergence (also after load continuation).
     """
@@ -355,395 +194,34 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     max_iterations = check.integer("max_iterations", max_iterations, "-", 1, 10**5)
     lubricant = _check_lubricant(lubricant)
     surfaces = _check_surfaces(surfaces)
+    explicit_nodes = nodes is not None
     nodes = _check_nodes(nodes, 512)
-    domain = _check_domain(domain) or _steady_domain(load, radius, e_red, speed, lubricant, rigid)
+    meniscus = None if inlet_meniscus is None else check.positive("inlet_meniscus", inlet_meniscus, "m")
+    domain = _check_domain(domain)
+    if domain is None:
+        domain = _steady_domain(load, radius, e_red, speed, lubricant, rigid)
+        if meniscus is not None:  # the domain starts at the meniscus (p = 0 there)
+            domain = (max(domain[0], -meniscus), domain[1]) if speed > 0 else (domain[0], min(domain[1], meniscus))
     b = hertz_half_width(load, radius, e_red)
+    h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
+    length = domain[1] - domain[0]
+    moes_l_value = moes_l(radius, e_red, speed, lubricant)
+    if explicit_nodes:
+        check_resolution(nodes, length, b, h_est, radius, rigid, "solve_steady")
+    elif not rigid:
+        nodes = accurate_nodes(length, b, h_est, radius, moes_l_value, STEADY_MAX_NODES)
     scales = Scales(length=b, radius=radius, reduced_modulus=e_red)
     system = ReynoldsSystem(_grid(domain, nodes), scales, lubricant, rigid=rigid, surfaces=surfaces)
     curvature = 0.5
     kappa_u = scales.kappa_u(lubricant.eta0, speed)
-    h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
     inputs = dict(load_per_length=load, radius=radius, reduced_modulus=e_red, entrainment_speed=speed,
                   lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces)
     try:
         result, iterations = _steady_discrete(system, load, h_est, b, curvature, kappa_u, tolerance,
-                                              max_iterations)
+                                              max_iterations, inlet_meniscus=meniscus)
     except NewtonFailure as err:
         raise ContactSolverError(f"steady EHL solve failed: {err}", inputs=inputs, state=err.state) from None
     solution = build_solution(system, result, radius=radius, speed=speed, sliding=sliding, iterations=iterations)
+    solution.extra["grid_error_estimate"] = grid_error_estimate(
+        system.x[1] - system.x[0], b, solution.h_central, radius, moes_l_value)
     return _ensure_finite(solution, inputs)
-
-
-# ---------------------------------------------------------------------- transient
-_SCHEMES = ("bdf2", "euler")
-
-
-class TransientLineContact:
-    """Transient line contact marched in time with an implicit scheme.
-
-    The grid is fixed in physical size (metres) from :meth:`initialise` on;
-    the radius of curvature, the entrainment speed and the load (or h0) may
-    change at every step.  Choose ``domain`` to cover the widest contact of the
-    event on both sides (the inlet swaps ends when u changes sign) and
-    ``nodes`` to resolve the narrowest; :attr:`LineContactSolution.nodes_per_half_width`
-    and ``boundary_pressure_ratio`` report whether a given state is resolved.
-    Resolution: the scheme converges at second order but with a large
-    constant at high load parameter M (the film is a small difference of
-    large deflections).  At a cam nose (R = 2 mm, w = 3e5 N/m, u = 3 m/s,
-    M ~ 60) the film error is -50 % at 15 nodes per Hertz semi-width, -13 %
-    at 30, -5 % at 50 and -2 % at 80; at moderate M (~15) 256 nodes over
-    +-4.5 b are within 1 %.  Below ~15 nodes per semi-width the outlet
-    constriction is under-resolved and a step may end in ContactSolverError.
-    :meth:`regrid` moves the state to another grid when the event requires it
-    (the design choice is a grid fixed in metres, re-gridded on request).
-
-    Parameters
-    ----------
-    reduced_modulus : float
-        E' [Pa].
-    lubricant : Lubricant
-        Rheology.
-    rigid : bool
-        Omit the elastic deflection.
-    nodes : int, optional
-        Number of uniform nodes (default 256).
-    domain : (float, float), optional
-        (x_start, x_end) [m]; default symmetric +-max(4.5 b, 12 a), a = sqrt(2 R h_est),
-        for the state given to :meth:`initialise` (rigid: +-30 a; from h0: +-30 sqrt(2 R h0)).
-    surfaces : Surfaces, optional
-        Greenwood-Tripp roughness (None = smooth surfaces).
-    scheme : str
-        ``"bdf2"`` (variable-step BDF2, backward Euler for the first step and
-        after a step-size jump > 2) or ``"euler"``.
-    tolerance : float
-        Newton tolerance [-].
-    max_iterations : int
-        Newton iteration limit per (sub)step.
-    max_substep_levels : int
-        On failure the step is retried with 2, 4, ... 2^levels substeps.
-    load_stiffness : bool
-        Compute ``load_stiffness`` of every step (one more linear solve per step); False leaves it
-        None in the solutions of :meth:`step` (the coupled chain does not use it).
-    """
-
-    def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
-                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True):
-        self.load_stiffness = check.boolean("load_stiffness", load_stiffness)
-        self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
-        self.lubricant = _check_lubricant(lubricant)
-        self.rigid = check.boolean("rigid", rigid)
-        self.nodes = _check_nodes(nodes, 256)
-        self._domain_override = _check_domain(domain)
-        self.surfaces = _check_surfaces(surfaces)
-        self.scheme = check.choice("scheme", scheme, _SCHEMES)
-        self.tolerance = check.in_range("tolerance", tolerance, "-", 1e-14, 1e-2)
-        self.max_iterations = check.integer("max_iterations", max_iterations, "-", 1, 10**5)
-        self.max_substep_levels = check.integer("max_substep_levels", max_substep_levels, "-", 0, 12)
-        self.system: ReynoldsSystem | None = None
-        self._state: dict | None = None
-        # Cache of LU factors used as the preconditioner (not part of the history).
-        self.workspace = Workspace()
-
-    # ------------------------------------------------------------ properties
-    @property
-    def x(self) -> np.ndarray:
-        """Node positions [m]."""
-        self._require_initialised()
-        return self.system.x
-
-    @property
-    def time(self) -> float:
-        """Time of the committed state [s] (0 at :meth:`initialise`)."""
-        self._require_initialised()
-        return self._state["time"]
-
-    @property
-    def solution(self) -> LineContactSolution:
-        """The committed solution."""
-        self._require_initialised()
-        return self._state["solution"]
-
-    def _require_initialised(self):
-        if self._state is None:
-            raise ContactSolverError("TransientLineContact used before initialise()")
-
-    # ------------------------------------------------------------ set-up
-    def initialise(self, radius, entrainment_speed, *, load_per_length=None, h0=None,
-                   sliding_speed=0.0) -> LineContactSolution:
-        """Set the grid, the scales and the initial film.
-
-        Parameters
-        ----------
-        radius : float
-            R [m].
-        entrainment_speed : float
-            u [m/s].
-        load_per_length : float, optional
-            Start from the steady solution for this load [N/m] (u must be nonzero).
-        h0 : float, optional
-            Start from a rigid gap h0 [m] with no pressure and no deflection (for
-            example at u = 0, where no steady film exists).  Exactly one of
-            ``load_per_length`` and ``h0`` is given.
-        sliding_speed : float
-            u_s [m/s] for the reported friction.
-        """
-        radius = check.positive("radius", radius, "m")
-        speed = check.finite("entrainment_speed", entrainment_speed, "m/s")
-        sliding = check.finite("sliding_speed", sliding_speed, "m/s")
-        if (load_per_length is None) == (h0 is None):
-            raise ParameterError("load_per_length/h0", (load_per_length, h0), "N/m | m", "exactly one given")
-        e_red = self.reduced_modulus
-        lub = self.lubricant
-        if load_per_length is not None:
-            load = check.positive("load_per_length", load_per_length, "N/m")
-            if speed == 0.0:
-                raise ParameterError("entrainment_speed", speed, "m/s",
-                                     "nonzero when starting from a load (use h0= at u = 0)")
-            b = hertz_half_width(load, radius, e_red)
-            a = np.sqrt(2.0 * radius * _film_estimate(load, radius, e_red, speed, lub, self.rigid))
-            length = a if self.rigid else b
-            half = RIGID_INLET * a if self.rigid else max(TRANSIENT_HALF_LENGTH * b, ELASTIC_MIN_INLET * a)
-        else:
-            gap = check.positive("h0", h0, "m")
-            a = np.sqrt(2.0 * radius * gap)
-            length = a
-            half = RIGID_INLET * a
-        domain = self._domain_override or (-half, half)
-        scales = Scales(length=length, radius=radius, reduced_modulus=e_red)
-        self.workspace = Workspace()
-        self.system = ReynoldsSystem(_grid(domain, self.nodes), scales, lub, rigid=self.rigid,
-                                     surfaces=self.surfaces)
-        curvature = scales.radius / (2.0 * radius)
-        if load_per_length is not None:
-            h_est = _film_estimate(load, radius, e_red, speed, lub, self.rigid)
-            try:
-                result, _ = _steady_discrete(self.system, load, h_est, b, curvature,
-                                             scales.kappa_u(lub.eta0, speed), self.tolerance, 80,
-                                             workspace=self.workspace)
-            except NewtonFailure as err:
-                raise ContactSolverError(f"transient initialisation failed: {err}",
-                                         inputs=dict(stage="initialise", radius=radius, entrainment_speed=speed,
-                                                     load_per_length=load), state=err.state) from None
-            mode_value = ("load", load)
-        else:
-            P = np.zeros(self.nodes)
-            H0 = gap / scales.film
-            ev = self.system.evaluate(P, H0, Operating(curvature, 0.0), jacobian=False)
-            result = NewtonResult(P, H0, ev, 0, 0.0, active=np.ones(self.nodes, bool), stiffness=0.0)
-            mode_value = ("h0", gap)
-        q = self._mass(result)
-        solution = build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding)
-        self._state = {"time": 0.0, "q": q, "q_old": None, "dt_old": None, "P": result.P.copy(),
-                       "H0": float(result.H0), "H": result.evaluation.film.copy(), "radius": radius,
-                       "speed": speed, "load": solution.load_per_length, "h0": solution.h0,
-                       "mode": mode_value, "solution": solution, "steps": 0}
-        return solution
-
-    def _mass(self, result: NewtonResult) -> np.ndarray:
-        return self.system.mass(result.P, result.evaluation.film)
-
-    # ------------------------------------------------------------ re-gridding
-    def regrid(self, *, domain=None, nodes=None) -> LineContactSolution:
-        """Move the committed state to a new uniform grid (other extent and/or node count).
-
-        The pressure is interpolated linearly (zero outside the old domain); the
-        film and the nodal mass are rebuilt on the new grid from that pressure,
-        the rigid separation h0 and the current radius, so the new history is
-        consistent with the new discretisation.  The scales and the deflection
-        datum are kept, so h0 keeps its meaning.  The older BDF2 level is carried
-        over as its difference from the current nodal mass (interpolated, held
-        constant beyond the old ends), so the next step stays second order.
-
-        Parameters
-        ----------
-        domain : (float, float), optional
-            New (x_start, x_end) [m]; default the current one.
-        nodes : int, optional
-            New node count; default the current one.
-
-        Returns
-        -------
-        LineContactSolution
-            The committed state on the new grid (its load is recomputed there).
-        """
-        self._require_initialised()
-        old = self.system
-        domain = _check_domain(domain) or (float(old.x[0]), float(old.x[-1]))
-        nodes = _check_nodes(nodes, old.nodes)
-        state = self._state
-        system = ReynoldsSystem(_grid(domain, nodes), old.scales, old.lubricant, rigid=old.rigid,
-                                surfaces=old.surfaces)
-        P = np.interp(system.x, old.x, state["P"], left=0.0, right=0.0)
-        P[0] = P[-1] = 0.0
-        curvature = old.scales.radius / (2.0 * state["radius"])
-        ev = system.evaluate(P, state["H0"], Operating(curvature, 0.0), jacobian=False)
-        result = NewtonResult(P, state["H0"], ev, 0, state["solution"].residual,
-                              active=np.zeros(nodes, bool), stiffness=0.0)
-        self.system = system
-        self.workspace = Workspace()
-        solution = build_solution(system, result, radius=state["radius"], speed=state["speed"],
-                                   sliding=state["solution"].sliding_speed, time=state["time"])
-        solution.load_stiffness = state["solution"].load_stiffness
-        w_film, w_asp = system.load(P, ev.asperity)
-        q = self._mass(result)
-        q_old = P_old = None
-        if state.get("q_old") is not None:
-            # the older BDF2 level as its difference from the current one (a rate times dt), interpolated, held
-            # constant beyond the old ends: the first step on the new grid keeps the second-order scheme
-            q_old = q + np.interp(system.x, old.x, state["q_old"] - state["q"])
-        if state.get("P_old") is not None:
-            P_old = np.interp(system.x, old.x, state["P_old"], left=0.0, right=0.0)
-            P_old[0] = P_old[-1] = 0.0
-        state.update(q=q, q_old=q_old, P=P, P_old=P_old, H0_old=state.get("H0_old") if P_old is not None else None,
-                     H=ev.film.copy(), load=(w_film + w_asp) * old.scales.load, solution=solution)
-        if q_old is None:
-            state.update(dt_old=None)
-        self._domain_override = domain
-        self.nodes = nodes
-        return solution
-
-    # ------------------------------------------------------------ history
-    def snapshot(self) -> dict:
-        """A deep copy of the full history state (restore with :meth:`restore`)."""
-        self._require_initialised()
-        # The discrete system is immutable after initialise() (only scratch buffers), so it is
-        # shared, not copied; the history state is deep-copied.
-        return {"state": copy.deepcopy(self._state), "system": self.system}
-
-    def restore(self, snapshot: dict) -> None:
-        """Return to a state saved by :meth:`snapshot` (the snapshot stays reusable)."""
-        if not isinstance(snapshot, dict) or "state" not in snapshot:
-            raise ParameterError("snapshot", type(snapshot).__name__, "", "a dict from snapshot()")
-        self._state = copy.deepcopy(snapshot["state"])
-        if self.system is not snapshot["system"]:
-            self.system = snapshot["system"]
-            self.nodes = self.system.nodes
-            self.workspace = Workspace()
-
-    # ------------------------------------------------------------ stepping
-    def step(self, dt, *, radius, entrainment_speed, sliding_speed=0.0, load_per_length=None, h0=None,
-             commit=True) -> LineContactSolution:
-        """Advance by ``dt`` and return the solution at the new time.
-
-        Parameters
-        ----------
-        dt : float
-            Time step [s], > 0.
-        radius : float
-            R at the new time [m].
-        entrainment_speed : float
-            u at the new time [m/s] (any sign, zero allowed).
-        sliding_speed : float
-            u_s at the new time [m/s] (friction only).
-        load_per_length : float, optional
-            Load per unit length at the new time [N/m] (h0 is then solved for).
-        h0 : float, optional
-            Rigid separation at the new time [m] (the load is then an output).
-            Exactly one of ``load_per_length`` and ``h0`` is given.
-        commit : bool
-            If False, the history is left untouched (trial evaluation).
-
-        Raises
-        ------
-        ContactSolverError
-            No convergence even with 2^max_substep_levels substeps; carries the
-            inputs and the last iterate.  The stored history is unchanged.
-        """
-        self._require_initialised()
-        dt = check.positive("dt", dt, "s")
-        radius = check.positive("radius", radius, "m")
-        speed = check.finite("entrainment_speed", entrainment_speed, "m/s")
-        sliding = check.finite("sliding_speed", sliding_speed, "m/s")
-        if (load_per_length is None) == (h0 is None):
-            raise ParameterError("load_per_length/h0", (load_per_length, h0), "N/m | m", "exactly one given")
-        if load_per_length is not None:
-            mode = ("load", check.positive("load_per_length", load_per_length, "N/m"))
-        else:
-            mode = ("h0", check.finite("h0", h0, "m"))
-        state = self._state
-        last_error = None
-        total_iterations = 0
-        for level in range(self.max_substep_levels + 1):
-            count = 2**level
-            trial = dict(state)
-            try:
-                for k in range(1, count + 1):
-                    fraction = k / count
-                    sub_radius = state["radius"] + fraction * (radius - state["radius"])
-                    sub_speed = state["speed"] + fraction * (speed - state["speed"])
-                    start = state["load"] if mode[0] == "load" else state["h0"]
-                    sub_value = start + fraction * (mode[1] - start)
-                    trial, result = self._advance(trial, dt / count, sub_radius, sub_speed, (mode[0], sub_value),
-                                                  allow_bdf2=(count == 1))
-                    total_iterations += result.iterations
-                break
-            except NewtonFailure as err:
-                last_error = err
-                total_iterations += err.state.get("iteration", 0)
-        else:
-            raise ContactSolverError(
-                f"transient step failed with up to {2 ** self.max_substep_levels} substeps: {last_error}",
-                inputs=dict(dt=dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
-                            load_per_length=load_per_length, h0=h0, time=state["time"]),
-                state=last_error.state)
-        H_old = state["H"]
-        rate = (result.evaluation.film - H_old) * self.system.scales.film / dt
-        solution = build_solution(self.system, result, radius=radius, speed=speed, sliding=sliding,
-                                   time=state["time"] + dt, film_rate=rate, substeps=count,
-                                   iterations=total_iterations)
-        _ensure_finite(solution, dict(dt=dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
-                                      load_per_length=load_per_length, h0=h0, time=state["time"]))
-        if commit:
-            trial["solution"] = solution
-            trial["mode"] = mode
-            self._state = trial
-        return solution
-
-    def _advance(self, state, dt, radius, speed, mode, *, allow_bdf2):
-        """One implicit (sub)step from ``state``; returns the new state dict and the Newton result."""
-        sc = self.system.scales
-        lub = self.lubricant
-        kappa_t = sc.kappa_t(lub.eta0)
-        use_bdf2 = (self.scheme == "bdf2" and allow_bdf2 and state["q_old"] is not None
-                    and dt / state["dt_old"] <= 2.0)
-        if use_bdf2:
-            omega = dt / state["dt_old"]
-            a0 = (1.0 + 2.0 * omega) / (1.0 + omega)
-            a1 = -(1.0 + omega)
-            a2 = omega**2 / (1.0 + omega)
-            history = kappa_t * (a1 * state["q"] + a2 * state["q_old"]) / dt
-        else:
-            a0 = 1.0
-            history = -kappa_t * state["q"] / dt
-        op = Operating(curvature=sc.radius / (2.0 * radius), kappa_u=sc.kappa_u(lub.eta0, speed),
-                       time_coefficient=kappa_t * a0 / dt, history=history)
-        if mode[0] == "load":
-            op.load = mode[1] / sc.load
-            H0 = state["H0"]
-        else:
-            H0 = mode[1] / sc.film
-        guesses = [(state["P"], H0)]
-        if state.get("P_old") is not None and state["dt_old"]:
-            # First try a linear extrapolation of the history (projected on P >= 0).
-            ratio = dt / state["dt_old"]
-            P_guess = np.maximum(state["P"] + ratio * (state["P"] - state["P_old"]), 0.0)
-            H0_guess = state["H0"] + ratio * (state["H0"] - state["H0_old"]) if mode[0] == "load" else H0
-            guesses.insert(0, (P_guess, H0_guess))
-        for k, (P_guess, H0_guess) in enumerate(guesses):
-            try:
-                result = solve(self.system, P_guess, H0_guess, op, tolerance=self.tolerance,
-                               max_iterations=self.max_iterations, workspace=self.workspace,
-                               stiffness=self.load_stiffness)
-                break
-            except NewtonFailure:
-                if k == len(guesses) - 1:
-                    raise
-        new = dict(state)
-        new.update(time=state["time"] + dt, q_old=state["q"], dt_old=dt, q=self._mass(result),
-                   P_old=state["P"], H0_old=state["H0"],
-                   P=result.P.copy(), H0=float(result.H0), H=result.evaluation.film.copy(), radius=radius,
-                   speed=speed, steps=state["steps"] + 1)
-        w_film, w_asp = self.system.load(result.P, result.evaluation.asperity)
-        new["load"] = (w_film + w_asp) * sc.load
-        new["h0"] = float(result.H0) * sc.film
-        return new, result
