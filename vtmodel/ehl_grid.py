@@ -34,13 +34,17 @@ import math
 import numpy as np
 
 from contact.ehl import TransientLineContact, moes_central_film
-from contact.errors import ContactSolverError
+from contact.ehl_grid import minimum_nodes, resolution_width
+from contact.elasticity import hertz_half_width
+from contact.errors import ContactSolverError, ParameterError
 
 #: Flooded inlet and outlet lengths in Hertz semi-widths b and in rigid lengths a = sqrt(2 R h_c).
 INLET_HERTZ, INLET_RIGID = 4.5, 10.0
 OUTLET_HERTZ, OUTLET_RIGID = 1.5, 3.0
 #: A solve is repeated on a longer grid at most this many times before ContactSolverError.
 MAX_REPEATS = 4
+#: A grid gets at least this multiple of the solvers' resolution floor (contact.ehl_grid.minimum_nodes).
+NODE_MARGIN = 1.25
 
 
 def film_estimate(load, radius, reduced_modulus, speed, lubricant, last_film=0.0) -> float:
@@ -145,13 +149,23 @@ class FloodedTransient:
         return flooded_lengths(load, radius, self.reduced_modulus, film, speed, symmetric=symmetric,
                                factor=self.length_factor)
 
+    def nodes_for(self, domain, load, radius, film) -> int:
+        """Nodes of a grid over ``domain`` [m, m]: the chosen count, or more where the domain is long against
+        the contact's resolution width max(b, sqrt(2 R h)) (:func:`contact.ehl_grid.minimum_nodes` times
+        NODE_MARGIN), so that the solvers' resolution floor is met on every grid of the event."""
+        b = hertz_half_width(load, radius, self.reduced_modulus) if load > 0.0 else 0.0
+        width = resolution_width(b, film, radius, False)
+        needed = int(math.ceil(NODE_MARGIN * minimum_nodes(domain[1] - domain[0], width))) if width > 0 else 0
+        return max(self.options["nodes"], needed)
+
     def initialise(self, load, radius, speed, sliding, *, symmetric, tag=None):
         """A new contact on the flooded grid of this state, started from its steady film."""
         speed = speed if speed != 0.0 else 1e-9
         film = film_estimate(load, radius, self.reduced_modulus, speed, self.lubricant)
         for _ in range(MAX_REPEATS + 1):
             domain = target_domain(self.required(load, radius, speed, film, symmetric), self.margin)
-            self.solver = TransientLineContact(self.reduced_modulus, self.lubricant, domain=domain, **self.options)
+            options = dict(self.options, nodes=self.nodes_for(domain, load, radius, film))
+            self.solver = TransientLineContact(self.reduced_modulus, self.lubricant, domain=domain, **options)
             solution = self.solver.initialise(radius, speed, load_per_length=load, sliding_speed=sliding)
             if covers(domain, self.required(load, radius, speed, solution.h_central, symmetric)):
                 self.changes.append((tag, domain[0], domain[1]))
@@ -166,17 +180,30 @@ class FloodedTransient:
         film = film_estimate(load, radius, self.reduced_modulus, speed, self.lubricant, solver.solution.h_central)
         domain = (float(solver.x[0]), float(solver.x[-1]))
         required = self.required(load, radius, speed, film, symmetric)
-        if needs_regrid(domain, required, self.slack):
-            domain = self._regrid(required, tag)
+        thinnest = min(film, solver.solution.h_central)
+        if needs_regrid(domain, required, self.slack) or solver.nodes < self.nodes_for(domain, load, radius,
+                                                                                         thinnest):
+            domain = self._regrid(required, tag, load, radius, thinnest)
         saved = solver.snapshot()
         for _ in range(MAX_REPEATS + 1):
-            solution = solver.step(dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
-                                   load_per_length=load)
+            try:
+                solution = solver.step(dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
+                                       load_per_length=load)
+            except ParameterError as error:
+                if error.field != "nodes":
+                    raise
+                # the solved film came out thinner than the grid resolves: the step again on a finer grid
+                solver.restore(saved)
+                self.solver.regrid(domain=domain, nodes=int(math.ceil(1.5 * solver.nodes)))
+                self.changes.append((tag, domain[0], domain[1]))
+                saved = solver.snapshot()
+                self.repeats += 1
+                continue
             required = self.required(load, radius, speed, solution.h_central, symmetric)
             if covers(domain, required):
                 return solution
             solver.restore(saved)  # the film grew beyond the estimate: the step again on a longer grid
-            domain = self._regrid(required, tag)
+            domain = self._regrid(required, tag, load, radius, min(thinnest, solution.h_central))
             saved = solver.snapshot()
             self.repeats += 1
         raise self._unflooded(domain, solution, tag)
@@ -189,8 +216,8 @@ class FloodedTransient:
                                             "load_per_length": solution.load_per_length},
             state={"h_central": solution.h_central})
 
-    def _regrid(self, required, tag):
+    def _regrid(self, required, tag, load, radius, film):
         domain = target_domain(required, self.margin)
-        self.solver.regrid(domain=domain)
+        self.solver.regrid(domain=domain, nodes=self.nodes_for(domain, load, radius, film))
         self.changes.append((tag, domain[0], domain[1]))
         return domain

@@ -46,6 +46,9 @@ MAX_COMPRESSION_RATIO = 1100.0
 """Largest decompressed/stored size ratio accepted for a compressed dataset [-] (deflate reaches ~1032 at most)."""
 NUMERIC_KINDS = "fiub"
 EVENT_KEYS = ("kind", "start_angle", "end_angle", "start_time", "end_time", "max_gap", "ended")
+"""Keys every stored separation event has."""
+OPTIONAL_EVENT_KEYS = ("valve_state",)
+"""Keys a stored event may have as well (files written before them lack them)."""
 
 
 def header_digest(metadata_json: str, order_json: str, events_json: str, units: dict, field_units: dict) -> str:
@@ -247,8 +250,10 @@ class _Reader:
         events_group = self.group("events")
         events, events_json = self.json_attr(events_group, "json", "group 'events'", list)
         for index, item in enumerate(events):
-            if not isinstance(item, dict) or sorted(item) != sorted(EVENT_KEYS):
-                self.fail(f"event {index} is not an object with the keys {', '.join(EVENT_KEYS)}")
+            if (not isinstance(item, dict) or not set(EVENT_KEYS) <= set(item)
+                    or not set(item) <= set(EVENT_KEYS + OPTIONAL_EVENT_KEYS)):
+                self.fail(f"event {index} is not an object with the keys {', '.join(EVENT_KEYS)} "
+                          f"(and optionally {', '.join(OPTIONAL_EVENT_KEYS)})")
         fields, field_units = {}, {}
         fields_group = self.group("fields", required=False)
         if fields_group is not None:

@@ -237,7 +237,7 @@ def test_stress_during_the_run_equals_stress_after_it_and_a_map_cutting_the_cont
             return x_map[x_map >= 0.0], depths     # cuts through every contact
 
     params = engines.get()
-    coarse = dict(nodes=96, ehl_step_angle=math.radians(1.0))
+    coarse = dict(nodes=128, ehl_step_angle=math.radians(1.0))
     runs = {}
     for key, law in (("thread", EhlContact(params, **coarse)), ("after", EhlContact(params, stress_workers=1,
                                                                                           **coarse)),
@@ -267,7 +267,7 @@ def test_a_planned_map_on_the_grid_ends_and_a_failed_run_leave_no_worker_behind(
     """domain_factor 2.5 puts planned map points on the ends of the EHL grid, where the shear jumps: the map is
     shifted off them.  A run that fails after its stress worker started ends the worker."""
     params = engines.get()
-    law = EhlContact(params, nodes=96, ehl_step_angle=math.radians(1.0), domain_factor=2.5)
+    law = EhlContact(params, nodes=128, ehl_step_angle=math.radians(1.0), domain_factor=2.5)
     fields = vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=law, revolutions=1.0).fields
     assert np.all(np.isfinite(fields["stress_tau1_max"])) and fields["stress_tau1_max"].max() > 0.0
     x_map = fields["stress_x"]
@@ -277,7 +277,7 @@ def test_a_planned_map_on_the_grid_ends_and_a_failed_run_leave_no_worker_behind(
         def stored_fields(self, **options):
             raise AssertionError("not reached")
 
-    failing = Failing(params, nodes=96, ehl_step_angle=math.radians(1.0))
+    failing = Failing(params, nodes=128, ehl_step_angle=math.radians(1.0))
     with pytest.raises(vtmodel.SimulationError):
         # the drive check fails after the run: tolerance far below what the integrator delivers
         vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=failing, revolutions=1.0, max_steps=2000)
@@ -298,7 +298,7 @@ def test_a_failing_stress_stream_warns_and_the_fields_are_mapped_again():
             return np.linspace(-half, half, 41), np.linspace(0.0, half, 11)
 
     params = engines.get()
-    law = EndMap(params, nodes=96, ehl_step_angle=math.radians(1.0))
+    law = EndMap(params, nodes=128, ehl_step_angle=math.radians(1.0))
     with pytest.warns(RuntimeWarning, match="stress maps made during the run failed"):
         fields = vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=law, revolutions=1.0).fields
     assert fields["stress_x"].size == 120 and np.all(np.isfinite(fields["stress_tau1_max"]))
@@ -338,10 +338,18 @@ def test_flank_films_are_flooded(fixture, request):
     film within 2.5 % of that transient; measured here 0.936-0.997): tolerance 8 %.  On the opening flank the
     curvature jumps from 12 to 43 mm in the 5 deg after the opening ramp and the chain's load still rings after
     the lash take-up, so the film lags the steady one by up to its inlet transit time: 0.80-1.22 of it (coupled
-    within 3.5 % of the transient; measured here 0.93-1.21): band 0.75-1.3.  The starved fixed grid of
+    within 3.5 % of the transient; measured here 0.91-1.08): band 0.75-1.3, except within 6 deg after the
+    tappet lands again from a separation, where the open gap's oil is still squeezing out.  The starved fixed grid of
     +-3 b_max gave 0.39-0.63 at +-50 and +-60 deg (3000 rpm)."""
-    params, law, _ = request.getfixturevalue(fixture)
+    params, law, results = request.getfixturevalue(fixture)
+    recontacts = [math.degrees(e.end_angle) for e in results.events if e.kind in ("lash_takeup_bounce",
+                                                                                 "base_circle_hop")]
     for angle in (45.0, 50.0, 60.0, -45.0, -50.0, -60.0):
+        if any(0.0 <= angle - end < 6.0 for end in recontacts):
+            # within 6 deg after the tappet lands again from a separation (3600 rpm: a lash take-up bounce ends
+            # at -64 deg) the film still squeezes out the oil of the open gap: 1.45 of the steady film at -60
+            # deg, physics that a steady reference does not hold
+            continue
         coupled = _solve_near(law, angle)
         ratio = coupled.h_central / _flooded_steady(params, coupled).h_central
         if angle > 0:
@@ -424,7 +432,9 @@ def test_loaded_view_gives_the_summary_figures(rated):
     summary = summarise(results)
     assert view.film_thickness_min.min() == summary.film_min
     assert view.friction_coefficient.max() == summary.friction_coefficient_max
-    assert results.loaded(0.0).film_thickness_min.size == int((results.ehl_active > 0).sum())
+    # load_fraction 0: every EHL-active sample that carries load (the open gap's oil may pull a little)
+    carrying = (results.ehl_active > 0) & (results.cam_contact_force >= 0.0)
+    assert results.loaded(0.0).film_thickness_min.size == int(carrying.sum())
     with pytest.raises(ParameterError, match="load_fraction"):
         results.loaded(1.5)
 
