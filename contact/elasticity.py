@@ -21,6 +21,13 @@ so the influence matrix is symmetric Toeplitz; products with it are evaluated
 by FFT (circulant embedding with zero padding) when that is cheaper than the
 dense product.
 
+A coated tappet (:class:`Coating`, SPEC section 9) changes the kernel: the
+per-wavenumber response of the layered half-plane (:mod:`contact.layered`)
+replaces the tappet's share of the compliance, and the influence coefficients of
+the same piecewise-constant elements are built from it
+(:class:`LayeredInfluenceMatrix`); they equal the homogeneous ones when the
+coating is of the substrate's material.
+
 References
 ----------
 Johnson, K.L. (1985) Contact Mechanics. Cambridge University Press, ch. 2 (eq. 2.25b) and ch. 4.
@@ -29,12 +36,16 @@ Venner, C.H., Lubrecht, A.A. (2000) Multilevel Methods in Lubrication. Elsevier,
 
 from __future__ import annotations
 
+import functools
+from dataclasses import dataclass
+
 import numpy as np
 from scipy import fft as sp_fft
 from scipy.linalg import toeplitz
 
 from . import validation as check
 from .errors import ParameterError
+from .layered import compliance_ratio
 
 #: Node count from which products with the influence matrix use the FFT.
 FFT_THRESHOLD = 384
@@ -136,8 +147,12 @@ class InfluenceMatrix:
 
     def __init__(self, nodes: int, spacing: float, coefficient: float, use_fft: bool | None = None):
         self.nodes = int(nodes)
-        self.column = coefficient * log_kernel_column(self.nodes, spacing)
         self.use_fft = self.nodes >= FFT_THRESHOLD if use_fft is None else bool(use_fft)
+        self._set_column(coefficient * log_kernel_column(self.nodes, spacing))
+
+    def _set_column(self, column: np.ndarray) -> None:
+        """Store the first column and its circulant embedding (zero padded to a linear convolution)."""
+        self.column = column
         size = 2 * self.nodes
         self._fft_size = sp_fft.next_fast_len(size, real=True)
         embedded = np.zeros(self._fft_size)
@@ -166,7 +181,220 @@ class InfluenceMatrix:
         return sp_fft.irfft(spectrum, n=self._fft_size, axis=0)[: self.nodes]
 
 
-def deflection(x, pressure, reduced_modulus: float, datum: float | None = None) -> np.ndarray:
+@dataclass(frozen=True)
+class Coating:
+    """A coating layer perfectly bonded to the substrate of the tappet (plane strain, SPEC section 9).
+
+    The other body (the cam) stays homogeneous and is implied by the reduced
+    modulus E' of the uncoated pair (the :func:`reduced_modulus` of the cam and
+    the substrate): its compliance is recovered as
+
+        c_cam = (1 - nu_cam^2) / E_cam = 2 / E' - (1 - nu_s^2) / E_s,
+
+    which must be > 0 (:meth:`counterface_compliance`).  The combined
+    deflection kernel of the coated pair is, per wavenumber alpha [1/m],
+
+        delta_hat = (2 / alpha) [c_cam + c_c C(alpha t)] p_hat,   c_c = (1 - nu_c^2) / E_c,
+
+    with C the compliance ratio of :func:`contact.layered.compliance_ratio`
+    (C -> c_s / c_c for alpha t -> 0, -> 1 for alpha t -> infinity); a coating of
+    the substrate's material gives back 4 / (E' alpha), the homogeneous kernel.
+
+    Parameters
+    ----------
+    thickness : float
+        Coating thickness t [m], > 0.
+    youngs_modulus : float
+        Young's modulus of the coating E_c [Pa], > 0.
+    poisson_ratio : float
+        Poisson's ratio of the coating nu_c [-], in [0, 0.5).
+    substrate_modulus : float
+        Young's modulus of the tappet's substrate E_s [Pa], > 0 (keyword only).
+    substrate_poisson : float
+        Poisson's ratio of the substrate nu_s [-], in [0, 0.5) (keyword only).
+
+    Raises
+    ------
+    ParameterError
+        Any field not a finite number in its range (named with value, unit and range).
+    """
+
+    thickness: float
+    youngs_modulus: float
+    poisson_ratio: float
+    substrate_modulus: float
+    substrate_poisson: float
+
+    def __init__(self, thickness, youngs_modulus, poisson_ratio, *, substrate_modulus, substrate_poisson):
+        values = {
+            "thickness": check.positive("thickness", thickness, "m"),
+            "youngs_modulus": check.positive("youngs_modulus", youngs_modulus, "Pa"),
+            "poisson_ratio": check.in_range("poisson_ratio", poisson_ratio, "-", 0.0, 0.5, high_inclusive=False),
+            "substrate_modulus": check.positive("substrate_modulus", substrate_modulus, "Pa"),
+            "substrate_poisson": check.in_range("substrate_poisson", substrate_poisson, "-", 0.0, 0.5,
+                                                high_inclusive=False),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+
+    @property
+    def coating_compliance(self) -> float:
+        """c_c = (1 - nu_c^2) / E_c [1/Pa]."""
+        return (1.0 - self.poisson_ratio ** 2) / self.youngs_modulus
+
+    @property
+    def substrate_compliance(self) -> float:
+        """c_s = (1 - nu_s^2) / E_s [1/Pa]."""
+        return (1.0 - self.substrate_poisson ** 2) / self.substrate_modulus
+
+    def counterface_compliance(self, reduced_modulus: float) -> float:
+        """Compliance of the uncoated body c_cam = 2 / E' - c_s [1/Pa] from the uncoated pair's E' [Pa].
+
+        Raises
+        ------
+        ParameterError
+            If E' >= 2 / c_s (the pair would need a cam of zero or negative compliance).
+        """
+        e_red = check.positive("reduced_modulus", reduced_modulus, "Pa")
+        c_cam = 2.0 / e_red - self.substrate_compliance
+        if not c_cam > 1e-9 * self.substrate_compliance:
+            raise ParameterError("reduced_modulus", reduced_modulus, "Pa",
+                                 f"< {2.0 / self.substrate_compliance:.6g} (2 E_s / (1 - nu_s^2)): E' is the "
+                                 "uncoated pair's, cam and this substrate")
+        return c_cam
+
+    def coated_reduced_modulus(self, reduced_modulus: float) -> float:
+        """E' of the cam against a half-space of the coating, 2 / (c_cam + c_c) [Pa] (the t -> infinity limit)."""
+        return 2.0 / (self.counterface_compliance(reduced_modulus) + self.coating_compliance)
+
+    def kernel_ratio(self, wavenumber, reduced_modulus: float):
+        """Coated over uncoated deflection kernel per wavenumber, (E'/2) (c_cam + c_c C(alpha t)) [-].
+
+        Parameters
+        ----------
+        wavenumber : array_like
+            alpha [1/m], >= 0.
+        reduced_modulus : float
+            E' of the uncoated pair [Pa].
+        """
+        c_cam = self.counterface_compliance(reduced_modulus)
+        ratio = compliance_ratio(np.abs(np.asarray(wavenumber, dtype=float)) * self.thickness, self)
+        return 0.5 * reduced_modulus * (c_cam + self.coating_compliance * ratio)
+
+
+#: wavenumber samples of the layered correction are at most this many (the tail beyond is bounded in the docs)
+LAYERED_MAX_SAMPLES = 2 ** 22
+#: the layered correction is sampled up to alpha t = this (its integrand decays as (alpha t)^2 exp(-2 alpha t))
+LAYERED_DECAY = 40.0
+
+
+def _strip_log_primitive(u, a):
+    """G(u) = u ln(1 + a^2/u^2) + 2 a atan(u/a): primitive of ln(1 + a^2/u^2), G(0) = 0."""
+    u = np.asarray(u, dtype=float)
+    out = 2.0 * a * np.arctan(u / a)
+    nonzero = u != 0.0
+    out[nonzero] += u[nonzero] * np.log1p((a / u[nonzero]) ** 2)
+    return out
+
+
+@functools.lru_cache(maxsize=32)
+def _layered_correction_column(nodes: int, spacing: float, thickness: float, coating: Coating,
+                               reduced_modulus: float) -> np.ndarray:
+    """Change of the unit log-kernel column made by the coating (spacing, thickness in datum units).
+
+    With psi(alpha) = kernel ratio - 1 = (E'/2)(c_c C(alpha T) - c_s) split as
+    psi_inf (1 - exp(-2 alpha T)) + psi_rem(alpha), psi_inf = (E'/2)(c_c - c_s):
+
+    * the first part is -(1/2) ln(1 + 4 T^2 / X^2) in the log-kernel units (the
+      kernel ln|X| has the transform -pi/|alpha|), integrated over each element
+      in closed form;
+    * psi_rem vanishes at alpha = 0 and decays as (alpha T)^2 exp(-2 alpha T): its
+      element integrals -int_0^inf psi_rem (2 sin(alpha h/2) / alpha^2) cos(alpha m h) d alpha
+      are summed by the trapezoidal rule with step 2 pi / (Q h) (Q >= 16 N: the
+      periodic images lie 16 domain lengths away), folded into one FFT of size Q.
+    """
+    h, T = spacing, thickness
+    psi_inf = 0.5 * reduced_modulus * (coating.coating_compliance - coating.substrate_compliance)
+    distance = np.arange(nodes, dtype=float) * h
+    a = 2.0 * T
+    column = -0.5 * psi_inf * (_strip_log_primitive(distance + 0.5 * h, a)
+                               - _strip_log_primitive(distance - 0.5 * h, a))
+    Q = sp_fft.next_fast_len(int(min(max(16 * nodes, np.ceil(16.0 * T / h)), 256 * nodes)), real=False)
+    step = 2.0 * np.pi / (Q * h)
+    count = int(min(np.ceil(LAYERED_DECAY / (T * step)) + 1, LAYERED_MAX_SAMPLES))
+    count = int(np.ceil(count / Q)) * Q
+    alpha = np.arange(count) * step
+    alpha[0] = step  # replaced below by the limit alpha -> 0
+    c_cam = coating.counterface_compliance(reduced_modulus)
+    # alpha [1/datum] and T [datum]: alpha T is the dimensionless argument of the compliance ratio
+    psi = 0.5 * reduced_modulus * (c_cam + coating.coating_compliance * compliance_ratio(alpha * T, coating)) - 1.0
+    psi_rem = psi - psi_inf * (-np.expm1(-2.0 * alpha * T))
+    f = psi_rem * 2.0 * np.sin(0.5 * alpha * h) / alpha ** 2
+    f[0] = 2.0 * f[1] - f[2]                     # f is smooth at 0 (linear extrapolation, error O(step^2))
+    f[0] *= 0.5                                  # trapezoidal end weight
+    folded = f.reshape(-1, Q).sum(axis=0)
+    column -= step * np.real(sp_fft.fft(folded))[:nodes]
+    column.setflags(write=False)
+    return column
+
+
+class LayeredInfluenceMatrix(InfluenceMatrix):
+    """Influence matrix of the deflection of a coated pair (same elements and products as :class:`InfluenceMatrix`).
+
+    ``column`` = coefficient x (log-kernel column + the coating's change), the
+    change from :func:`_layered_correction_column`.  Accuracy: the trapezoidal
+    sum of the change has its periodic images 16 domain lengths (or 16 t) away
+    (relative effect below 1e-5 of the deflection, mostly a uniform offset that
+    the rigid separation absorbs); for t below ~1/100 of the spacing on large
+    grids the sampling stops at ``LAYERED_MAX_SAMPLES`` wavenumbers, where the
+    neglected tail is below ~1e-4 of a coefficient.
+
+    Parameters
+    ----------
+    nodes : int
+        Number of uniform nodes N.
+    spacing : float
+        Node spacing in datum units [-].
+    coefficient : float
+        Factor of the log-kernel column, as in :class:`InfluenceMatrix` (for
+        dimensional use -4 l_d / (pi E') with lengths in units of l_d).
+    coating : Coating
+    reduced_modulus : float
+        E' of the uncoated pair [Pa] (the homogeneous part of the kernel).
+    length : float
+        The datum unit l_d [m] (converts the thickness).
+    use_fft : bool or None
+        As in :class:`InfluenceMatrix`.
+    """
+
+    def __init__(self, nodes: int, spacing: float, coefficient: float, coating: Coating, reduced_modulus: float,
+                 length: float, use_fft: bool | None = None):
+        super().__init__(nodes, spacing, coefficient, use_fft)
+        if not isinstance(coating, Coating):
+            raise ParameterError("coating", coating, "", "a contact.elasticity.Coating or None")
+        e_red = check.positive("reduced_modulus", reduced_modulus, "Pa")
+        l_d = check.positive("length", length, "m")
+        self.coating = coating
+        change = _layered_correction_column(self.nodes, float(spacing), coating.thickness / l_d, coating, e_red)
+        self._set_column(self.column + coefficient * change)
+
+
+def influence_matrix(nodes: int, spacing: float, coefficient: float, *, coating: Coating | None = None,
+                     reduced_modulus: float | None = None, length: float = 1.0,
+                     use_fft: bool | None = None) -> InfluenceMatrix:
+    """The homogeneous :class:`InfluenceMatrix`, or the :class:`LayeredInfluenceMatrix` when ``coating`` is given.
+
+    ``reduced_modulus`` [Pa] and ``length`` [m] (the datum unit of ``spacing``) are needed with a coating.
+    """
+    if coating is None:
+        return InfluenceMatrix(nodes, spacing, coefficient, use_fft)
+    if reduced_modulus is None:
+        raise ParameterError("reduced_modulus", None, "Pa", "the uncoated pair's E' (needed with a coating)")
+    return LayeredInfluenceMatrix(nodes, spacing, coefficient, coating, reduced_modulus, length, use_fft)
+
+
+def deflection(x, pressure, reduced_modulus: float, datum: float | None = None, *,
+               coating: Coating | None = None) -> np.ndarray:
     """Combined plane-strain deflection delta(x_i) [m] of a piecewise-constant pressure.
 
     Parameters
@@ -180,6 +408,9 @@ def deflection(x, pressure, reduced_modulus: float, datum: float | None = None) 
     datum : float, optional
         Datum length l_d of the logarithm [m]; default the domain length
         x[-1] - x[0].
+    coating : Coating, optional
+        A coated tappet (then ``reduced_modulus`` is the uncoated pair's E',
+        cam against substrate); None for homogeneous bodies.
 
     Returns
     -------
@@ -193,5 +424,6 @@ def deflection(x, pressure, reduced_modulus: float, datum: float | None = None) 
     if not np.allclose(np.diff(x), spacing, rtol=1e-9, atol=0.0):
         raise ParameterError("x", "non-uniform array", "m", "uniformly spaced nodes")
     datum = float(x[-1] - x[0]) if datum is None else check.positive("datum", datum, "m")
-    matrix = InfluenceMatrix(x.size, spacing / datum, -4.0 * datum / (np.pi * e_red))
+    matrix = influence_matrix(x.size, spacing / datum, -4.0 * datum / (np.pi * e_red), coating=coating,
+                              reduced_modulus=e_red, length=datum)
     return matrix.apply(pressure)

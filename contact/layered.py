@@ -1,0 +1,315 @@
+"""Layered elastic half-plane in plane strain, one surface harmonic at a time (SPEC section 9).
+
+A layer (the coating: thickness t, shear modulus G_c, Poisson ratio nu_c) is
+perfectly bonded at depth y = t to a substrate half-plane (G_s, nu_s); y >= 0
+is the depth.  The surface carries a pressure p (pushing into the body, +y) and
+a shear traction q (on the body, +x), so that sigma_y(x, 0) = -p and
+tau_xy(x, 0) = -q, as in :mod:`contact.hertz_stress`.
+
+Derivation (the formulation of Burmister 1945 for a layered body, in the
+plane-strain Fourier form of Gupta & Walowit 1974 and King & O'Sullivan 1987)
+-----------------------------------------------------------------------------
+For the load p = P cos(alpha x), q = Q sin(alpha x) the Airy stress function is
+phi = g(s) cos(alpha x) / alpha^2 with s = alpha y, so that
+
+    sigma_x = g''(s) cos(alpha x),   sigma_y = -g(s) cos(alpha x),   tau_xy = g'(s) sin(alpha x),
+
+and the biharmonic equation gives g'''' - 2 g'' + g = 0 in each material:
+
+    layer:      g = (A + B s) e^-s + (C + D w) e^-w,   w = alpha t - s   (0 <= s <= alpha t)
+    substrate:  g = (E + F u) e^-u,                    u = s - alpha t   (bounded at depth).
+
+The plane-strain Hooke law (eps_x = ((1 - nu) sigma_x - nu sigma_y) / 2G,
+gamma_xy = tau_xy / G) integrates to the displacements u_x = U sin(alpha x),
+u_y = V cos(alpha x) with
+
+    2 G alpha U = (1 - nu) g'' + nu g,       2 G alpha V = (1 - nu) g''' - (2 - nu) g'.
+
+The six constants follow from six linear conditions: the two surface
+tractions g(0) = P, g'(0) = -Q, and at the interface s = alpha t the
+continuity of sigma_y and tau_xy (g and g') and of both displacements
+(G_s / G_c) [(1 - nu_c) g_c'' + nu_c g] = (1 - nu_s) g_s'' + nu_s g and
+(G_s / G_c) [(1 - nu_c) g_c''' - (2 - nu_c) g'] = (1 - nu_s) g_s''' - (2 - nu_s) g'.
+The load p = P sin(alpha x), q = -Q cos(alpha x) is the same solution shifted
+by a quarter wave (sigma_x, sigma_y with sin, tau_xy with -cos).
+
+Every quantity depends on alpha only through s and alpha t: the per-wavenumber
+response is a closed form of (alpha t, alpha y) with constants from one 6 x 6
+linear system.  Two equivalent forms of that system keep it well conditioned:
+
+* alpha t > ``_PROPAGATOR_LIMIT``: the exponential basis above (every basis
+  function is bounded by 1 on its own material, so the system stays well
+  conditioned however thick the layer);
+* alpha t <= ``_PROPAGATOR_LIMIT``: the layer state (g, g', g'', g''') is carried
+  from the surface to the interface by the transfer matrix of the ODE (entries
+  cosh, sinh, s cosh, s sinh, all O(1)), which leaves a 2 x 2 system for the
+  unknown surface values g''(0), g'''(0) (the exponential basis degenerates as
+  alpha t -> 0, the transfer matrix tends to the identity).
+
+The two forms agree to ~1e-13 at the switch (tested).
+
+Surface compliance.  The normal surface displacement under P cos(alpha x) is
+u_y(0) = [2 (1 - nu_c^2) / (E_c alpha)] C(alpha t) P cos(alpha x) with
+C = g_P'''(0) / 2, the ratio to the compliance of a half-plane of the coating.
+C -> 1 as alpha t -> infinity (the coating alone) and C -> c_s / c_c,
+c = (1 - nu^2) / E, as alpha t -> 0 (the substrate alone).  The same ratio has the
+explicit form (of the kind given by King & O'Sullivan 1987 for this problem)
+
+    C = (1 + 4 m tau e^-2tau - lam m e^-4tau) / (1 - (lam + m + 4 m tau^2) e^-2tau + lam m e^-4tau),
+    tau = alpha t,  k = G_c / G_s,  kappa = 3 - 4 nu (plane strain),
+    lam = 1 - 4 (1 - nu_c) / (1 + k kappa_s),   m = (k - 1) / (k + kappa_c),
+
+(eliminating the constants; both lam and m vanish for equal materials, which
+gives C = 1).  It is used as the fast form (:func:`compliance_ratio`) and is
+tested against the linear system to round-off.
+
+References
+----------
+Burmister, D.M. (1945) The general theory of stresses and displacements in layered systems.
+    J. Appl. Phys. 16, 89-94, 126-127, 296-302.
+Gupta, P.K., Walowit, J.A. (1974) Contact stresses between an elastic cylinder and a layered elastic solid.
+    J. Lubr. Technol. 96, 250-257.
+King, R.B., O'Sullivan, T.C. (1987) Sliding contact stresses in a two-dimensional layered elastic half-space.
+    Int. J. Solids Struct. 23, 581-597.
+Timoshenko, S.P., Goodier, J.N. (1970) Theory of Elasticity, ch. 3 (Airy functions in Fourier form).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["compliance_ratio", "harmonic_functions", "long_wave_sigma_x_jump", "surface_state"]
+
+#: alpha t up to which the transfer-matrix form is used (above: the exponential basis)
+_PROPAGATOR_LIMIT = 1.0
+
+# (g, g', g'', g''') at s = 0 of cosh s, sinh s, s cosh s, s sinh s (columns); its inverse maps a state
+# to the coefficients of that basis
+_HYPERBOLIC_AT_ZERO_INV = np.linalg.inv(np.array([[1.0, 0.0, 0.0, 0.0],
+                                                  [0.0, 1.0, 1.0, 0.0],
+                                                  [1.0, 0.0, 0.0, 2.0],
+                                                  [0.0, 1.0, 3.0, 0.0]]))
+
+
+def _materials(coating):
+    """(G_s / G_c, nu_c, nu_s) of a coating description."""
+    g_c = coating.youngs_modulus / (2.0 * (1.0 + coating.poisson_ratio))
+    g_s = coating.substrate_modulus / (2.0 * (1.0 + coating.substrate_poisson))
+    return g_s / g_c, coating.poisson_ratio, coating.substrate_poisson
+
+
+def _hyperbolic_states(s):
+    """W(s): (..., 4, 4), rows g..g''' and columns cosh s, sinh s, s cosh s, s sinh s."""
+    ch, sh = np.cosh(s), np.sinh(s)
+    W = np.empty(np.shape(s) + (4, 4))
+    W[..., :, 0] = np.stack([ch, sh, ch, sh], axis=-1)
+    W[..., :, 1] = np.stack([sh, ch, sh, ch], axis=-1)
+    W[..., :, 2] = np.stack([s * ch, ch + s * sh, 2 * sh + s * ch, 3 * ch + s * sh], axis=-1)
+    W[..., :, 3] = np.stack([s * sh, sh + s * ch, 2 * ch + s * sh, 3 * sh + s * ch], axis=-1)
+    return W
+
+
+def _interface_map(ratio, nu_c, nu_s):
+    """4 x 4 matrix taking the layer state (g, g', g'', g''') at the interface to the substrate's."""
+    J = np.zeros((4, 4))
+    J[0, 0] = J[1, 1] = 1.0
+    J[2, 2] = ratio * (1.0 - nu_c) / (1.0 - nu_s)
+    J[2, 0] = (ratio * nu_c - nu_s) / (1.0 - nu_s)
+    J[3, 3] = ratio * (1.0 - nu_c) / (1.0 - nu_s)
+    J[3, 1] = ((2.0 - nu_s) - ratio * (2.0 - nu_c)) / (1.0 - nu_s)
+    return J
+
+
+#: a substrate state (g, g', g'', g''') of (E + F u) e^-u satisfies both rows times state = 0
+_DECAY_ROWS = np.array([[1.0, 2.0, 1.0, 0.0], [-2.0, -3.0, 0.0, 1.0]])
+
+
+def _propagator_solution(tau, ratio, nu_c, nu_s):
+    """Surface states (K, 2, 4) for the unit loads (P, Q) = (1, 0) and (0, 1) by the transfer matrix."""
+    W = _hyperbolic_states(tau)                                  # (K, 4, 4)
+    Phi = W @ _HYPERBOLIC_AT_ZERO_INV                            # state(tau) = Phi state(0)
+    R = _DECAY_ROWS @ _interface_map(ratio, nu_c, nu_s) @ Phi    # (K, 2, 4)
+    det = R[:, 0, 2] * R[:, 1, 3] - R[:, 0, 3] * R[:, 1, 2]
+    states = np.zeros((tau.size, 2, 4))
+    for load, known in ((0, np.array([1.0, 0.0])), (1, np.array([0.0, -1.0]))):
+        rhs = -(R[:, :, 0] * known[0] + R[:, :, 1] * known[1])   # (K, 2)
+        a = (rhs[:, 0] * R[:, 1, 3] - R[:, 0, 3] * rhs[:, 1]) / det
+        b = (R[:, 0, 2] * rhs[:, 1] - rhs[:, 0] * R[:, 1, 2]) / det
+        states[:, load] = np.stack([np.full(tau.size, known[0]), np.full(tau.size, known[1]), a, b], axis=-1)
+    return states
+
+
+def _exponential_solution(tau, ratio, nu_c, nu_s):
+    """Constants (K, 2, 6) = A, B, C, D (layer), E, F (substrate) for the unit loads, exponential basis."""
+    K = tau.size
+    e = np.exp(-tau)
+    M = np.zeros((K, 6, 6))
+    M[:, 0, :4] = np.stack([np.ones(K), np.zeros(K), e, tau * e], axis=-1)
+    M[:, 1, :4] = np.stack([-np.ones(K), np.ones(K), e, (tau - 1.0) * e], axis=-1)
+    layer = [np.stack([e, tau * e, np.ones(K), np.zeros(K)], axis=-1),            # g at the interface
+             np.stack([-e, (1.0 - tau) * e, np.ones(K), -np.ones(K)], axis=-1),    # g'
+             np.stack([e, (tau - 2.0) * e, np.ones(K), -2.0 * np.ones(K)], axis=-1),  # g''
+             np.stack([-e, (3.0 - tau) * e, np.ones(K), -3.0 * np.ones(K)], axis=-1)]  # g'''
+    M[:, 2, :4], M[:, 2, 4:] = layer[0], [-1.0, 0.0]
+    M[:, 3, :4], M[:, 3, 4:] = layer[1], [1.0, -1.0]
+    M[:, 4, :4] = ratio * ((1.0 - nu_c) * layer[2] + nu_c * layer[0])
+    M[:, 4, 4:] = [-1.0, 2.0 * (1.0 - nu_s)]
+    M[:, 5, :4] = ratio * ((1.0 - nu_c) * layer[3] - (2.0 - nu_c) * layer[1])
+    M[:, 5, 4:] = [-1.0, -(1.0 - 2.0 * nu_s)]
+    rhs = np.zeros((K, 6, 2))
+    rhs[:, 0, 0] = 1.0
+    rhs[:, 1, 1] = -1.0
+    return np.moveaxis(np.linalg.solve(M, rhs), 1, 2)
+
+
+def _exponential_state_at_surface(c, tau):
+    """(g, g', g'', g''') at s = 0 from the exponential-basis layer constants c (..., 6)."""
+    A, B, C, D = (c[..., i] for i in range(4))
+    e = np.exp(-tau)[..., None] if np.ndim(tau) else np.exp(-tau)
+    t = tau[..., None] if np.ndim(tau) else tau
+    return np.stack([A + (C + D * t) * e, B - A + (C + D * (t - 1.0)) * e,
+                     A - 2 * B + (C + D * (t - 2.0)) * e, -A + 3 * B + (C + D * (t - 3.0)) * e], axis=-1)
+
+
+def surface_state(alpha_t, coating):
+    """Layer state (g, g', g'', g''') at the surface for the unit loads P = 1 and Q = 1.
+
+    Parameters
+    ----------
+    alpha_t : array_like
+        alpha t [-], >= 0 (alpha the wavenumber [1/m], t the coating thickness [m]).
+    coating : Coating
+        Materials (:class:`contact.elasticity.Coating`; only the moduli and Poisson ratios are used).
+
+    Returns
+    -------
+    ndarray
+        Shape (..., 2, 4): load (P, Q) by derivative order; g(0) = P, g'(0) = -Q.
+    """
+    tau = np.atleast_1d(np.asarray(alpha_t, dtype=float))
+    flat = tau.ravel()
+    ratio, nu_c, nu_s = _materials(coating)
+    out = np.empty((flat.size, 2, 4))
+    small = flat <= _PROPAGATOR_LIMIT
+    if small.any():
+        out[small] = _propagator_solution(flat[small], ratio, nu_c, nu_s)
+    if (~small).any():
+        c = _exponential_solution(flat[~small], ratio, nu_c, nu_s)
+        out[~small] = _exponential_state_at_surface(c, flat[~small])
+    return out.reshape(tau.shape + (2, 4))
+
+
+def compliance_ratio(alpha_t, coating):
+    """C(alpha t): surface compliance of the coated half-plane over that of a coating half-plane [-].
+
+    Explicit form of the module docstring, equal to g_P'''(0) / 2
+    of the linear system to round-off; C(0) = c_s / c_c and C(infinity) = 1.
+
+    Parameters
+    ----------
+    alpha_t : array_like
+        alpha t [-], >= 0.
+    coating : Coating
+
+    Returns
+    -------
+    ndarray
+        C [-], shape of ``alpha_t``.
+    """
+    tau = np.asarray(alpha_t, dtype=float)
+    k = 1.0 / _materials(coating)[0]          # G_c / G_s
+    nu_c, nu_s = coating.poisson_ratio, coating.substrate_poisson
+    lam = 1.0 - 4.0 * (1.0 - nu_c) / (1.0 + k * (3.0 - 4.0 * nu_s))
+    m = (k - 1.0) / (k + 3.0 - 4.0 * nu_c)
+    e2 = np.exp(-2.0 * tau)
+    e4 = e2 * e2
+    return (1.0 + 4.0 * m * tau * e2 - lam * m * e4) / (1.0 - (lam + m + 4.0 * m * tau * tau) * e2 + lam * m * e4)
+
+
+def harmonic_functions(alpha, depth, coating, *, interface_side="coating", relative_to_homogeneous=False):
+    """g, g', g'' of the unit loads at the given wavenumbers and depths.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Wavenumbers [1/m], > 0, shape (K,).
+    depth : array_like
+        Depths y [m], >= 0, shape (R,).
+    coating : Coating
+    interface_side : {"coating", "substrate"}
+        Which material a depth equal to the thickness belongs to (sigma_x jumps there).
+    relative_to_homogeneous : bool
+        Subtract the homogeneous half-plane's functions (1 + s) e^-s (P) and -s e^-s (Q),
+        leaving the change made by the layering.
+
+    Returns
+    -------
+    ndarray
+        Shape (2, 3, K, R): load (P, Q), derivative order (g, g', g''), wavenumber, depth.
+        The stresses of the load P cos + Q sin (alpha x) are sigma_x = g'' cos, sigma_y = -g cos,
+        tau_xy = g' sin (sum over the two loads).
+    """
+    alpha = np.asarray(alpha, dtype=float).ravel()
+    depth = np.asarray(depth, dtype=float).ravel()
+    t = float(coating.thickness)
+    ratio, nu_c, nu_s = _materials(coating)
+    tau = alpha * t                                              # (K,)
+    s = np.multiply.outer(alpha, depth)                          # (K, R)
+    in_coating = depth < t if interface_side == "substrate" else depth <= t
+    out = np.zeros((2, 3, alpha.size, depth.size))
+    small = tau <= _PROPAGATOR_LIMIT
+    EF = np.empty((alpha.size, 2, 2))    # substrate constants E, F per load
+    if small.any():
+        z0 = _propagator_solution(tau[small], ratio, nu_c, nu_s)                    # (k, 2, 4)
+        coeff = z0 @ _HYPERBOLIC_AT_ZERO_INV.T                                       # hyperbolic-basis constants
+        at_interface = np.einsum("kij,klj->kli", _hyperbolic_states(tau[small]), coeff)
+        substrate = at_interface @ _interface_map(ratio, nu_c, nu_s).T
+        EF[small] = np.stack([substrate[..., 0], substrate[..., 1] + substrate[..., 0]], axis=-1)
+        Ws = _hyperbolic_states(np.where(in_coating[None, :], s[small], 0.0))       # (k, R, 4, 4)
+        layer = np.einsum("krij,klj->lkri", Ws, coeff)                               # (2, k, R, 4)
+        for order in range(3):
+            out[:, order, small, :] = np.where(in_coating[None, None, :], layer[..., order], 0.0)
+    if (~small).any():
+        c = _exponential_solution(tau[~small], ratio, nu_c, nu_s)                    # (k, 2, 6)
+        tb = tau[~small][:, None, None]
+        sb = np.where(in_coating[None, :], s[~small], 0.0)[:, None, :]              # (k, 1, R)
+        A, B, C, D = (c[:, :, i][:, :, None] for i in range(4))                      # (k, 2, 1)
+        e_top = np.exp(-sb)
+        w = tb - sb
+        e_bottom = np.exp(-w)
+        g = (A + B * sb) * e_top + (C + D * w) * e_bottom
+        g1 = (B - A - B * sb) * e_top + (C + D * (w - 1.0)) * e_bottom
+        g2 = (A - 2 * B + B * sb) * e_top + (C + D * (w - 2.0)) * e_bottom
+        for order, values in enumerate((g, g1, g2)):
+            out[:, order, ~small, :] = np.where(in_coating[None, None, :], np.moveaxis(values, 1, 0), 0.0)
+        EF[~small] = c[..., 4:]
+    E = EF[..., 0][:, :, None]
+    F = EF[..., 1][:, :, None]
+    u = np.where(in_coating[None, :], 0.0, s - tau[:, None])[:, None, :]            # (K, 1, R)
+    decay = np.exp(-u)
+    sub = [(E + F * u) * decay, (F - E - F * u) * decay, (E - 2 * F + F * u) * decay]
+    for order in range(3):
+        out[:, order] += np.where(in_coating[None, None, :], 0.0, np.moveaxis(sub[order], 1, 0))
+    if relative_to_homogeneous:
+        e0 = np.exp(-s)
+        out[0, 0] -= (1.0 + s) * e0
+        out[0, 1] -= -s * e0
+        out[0, 2] -= (s - 1.0) * e0
+        out[1, 0] -= -s * e0
+        out[1, 1] -= (s - 1.0) * e0
+        out[1, 2] -= (2.0 - s) * e0
+    return out
+
+
+def long_wave_sigma_x_jump(coating):
+    """Change of sigma_x in the coating under a uniform pressure, per unit pressure [-].
+
+    In the limit alpha t -> 0 the substrate carries the homogeneous field
+    (sigma_x = sigma_y = -p near the surface) and the layer follows its
+    strain eps_x, so sigma_x,c = -p [(G_c / G_s)(1 - 2 nu_s) + nu_c] / (1 - nu_c):
+    the coating's sigma_x differs from the homogeneous -p by
+    p (1 - [(G_c / G_s)(1 - 2 nu_s) + nu_c] / (1 - nu_c)).  This is the mean
+    (k = 0) term of the layered correction in :mod:`contact.subsurface_layered`.
+    """
+    ratio, nu_c, nu_s = _materials(coating)
+    return 1.0 - ((1.0 - 2.0 * nu_s) / ratio + nu_c) / (1.0 - nu_c)
