@@ -78,7 +78,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["compliance_ratio", "harmonic_functions", "long_wave_sigma_x_jump", "surface_state"]
+__all__ = ["compliance_ratio", "harmonic_functions", "long_wave_sigma_x", "surface_state"]
 
 #: alpha t up to which the transfer-matrix form is used (above: the exponential basis)
 _PROPAGATOR_LIMIT = 1.0
@@ -301,15 +301,21 @@ def harmonic_functions(alpha, depth, coating, *, interface_side="coating", relat
     return out
 
 
-def long_wave_sigma_x_jump(coating):
-    """Change of sigma_x in the coating under a uniform pressure, per unit pressure [-].
+def long_wave_sigma_x(sigma_x_substrate, sigma_y, coating):
+    """sigma_x in the coating [Pa] that keeps eps_x continuous with the substrate's (sigma_x_s, sigma_y [Pa]).
 
-    In the limit alpha t -> 0 the substrate carries the homogeneous field
-    (sigma_x = sigma_y = -p near the surface) and the layer follows its
-    strain eps_x, so sigma_x,c = -p [(G_c / G_s)(1 - 2 nu_s) + nu_c] / (1 - nu_c):
-    the coating's sigma_x differs from the homogeneous -p by
-    p (1 - [(G_c / G_s)(1 - 2 nu_s) + nu_c] / (1 - nu_c)).  This is the mean
-    (k = 0) term of the layered correction in :mod:`contact.subsurface_layered`.
+    The long-wave limit (alpha t -> 0) of the layered solution: the layer is thin
+    against the wavelength, carries the same sigma_y and follows the substrate's
+    strain eps_x = ((1 - nu) sigma_x - nu sigma_y) / 2G, so
+
+        sigma_x,c = [(G_c / G_s)((1 - nu_s) sigma_x,s - nu_s sigma_y) + nu_c sigma_y] / (1 - nu_c).
+
+    Under a uniform pressure p (sigma_x,s = sigma_y = -p) this is
+    -p [(G_c / G_s)(1 - 2 nu_s) + nu_c] / (1 - nu_c), the limit of the harmonic solution
+    as alpha -> 0 (tested).  :mod:`contact.subsurface_layered` applies it to the mean
+    (k = 0) term of the expansion.
     """
     ratio, nu_c, nu_s = _materials(coating)
-    return 1.0 - ((1.0 - 2.0 * nu_s) / ratio + nu_c) / (1.0 - nu_c)
+    sigma_x_substrate = np.asarray(sigma_x_substrate, dtype=float)
+    sigma_y = np.asarray(sigma_y, dtype=float)
+    return (((1.0 - nu_s) * sigma_x_substrate - nu_s * sigma_y) / ratio + nu_c * sigma_y) / (1.0 - nu_c)

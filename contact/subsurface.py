@@ -244,7 +244,7 @@ def _half_period(x, wanted, explicit, reach_x):
     return L, uses_fft, spacing
 
 
-def _setup(x, p, tau, X, Y, half_period, harmonics, tolerance):
+def _setup(x, p, tau, X, Y, half_period, harmonics, tolerance, extra_image_weight=None):
     x, p, tau = _loads(x, p, tau)
     tol = in_range("tolerance", tolerance, "-", 1e-12, 0.5, low_inclusive=True)
     centre = 0.5 * (x[0] + x[-1])
@@ -255,6 +255,8 @@ def _setup(x, p, tau, X, Y, half_period, harmonics, tolerance):
     load_p = float(np.trapezoid(np.abs(p), x))
     load_tau = float(np.trapezoid(np.abs(tau), x))
     image_weight = _IMAGE_ERROR_CONSTANT * (load_p * depth_max + load_tau * (reach_x + depth_max))
+    if extra_image_weight is not None:  # images of a coating's correction field (contact.subsurface_layered)
+        image_weight += extra_image_weight(load_p, load_tau, reach_x, depth_max)
     budget = 0.5 * tol * p_ref
 
     wanted = _PERIOD_EXTENT_FACTOR * max(span, reach_x, depth_max)
@@ -517,7 +519,7 @@ def harmonic_plan(x, p, tau, X, Y, *, half_period=None, harmonics=None, toleranc
                         image_error=plan.image_error, truncation_error=worst)
 
 
-def stress_field(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance=1e-3):
+def stress_field(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance=1e-3, coating=None):
     """Plane-strain stresses in the tappet from sampled surface pressure and shear.
 
     Harmonic method of SPEC section 6 (Teodorescu et al. 2007 eqs 18-20): the
@@ -549,6 +551,10 @@ def stress_field(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance
         ``tolerance``.
     tolerance : float, optional
         Target absolute error as a fraction of max(|p|, |tau|) [-], default 1e-3.
+    coating : contact.elasticity.Coating, optional
+        A coated tappet: each harmonic is solved in the layer and the substrate
+        (:func:`contact.subsurface_layered.layered_stress_field`; a point at the
+        depth of the interface is on the coating side).  None: homogeneous.
 
     Returns
     -------
@@ -568,13 +574,22 @@ def stress_field(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance
     harmonics of the shallowest row (deeper rows use fewer).  Use
     :func:`harmonic_plan` to see L, K and the error estimate.
     """
+    if coating is not None:
+        from .subsurface_layered import layered_stress_field  # imports this module
+
+        return layered_stress_field(x, p, tau, X, Y, coating, half_period=half_period, harmonics=harmonics,
+                                    tolerance=tolerance)
     X, Y = _field_points(X, Y)
     setup, budget, fixed = _setup(x, p, tau, X, Y, half_period, harmonics, tolerance)
-    shape = X.shape
-    Xf, Yf = X.ravel(), Y.ravel()
+    result = _homogeneous_stresses(setup, budget, fixed, X.ravel(), Y.ravel())
+    return result[0].reshape(X.shape), result[1].reshape(X.shape), result[2].reshape(X.shape)
+
+
+def _homogeneous_stresses(setup, budget, fixed, Xf, Yf):
+    """Stresses (3, N) [Pa] of the set-up loads at the points (Xf, Yf) of the homogeneous half-plane."""
     result = np.zeros((3, Xf.size))
     if setup.plan.reference_stress == 0.0 or Xf.size == 0:
-        return result[0].reshape(shape), result[1].reshape(shape), result[2].reshape(shape)
+        return result
     L, centre = setup.plan.half_period, setup.plan.centre
 
     on_surface = Yf == 0.0
@@ -593,4 +608,4 @@ def stress_field(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance
             series = _series_scattered(setup, xs - centre, ys, counts[iy])
         strip = uniform_strip_stress(xs, ys, centre - L, centre + L, setup.mean_p, setup.mean_tau)
         result[:, inside] = series + np.stack(strip)
-    return result[0].reshape(shape), result[1].reshape(shape), result[2].reshape(shape)
+    return result

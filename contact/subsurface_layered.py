@@ -1,0 +1,362 @@
+"""Subsurface stress in a coated tappet by the harmonic method (SPEC sections 6 and 9).
+
+The loads are expanded exactly as in :mod:`contact.subsurface` (same interval
+2L, same Fourier coefficients of the piecewise-linear interpolants).  Each
+harmonic is solved in the layer and in the substrate with continuity of
+traction and displacement at the interface (:func:`contact.layered.harmonic_functions`),
+and the field is written as
+
+    layered = homogeneous half-plane (contact.subsurface, with all its error control)
+              + sum_k (layered_k - homogeneous_k) + mean term,
+
+so a coating of the substrate's material adds exactly nothing.  The change of a
+harmonic, layered minus homogeneous, decays with alpha as exp(-alpha d) times a
+quadratic in alpha, with d = 2 t - y in the coating (the wave reflected at the
+interface) and d = y in the substrate; it is summed up to alpha d = 40
+(``CORRECTION_DECAY``), at most over the harmonics the homogeneous series may use.
+The mean (k = 0) of the expansion, carried by a uniform strip of width 2L in
+the homogeneous part, changes only sigma_x in the coating: the layer follows the
+substrate's strain under that wide, slowly varying load
+(:func:`contact.layered.long_wave_sigma_x`, exact in the limit t / L -> 0 and
+exact at the interface, where it keeps eps_x continuous).
+
+Error control.  Besides the homogeneous budget, the change field has periodic
+images: at long wavelength a harmonic's change tends to a constant (a local
+term, no images, for the pressure; a Hilbert-transform term for the shear,
+whose images grow as W_tau |x - x_c| / L^2) plus a term linear in alpha t
+(a t W / x^2 field, images ~ 0.26 slope t W / L^2).  Both are added to the image
+weight from which L is chosen, with the slope and constant measured for the
+coating at hand.  When the coating is thinner than ~L / (20 k_cap) the change
+spectrum is cut at the homogeneous cap (4 L / dx harmonics); its remaining error
+is that of the sampled load near the surface, as for the homogeneous series.
+
+Points at the depth of the interface belong to the coating side unless asked
+otherwise (sigma_x jumps there; sigma_y and tau_xy are continuous).
+
+References
+----------
+King, R.B., O'Sullivan, T.C. (1987) Sliding contact stresses in a two-dimensional layered elastic half-space.
+    Int. J. Solids Struct. 23, 581-597.
+Gupta, P.K., Walowit, J.A. (1974) J. Lubr. Technol. 96, 250-257.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .elasticity import Coating
+from .errors import ParameterError
+from .hertz_stress import _field_points, uniform_strip_stress
+from .layered import harmonic_functions, long_wave_sigma_x
+from .subsurface import _IMAGE_ERROR_CONSTANT, _cos_sin_table, _homogeneous_stresses, _setup
+from .subsurface_cycle import (
+    StressMaps,
+    StressSummary,
+    default_map_region,
+    principal_shear,
+    summarize_maps,
+    von_mises_plane_strain,
+)
+
+__all__ = ["CoatedStressSummary", "InterfaceStress", "coated_stress_summary", "interface_stress",
+           "layered_stress_field"]
+
+#: a harmonic's layered change is summed while alpha d < this (d = 2t - y in the coating, y in the substrate)
+CORRECTION_DECAY = 40.0
+#: harmonics per block of the change sums
+_CHUNK = 256
+#: alpha t of the long-wave probes that measure the change's constant and slope
+_LONG_WAVE_STEP = 1e-4
+
+
+def _check_coating(coating):
+    if not isinstance(coating, Coating):
+        raise ParameterError("coating", coating, "", "a contact.elasticity.Coating")
+    return coating
+
+
+def _check_side(side):
+    if side not in ("coating", "substrate"):
+        raise ParameterError("interface_side", side, "", "'coating' or 'substrate'")
+    return side
+
+
+def _long_wave(coating, depths):
+    """(largest |d change / d(alpha t)|, largest |shear sigma_x change|) at alpha -> 0 over the depths [-]."""
+    t = coating.thickness
+    probe = np.unique(np.concatenate([depths, [0.0, t]]))
+    alpha = np.array([1.0, 2.0]) * _LONG_WAVE_STEP / t
+    slope, shear = 0.0, 0.0
+    for side in ("coating", "substrate"):
+        H = harmonic_functions(alpha, probe, coating, interface_side=side, relative_to_homogeneous=True)
+        slope = max(slope, float(np.abs(H[:, :, 1] - H[:, :, 0]).max()) / _LONG_WAVE_STEP)
+        shear = max(shear, float(np.abs(H[1, 2, 0]).max()))
+    return slope, shear
+
+
+def _image_weight(coating, depths):
+    """Extra image weight [N/m m] of the change field, as a function of the loads and the field extent."""
+    slope, shear = _long_wave(coating, depths)
+    t = coating.thickness
+
+    def weight(load_p, load_tau, reach_x, depth_max):
+        # 0.26 = pi / 12 (sum of the images of a t W / (pi x^2) field); 0.5 scales the homogeneous
+        # Hilbert-term constant (whose long-wave amplitude is 2) to the change's amplitude
+        return 0.26 * slope * t * (load_p + load_tau) + _IMAGE_ERROR_CONSTANT * 0.5 * shear * load_tau * (
+            reach_x + depth_max)
+
+    return weight
+
+
+def _in_coating(depths, thickness, side):
+    return depths < thickness if side == "substrate" else depths <= thickness
+
+
+def _change_terms(coefficients, H):
+    """cos and sin right-hand factors (3, m, r) of the change of a block of harmonics (see contact.layered)."""
+    a, b, c, d = (v[:, None] for v in coefficients)
+    dP, dQ = H[0], H[1]
+    rhs_cos = np.stack([a * dP[2] + d * dQ[2], -a * dP[0] - d * dQ[0], -b * dP[1] + c * dQ[1]])
+    rhs_sin = np.stack([b * dP[2] - c * dQ[2], -b * dP[0] + c * dQ[0], a * dP[1] + d * dQ[1]])
+    return rhs_cos, rhs_sin
+
+
+def _change(setup, coating, xi, depths, side, point_depth=None):
+    """Change of the stresses made by the coating.
+
+    With ``point_depth`` None: on the tensor grid xi (Nx) x depths (R), array (3, Nx, R).
+    Otherwise at scattered points xi[i] at depth index ``point_depth[i]``, array (3, Nx).
+    """
+    L = setup.plan.half_period
+    t = coating.thickness
+    k_cap = setup.coefficients.shape[1]
+    in_coating = _in_coating(depths, t, side)
+    reach = np.where(in_coating, 2.0 * t - depths, depths)
+    with np.errstate(divide="ignore"):
+        counts = np.where(reach > 0.0, np.ceil(CORRECTION_DECAY * L / (np.pi * np.maximum(reach, 1e-300))), k_cap)
+    counts = np.minimum(counts, k_cap).astype(int)
+    grid = point_depth is None
+    out = np.zeros((3, xi.size, depths.size) if grid else (3, xi.size))
+    for k0 in range(0, int(counts.max()) if counts.size else 0, _CHUNK):
+        k1 = min(k0 + _CHUNK, int(counts.max()))
+        rows = np.flatnonzero(counts > k0)
+        k = np.arange(k0 + 1, k1 + 1)
+        H = harmonic_functions(k * (np.pi / L), depths[rows], coating, interface_side=side,
+                               relative_to_homogeneous=True)
+        H = np.where((k[:, None] <= counts[rows][None, :])[None, None], H, 0.0)
+        rhs_cos, rhs_sin = _change_terms(setup.coefficients[:, k0:k1], H)
+        cos, sin = _cos_sin_table(xi, np.pi / L, k0 + 1, k1 - k0)
+        if grid:
+            m, r = k1 - k0, rows.size
+            block = (cos @ np.moveaxis(rhs_cos, 1, 0).reshape(m, 3 * r)
+                     + sin @ np.moveaxis(rhs_sin, 1, 0).reshape(m, 3 * r))
+            out[:, :, rows] += np.moveaxis(block.reshape(xi.size, 3, r), 1, 0)
+        else:
+            index = np.full(depths.size, -1)
+            index[rows] = np.arange(rows.size)
+            live = np.flatnonzero(index[point_depth] >= 0)
+            j = index[point_depth[live]]
+            out[:, live] += (np.einsum("im,cmi->ci", cos[live], rhs_cos[:, :, j])
+                             + np.einsum("im,cmi->ci", sin[live], rhs_sin[:, :, j]))
+    return out
+
+
+def layered_stress_field(x, p, tau, X, Y, coating, *, half_period=None, harmonics=None, tolerance=1e-3,
+                         interface_side="coating"):
+    """Plane-strain stresses in a coated tappet from sampled surface pressure and shear.
+
+    Same loads, field points and options as :func:`contact.subsurface.stress_field`
+    (which calls this for ``coating=``); see the module docstring for the method.
+
+    Parameters
+    ----------
+    x, p, tau, X, Y, half_period, harmonics, tolerance :
+        As in :func:`contact.subsurface.stress_field` ([m], [Pa], [Pa], [m], [m], [m], [-], [-]).
+    coating : contact.elasticity.Coating
+        The layer (thickness t [m]) and the substrate.
+    interface_side : {"coating", "substrate"}
+        Side of the interface that points at depth exactly t belong to.
+
+    Returns
+    -------
+    sigma_x, sigma_y, tau_xy : ndarray
+        Stresses [Pa], compressive negative, in the broadcast shape of X and Y.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`contact.subsurface.stress_field`, or a coating that is not a Coating.
+    """
+    coating = _check_coating(coating)
+    side = _check_side(interface_side)
+    X, Y = _field_points(X, Y)
+    Xf, Yf = X.ravel(), Y.ravel()
+    uy, iy = np.unique(Yf, return_inverse=True)
+    setup, budget, fixed = _setup(x, p, tau, X, Y, half_period, harmonics, tolerance,
+                                  extra_image_weight=_image_weight(coating, uy))
+    result = _homogeneous_stresses(setup, budget, fixed, Xf, Yf)
+    if setup.plan.reference_stress == 0.0 or Xf.size == 0:
+        return result[0].reshape(X.shape), result[1].reshape(X.shape), result[2].reshape(X.shape)
+    centre = setup.plan.centre
+    ux, ix = np.unique(Xf, return_inverse=True)
+    if ux.size * uy.size <= 4 * Xf.size + 1024:
+        result += _change(setup, coating, ux - centre, uy, side)[:, ix, iy]
+    else:
+        result += _change(setup, coating, Xf - centre, uy, side, point_depth=iy)
+    in_coating = _in_coating(Yf, coating.thickness, side)
+    if in_coating.any():
+        L = setup.plan.half_period
+        sx, sy, _ = uniform_strip_stress(Xf[in_coating], Yf[in_coating], centre - L, centre + L, setup.mean_p,
+                                         setup.mean_tau)
+        result[0, in_coating] += long_wave_sigma_x(sx, sy, coating) - sx
+    return result[0].reshape(X.shape), result[1].reshape(X.shape), result[2].reshape(X.shape)
+
+
+# --------------------------------------------------------------------------- interface and summaries
+
+
+@dataclass(frozen=True)
+class InterfaceStress:
+    """Stresses along the coating-substrate interface (depth t).
+
+    Attributes
+    ----------
+    x : ndarray
+        Positions along the interface [m].
+    normal : ndarray
+        sigma_y at the interface [Pa] (continuous; tensile positive: the delamination driver).
+    shear : ndarray
+        tau_xy at the interface [Pa] (continuous).
+    sigma_x_coating, sigma_x_substrate : ndarray
+        sigma_x just above and just below the interface [Pa] (it jumps).
+    """
+
+    x: np.ndarray
+    normal: np.ndarray
+    shear: np.ndarray
+    sigma_x_coating: np.ndarray
+    sigma_x_substrate: np.ndarray
+
+    @property
+    def shear_max(self) -> float:
+        """Largest |tau_xy| along the interface [Pa]."""
+        return float(np.abs(self.shear).max())
+
+    @property
+    def shear_max_x(self) -> float:
+        """Where the largest |tau_xy| sits [m]."""
+        return float(self.x[int(np.argmax(np.abs(self.shear)))])
+
+    @property
+    def normal_max(self) -> float:
+        """Most tensile (largest) sigma_y along the interface [Pa]."""
+        return float(self.normal.max())
+
+    @property
+    def normal_min(self) -> float:
+        """Most compressive (smallest) sigma_y along the interface [Pa]."""
+        return float(self.normal.min())
+
+
+def interface_stress(x, p, tau, coating, x_line, *, half_period=None, harmonics=None, tolerance=1e-3):
+    """Normal and shear stress along the interface, and sigma_x on both of its sides.
+
+    Parameters
+    ----------
+    x, p, tau :
+        Loads as in :func:`contact.subsurface.stress_field` ([m], [Pa], [Pa] or None).
+    coating : contact.elasticity.Coating
+    x_line : array_like
+        Positions along the interface [m].
+    half_period, harmonics, tolerance :
+        As in :func:`contact.subsurface.stress_field`.
+
+    Returns
+    -------
+    InterfaceStress
+    """
+    coating = _check_coating(coating)
+    x_line = np.asarray(x_line, dtype=float)
+    depth = np.full_like(x_line, coating.thickness)
+    options = dict(half_period=half_period, harmonics=harmonics, tolerance=tolerance)
+    above = layered_stress_field(x, p, tau, x_line, depth, coating, interface_side="coating", **options)
+    below = layered_stress_field(x, p, tau, x_line, depth, coating, interface_side="substrate", **options)
+    return InterfaceStress(x=x_line, normal=0.5 * (above[1] + below[1]), shear=0.5 * (above[2] + below[2]),
+                           sigma_x_coating=above[0], sigma_x_substrate=below[0])
+
+
+@dataclass(frozen=True)
+class CoatedStressSummary:
+    """Stress maxima of a coated tappet, in the coating and in the substrate separately, and at the interface.
+
+    Attributes
+    ----------
+    coating : StressSummary
+        tau1, von Mises (nu of the coating) and tau_xy extrema over 0 <= y <= t.
+    substrate : StressSummary
+        The same over y >= t (nu of the substrate), sigma_x from below the interface.
+    interface : InterfaceStress
+        Stresses along the interface.
+    coating_maps, substrate_maps : StressMaps
+        The maps the maxima come from (depth rows of each material).
+    """
+
+    coating: StressSummary
+    substrate: StressSummary
+    interface: InterfaceStress
+    coating_maps: StressMaps
+    substrate_maps: StressMaps
+
+
+def _maps(x, p, tau, coating, x_map, depths, side, poisson_ratio, options):
+    Xm, Ym = np.meshgrid(x_map, depths)
+    sx, sy, txy = layered_stress_field(x, p, tau, Xm, Ym, coating, interface_side=side, **options)
+    return StressMaps(x=x_map, depth=depths, sigma_x=sx, sigma_y=sy, tau_xy=txy, tau1=principal_shear(sx, sy, txy),
+                      von_mises=von_mises_plane_strain(sx, sy, txy, poisson_ratio))
+
+
+def coated_stress_summary(x, p, tau, coating, *, x_map=None, depth_points=60, map_points=200, half_period=None,
+                          harmonics=None, tolerance=1e-3):
+    """Maxima of tau1, von Mises and tau_xy in the coating and in the substrate, and the interface stresses.
+
+    Parameters
+    ----------
+    x, p, tau :
+        Loads as in :func:`contact.subsurface.stress_field`.
+    coating : contact.elasticity.Coating
+    x_map : array_like, optional
+        Map abscissae [m]; default that of :func:`contact.subsurface_cycle.default_map_region`
+        (the loaded zone widened by its Hertz-equivalent semi-width b_eq).
+    depth_points : int
+        Depth rows in each material [-], >= 3: the coating from 0 to t (to 3 b_eq and t
+        for a thicker coating), the substrate from t to t + 3 b_eq.
+    map_points : int
+        Default number of map abscissae [-].
+    half_period, harmonics, tolerance :
+        As in :func:`contact.subsurface.stress_field`.
+
+    Returns
+    -------
+    CoatedStressSummary
+    """
+    coating = _check_coating(coating)
+    n = depth_points
+    if isinstance(n, bool) or int(n) != n or n < 3:
+        raise ParameterError("depth_points", depth_points, "-", "an integer >= 3")
+    x_default, depths_default = default_map_region([np.asarray(x, dtype=float)], [np.asarray(p, dtype=float)],
+                                                   (map_points, 3))
+    x_map = x_default if x_map is None else np.asarray(x_map, dtype=float)
+    span = float(depths_default[-1])   # 3 b_eq
+    t = coating.thickness
+    coating_depths = np.linspace(0.0, min(t, span), int(n))
+    if t > span:
+        coating_depths = np.append(coating_depths, t)
+    substrate_depths = np.linspace(t, t + span, int(n))
+    options = dict(half_period=half_period, harmonics=harmonics, tolerance=tolerance)
+    top = _maps(x, p, tau, coating, x_map, coating_depths, "coating", coating.poisson_ratio, options)
+    bottom = _maps(x, p, tau, coating, x_map, substrate_depths, "substrate", coating.substrate_poisson, options)
+    interface = interface_stress(x, p, tau, coating, x_map, **options)
+    return CoatedStressSummary(coating=summarize_maps(top), substrate=summarize_maps(bottom), interface=interface,
+                               coating_maps=top, substrate_maps=bottom)
