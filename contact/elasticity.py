@@ -282,8 +282,24 @@ class Coating:
         return 0.5 * reduced_modulus * (c_cam + self.coating_compliance * ratio)
 
 
+def check_coating(coating, reduced_modulus: float):
+    """``coating`` if it is a :class:`Coating` consistent with the uncoated pair's E' [Pa] (or None).
+
+    Raises
+    ------
+    ParameterError
+        Not a Coating, or E' too stiff for its substrate (:meth:`Coating.counterface_compliance`).
+    """
+    if coating is None:
+        return None
+    if not isinstance(coating, Coating):
+        raise ParameterError("coating", coating, "", "a contact.elasticity.Coating or None")
+    coating.counterface_compliance(reduced_modulus)
+    return coating
+
+
 #: wavenumber samples of the layered correction are at most this many (the tail beyond is bounded in the docs)
-LAYERED_MAX_SAMPLES = 2 ** 22
+LAYERED_MAX_SAMPLES = 2 ** 20
 #: the layered correction is sampled up to alpha t = this (its integrand decays as (alpha t)^2 exp(-2 alpha t))
 LAYERED_DECAY = 40.0
 
@@ -344,10 +360,12 @@ class LayeredInfluenceMatrix(InfluenceMatrix):
     ``column`` = coefficient x (log-kernel column + the coating's change), the
     change from :func:`_layered_correction_column`.  Accuracy: the trapezoidal
     sum of the change has its periodic images 16 domain lengths (or 16 t) away
-    (relative effect below 1e-5 of the deflection, mostly a uniform offset that
-    the rigid separation absorbs); for t below ~1/100 of the spacing on large
-    grids the sampling stops at ``LAYERED_MAX_SAMPLES`` wavenumbers, where the
-    neglected tail is below ~1e-4 of a coefficient.
+    (mostly a uniform offset that the rigid separation absorbs); for t below
+    about N / 10^4 node spacings the sampling stops at ``LAYERED_MAX_SAMPLES``
+    wavenumbers alpha_max, where the neglected tail is about 4 / (alpha_max dx)^2
+    < 1e-5 of a coefficient.  Checked against a direct Fourier integral of the
+    kernel (validation tests): the coated deflection has the homogeneous code's
+    own discretisation error.
 
     Parameters
     ----------

@@ -46,7 +46,7 @@ linear system.  Two equivalent forms of that system keep it well conditioned:
   unknown surface values g''(0), g'''(0) (the exponential basis degenerates as
   alpha t -> 0, the transfer matrix tends to the identity).
 
-The two forms agree to ~1e-13 at the switch (tested).
+The two forms agree to ~5e-13 at the switch (tested to 1e-11).
 
 Surface compliance.  The normal surface displacement under P cos(alpha x) is
 u_y(0) = [2 (1 - nu_c^2) / (E_c alpha)] C(alpha t) P cos(alpha x) with

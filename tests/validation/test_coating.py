@@ -150,12 +150,13 @@ def test_coating_of_the_substrate_material_changes_nothing():
 
 
 @pytest.mark.parametrize("thickness, modulus", [(0.5 * B, 70e9), (0.05 * B, 420e9), (3 * B, 21e9),
-                                                (0.002 * B, 70e9)])
+                                                (0.002 * B, 70e9), (2e-4 * B, 2100e9)])
 def test_deflection_matches_the_fourier_integral(thickness, modulus):
     """delta(x) - delta(0) under the Hertz load vs the Fourier integral of the coated kernel.
 
     Tolerance 1e-3 relative at x = 0.5 b, b, 1.5 b (the homogeneous code's own error for 513 nodes is
-    4e-4 at the edge: piecewise-constant elements on the square-root edge).
+    4e-4 at the edge: piecewise-constant elements on the square-root edge).  The thinnest case (t = 0.026 dx)
+    needs more than LAYERED_MAX_SAMPLES wavenumbers and checks the cut-off.
     """
     co = coating(thickness, modulus)
     d = deflection(X, P, E_PAIR, coating=co)
@@ -244,10 +245,12 @@ def _fourier_stresses(co, mu, xs, ys):
 POINTS = [(0.0, 0.2), (0.4, 0.5), (-0.8, 0.3), (1.2, 0.9), (0.3, 1.6)]
 
 
-@pytest.mark.parametrize("thickness, modulus", [(0.3 * B, 70e9), (0.3 * B, 630e9), (1.2 * B, 21e9)])
+@pytest.mark.parametrize("thickness, modulus", [(0.3 * B, 70e9), (0.3 * B, 630e9), (1.2 * B, 21e9),
+                                                (5 * B, 2100e9)])
 def test_layered_stresses_match_the_fourier_integral(thickness, modulus):
     """Hertz p and q = 0.2 p on coated steel vs quadrature of the Fourier integral; tolerance 2e-3 p_H
-    (default tolerance 1e-3 plus the sampled square-root edge of the 513-node load)."""
+    (default tolerance 1e-3 plus the sampled square-root edge of the 513-node load).  The stiff thick
+    case (E_c = 10 E_s, t = 5 b) fails by 5e-2 p_H without the change's image weight in the period."""
     co = coating(thickness, modulus)
     xs = np.array([pt[0] for pt in POINTS]) * B
     ys = np.array([pt[1] for pt in POINTS]) * B
