@@ -123,7 +123,7 @@ def _axis(field, values, unit, *, non_negative=False):
 
 
 def stress_maps(x, p, tau, x_map, depths, *, poisson_ratio=0.3, half_period=None, harmonics=None,
-                tolerance=1e-3):
+                tolerance=1e-3, coating=None):
     """Stress maps under one EHL field by the harmonic method.
 
     Parameters
@@ -136,8 +136,10 @@ def stress_maps(x, p, tau, x_map, depths, *, poisson_ratio=0.3, half_period=None
         Map depths [m], increasing, >= 0.
     poisson_ratio : float, optional
         nu of the tappet [-] for the von Mises stress, default 0.3.
-    half_period, harmonics, tolerance :
-        Passed to :func:`contact.subsurface.stress_field`.
+    half_period, harmonics, tolerance, coating :
+        Passed to :func:`contact.subsurface.stress_field`.  With a coating the von Mises
+        stress takes the coating's Poisson ratio at depths <= t and the substrate's below
+        (``poisson_ratio`` is not used); rows at y = t are on the coating side.
 
     Returns
     -------
@@ -147,10 +149,15 @@ def stress_maps(x, p, tau, x_map, depths, *, poisson_ratio=0.3, half_period=None
     depths = _axis("depths", depths, "m", non_negative=True)
     X, Y = np.meshgrid(x_map, depths)
     sx, sy, txy = stress_field(x, p, tau, X, Y, half_period=half_period, harmonics=harmonics,
-                               tolerance=tolerance)
+                               tolerance=tolerance, coating=coating)
+    if coating is None:
+        von_mises = von_mises_plane_strain(sx, sy, txy, poisson_ratio)
+    else:
+        in_coating = (Y <= coating.thickness)
+        von_mises = np.where(in_coating, von_mises_plane_strain(sx, sy, txy, coating.poisson_ratio),
+                             von_mises_plane_strain(sx, sy, txy, coating.substrate_poisson))
     return StressMaps(x=x_map, depth=depths, sigma_x=sx, sigma_y=sy, tau_xy=txy,
-                      tau1=principal_shear(sx, sy, txy),
-                      von_mises=von_mises_plane_strain(sx, sy, txy, poisson_ratio))
+                      tau1=principal_shear(sx, sy, txy), von_mises=von_mises)
 
 
 @dataclass(frozen=True)
@@ -410,7 +417,8 @@ def _workers(workers, steps):
 
 
 def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_ratio=0.3,
-                 map_size=(200, 100), half_period=None, harmonics=None, tolerance=1e-3, workers=None):
+                 map_size=(200, 100), half_period=None, harmonics=None, tolerance=1e-3, workers=None,
+                 coating=None):
     """Per-step stress summary and cycle durability quantities from stored EHL fields.
 
     For every stored step the harmonic method gives sigma_x, sigma_y, tau_xy on
@@ -447,6 +455,8 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
     workers : int, optional
         Threads computing the maps (default: the CPU count, at most 4; 1: serial): groups of
         steps on a shared sample grid, single steps otherwise.  The result does not depend on it.
+    coating : contact.elasticity.Coating, optional
+        A coated tappet: every step by :func:`stress_maps` with ``coating`` (step by step).
 
     Returns
     -------
@@ -473,7 +483,7 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
     depths = _axis("depths", depths, "m", non_negative=True)
     n = angles.size
     workers = _workers(workers, n)
-    shared = all(xs is x_steps[0] or np.array_equal(xs, x_steps[0]) for xs in x_steps)
+    shared = coating is None and all(xs is x_steps[0] or np.array_equal(xs, x_steps[0]) for xs in x_steps)
     if shared:
         for name, values in (("p", p_steps), ("tau", tau_steps)):
             for k, row in enumerate(values):
@@ -491,7 +501,7 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
         def one_step(k):
             maps = stress_maps(x_steps[k], p_steps[k], tau_steps[k], x_map, depths,
                                poisson_ratio=poisson_ratio, half_period=half_period,
-                               harmonics=harmonics, tolerance=tolerance)
+                               harmonics=harmonics, tolerance=tolerance, coating=coating)
             return _record(maps)
 
         if workers > 1:

@@ -120,3 +120,26 @@ def test_unloaded_coated_field_is_zero():
                        coating=Coating(**GOOD))
     for component in out:
         np.testing.assert_array_equal(component, 0.0)
+
+
+def test_stress_maps_and_cycle_stress_take_a_coating():
+    """stress_maps(coating=) is the layered field with each material's nu in von Mises; cycle_stress(coating=)
+    gives the per-step summaries of those maps (1e-9 p_H)."""
+    from contact.subsurface_cycle import cycle_stress, stress_maps, summarize_maps, von_mises_plane_strain
+
+    b = 1e-4
+    x = np.linspace(-2 * b, 2 * b, 129)
+    p = np.array([s * 1e9 * np.sqrt(np.clip(1 - (x / (s * b)) ** 2, 0, None)) for s in (0.8, 1.0)])
+    coating = Coating(0.3 * b, 420e9, 0.2, **STEEL)
+    x_map, depths = np.linspace(-1.5 * b, 1.5 * b, 41), np.linspace(0, 2 * b, 21)
+    maps = stress_maps(x, p[1], None, x_map, depths, coating=coating)
+    X, Y = np.meshgrid(x_map, depths)
+    sx, sy, txy = stress_field(x, p[1], None, X, Y, coating=coating)
+    np.testing.assert_allclose(maps.sigma_x, sx, rtol=0, atol=1e-9 * 1e9)
+    top = depths <= coating.thickness
+    np.testing.assert_allclose(maps.von_mises[top], von_mises_plane_strain(sx, sy, txy, 0.2)[top], rtol=1e-12)
+    np.testing.assert_allclose(maps.von_mises[~top], von_mises_plane_strain(sx, sy, txy, 0.3)[~top], rtol=1e-12)
+    cycle = cycle_stress(x, p, None, [0.0, 0.1], x_map=x_map, depths=depths, coating=coating, workers=1)
+    assert cycle.tau1_max[1] == pytest.approx(summarize_maps(maps).tau1_max, abs=1e-9 * 1e9)
+    plain = cycle_stress(x, p, None, [0.0, 0.1], x_map=x_map, depths=depths, workers=1)
+    assert abs(plain.von_mises_max[1] - cycle.von_mises_max[1]) > 0.01 * 1e9
