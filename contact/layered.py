@@ -78,6 +78,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import ParameterError
+
 __all__ = ["compliance_ratio", "harmonic_functions", "long_wave_sigma_x", "surface_state"]
 
 #: alpha t up to which the transfer-matrix form is used (above: the exponential basis)
@@ -249,6 +251,8 @@ def harmonic_functions(alpha, depth, coating, *, interface_side="coating", relat
         The stresses of the load P cos + Q sin (alpha x) are sigma_x = g'' cos, sigma_y = -g cos,
         tau_xy = g' sin (sum over the two loads).
     """
+    if interface_side not in ("coating", "substrate"):
+        raise ParameterError("interface_side", interface_side, "", "'coating' or 'substrate'")
     alpha = np.asarray(alpha, dtype=float).ravel()
     depth = np.asarray(depth, dtype=float).ravel()
     t = float(coating.thickness)

@@ -499,17 +499,23 @@ def _surface(setup, xs):
     return np.stack([sigma_x, -p_s, -tau_s])
 
 
-def harmonic_plan(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance=1e-3):
+def harmonic_plan(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance=1e-3, coating=None):
     """Interval, harmonic count and error estimate that :func:`stress_field` would use.
 
-    Parameters are those of :func:`stress_field`.
+    Parameters are those of :func:`stress_field` (with a coating: the period and image error
+    include the coating's change field; the truncation bound is the homogeneous series').
 
     Returns
     -------
     HarmonicPlan
     """
     X, Y = _field_points(X, Y)
-    setup, budget, fixed = _setup(x, p, tau, X, Y, half_period, harmonics, tolerance)
+    extra = None
+    if coating is not None:
+        from .subsurface_layered import change_image_weight  # imports this module
+
+        extra = change_image_weight(coating, np.unique(Y))
+    setup, budget, fixed = _setup(x, p, tau, X, Y, half_period, harmonics, tolerance, extra_image_weight=extra)
     depths = np.unique(Y[Y > 0.0])
     counts, worst = _harmonics_for_depths(setup, depths, budget, fixed)
     k_used = int(counts.max()) if counts.size else 0

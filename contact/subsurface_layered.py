@@ -60,13 +60,15 @@ from .subsurface_cycle import (
     von_mises_plane_strain,
 )
 
-__all__ = ["CoatedStressSummary", "InterfaceStress", "coated_stress_summary", "interface_stress",
-           "layered_stress_field"]
+__all__ = ["CoatedStressSummary", "InterfaceStress", "change_image_weight", "coated_stress_summary",
+           "interface_stress", "layered_stress_field"]
 
 #: a harmonic's layered change is summed while alpha d < this (d = 2t - y in the coating, y in the substrate)
 CORRECTION_DECAY = 40.0
 #: harmonics per block of the change sums
 _CHUNK = 256
+#: scattered points per block of the change sums
+_POINT_BLOCK = 2048
 #: alpha t of the long-wave probes that measure the change's constant and slope
 _LONG_WAVE_STEP = 1e-4
 
@@ -96,8 +98,19 @@ def _long_wave(coating, depths):
     return slope, shear
 
 
-def _image_weight(coating, depths):
-    """Extra image weight [N/m m] of the change field, as a function of the loads and the field extent."""
+def change_image_weight(coating, depths):
+    """Image weight [N/m m] of the coating's change field, as a function of the loads and the field extent.
+
+    Returns a function (W_p, W_tau, reach_x, depth_max) -> weight, added by
+    :func:`contact.subsurface.harmonic_plan` and the layered field to the homogeneous
+    image weight before the period is chosen (module docstring).
+
+    Parameters
+    ----------
+    coating : contact.elasticity.Coating
+    depths : ndarray
+        Depths of the field points [m] (the long-wave constants are taken over them).
+    """
     slope, shear = _long_wave(coating, depths)
     t = coating.thickness
 
@@ -156,10 +169,12 @@ def _change(setup, coating, xi, depths, side, point_depth=None):
         else:
             index = np.full(depths.size, -1)
             index[rows] = np.arange(rows.size)
-            live = np.flatnonzero(index[point_depth] >= 0)
-            j = index[point_depth[live]]
-            out[:, live] += (np.einsum("im,cmi->ci", cos[live], rhs_cos[:, :, j])
-                             + np.einsum("im,cmi->ci", sin[live], rhs_sin[:, :, j]))
+            for first in range(0, xi.size, _POINT_BLOCK):   # bounds the (3, m, points) gathers
+                part = np.arange(first, min(first + _POINT_BLOCK, xi.size))
+                live = part[index[point_depth[part]] >= 0]
+                j = index[point_depth[live]]
+                out[:, live] += (np.einsum("im,cmi->ci", cos[live], rhs_cos[:, :, j])
+                                 + np.einsum("im,cmi->ci", sin[live], rhs_sin[:, :, j]))
     return out
 
 
@@ -195,7 +210,7 @@ def layered_stress_field(x, p, tau, X, Y, coating, *, half_period=None, harmonic
     Xf, Yf = X.ravel(), Y.ravel()
     uy, iy = np.unique(Yf, return_inverse=True)
     setup, budget, fixed = _setup(x, p, tau, X, Y, half_period, harmonics, tolerance,
-                                  extra_image_weight=_image_weight(coating, uy))
+                                  extra_image_weight=change_image_weight(coating, uy))
     result = _homogeneous_stresses(setup, budget, fixed, Xf, Yf)
     if setup.plan.reference_stress == 0.0 or Xf.size == 0:
         return result[0].reshape(X.shape), result[1].reshape(X.shape), result[2].reshape(X.shape)

@@ -143,3 +143,36 @@ def test_stress_maps_and_cycle_stress_take_a_coating():
     assert cycle.tau1_max[1] == pytest.approx(summarize_maps(maps).tau1_max, abs=1e-9 * 1e9)
     plain = cycle_stress(x, p, None, [0.0, 0.1], x_map=x_map, depths=depths, workers=1)
     assert abs(plain.von_mises_max[1] - cycle.von_mises_max[1]) > 0.01 * 1e9
+
+
+def test_scattered_points_equal_the_tensor_grid_evaluation():
+    """The scattered-point path of the layered change gives the tensor-grid values to round-off (same set-up)."""
+    from contact.subsurface import _setup
+    from contact.subsurface_layered import _change, change_image_weight
+
+    b = 1e-4
+    rng = np.random.default_rng(7)
+    x = np.linspace(-2 * b, 2 * b, 129)
+    p = 1e9 * np.sqrt(np.clip(1 - (x / b) ** 2, 0, None))
+    xs = np.sort(rng.uniform(-1.5 * b, 1.5 * b, 40))
+    ys = np.sort(rng.uniform(0.0, 1.5 * b, 40))
+    coating = Coating(0.4 * b, 21e9, 0.3, **STEEL)
+    setup, _, _ = _setup(x, p, 0.1 * p, xs, ys, None, None, 1e-3, extra_image_weight=change_image_weight(coating, ys))
+    grid = _change(setup, coating, xs, ys, "coating")
+    scattered = _change(setup, coating, xs, ys, "coating", point_depth=np.arange(ys.size))
+    assert np.abs(grid).max() > 1e7
+    for component in range(3):
+        np.testing.assert_allclose(scattered[component], np.diag(grid[component]), rtol=0, atol=1e-6)
+
+
+def test_harmonic_plan_with_a_coating_lengthens_the_period_for_a_stiff_thick_layer():
+    from contact.subsurface import harmonic_plan
+
+    b = 1e-4
+    x = np.linspace(-2 * b, 2 * b, 129)
+    p = 1e9 * np.sqrt(np.clip(1 - (x / b) ** 2, 0, None))
+    X, Y = np.meshgrid(np.linspace(-1.5 * b, 1.5 * b, 11), np.linspace(0, 2 * b, 11))
+    plain = harmonic_plan(x, p, None, X, Y)
+    coated = harmonic_plan(x, p, None, X, Y, coating=Coating(5 * b, 2100e9, 0.3, **STEEL))
+    assert coated.half_period > 2 * plain.half_period
+    assert coated.image_error <= 0.5e-3 * 1e9 * 1.01
