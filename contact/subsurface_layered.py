@@ -69,6 +69,8 @@ CORRECTION_DECAY = 40.0
 _CHUNK = 256
 #: scattered points per block of the change sums
 _POINT_BLOCK = 2048
+#: in the period choice a layer counts at most this many field extents thick
+THICK_LAYER_EXTENT = 1000.0
 #: alpha t of the long-wave probes that measure the change's constant and slope
 _LONG_WAVE_STEP = 1e-4
 
@@ -116,8 +118,11 @@ def change_image_weight(coating, depths):
 
     def weight(load_p, load_tau, reach_x, depth_max):
         # 0.26 = pi / 12 (sum of the images of a t W / (pi x^2) field); 0.5 scales the homogeneous
-        # Hilbert-term constant (whose long-wave amplitude is 2) to the change's amplitude
-        return 0.26 * slope * t * (load_p + load_tau) + _IMAGE_ERROR_CONSTANT * 0.5 * shear * load_tau * (
+        # Hilbert-term constant (whose long-wave amplitude is 2) to the change's amplitude.  A layer
+        # thicker than THICK_LAYER_EXTENT field extents counts as that thick: the period stays
+        # finite, and the mean term's residual error, ~ W / (2L) for t > L, shrinks as L grows.
+        t_weight = min(t, THICK_LAYER_EXTENT * max(reach_x, depth_max))
+        return 0.26 * slope * t_weight * (load_p + load_tau) + _IMAGE_ERROR_CONSTANT * 0.5 * shear * load_tau * (
             reach_x + depth_max)
 
     return weight

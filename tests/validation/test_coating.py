@@ -302,10 +302,12 @@ def test_thin_coating_gives_the_substrate_field():
         np.testing.assert_allclose(a, b, rtol=0, atol=2e-3 * P_H)
 
 
-def test_thick_coating_gives_a_half_space_of_the_coating():
-    """t = 300 b: the field in the top 2 b is the homogeneous one (stresses of a half-plane do not depend
-    on its material); tolerance 3e-3 p_H (the substrate's far effect, ~ W / (pi t) = 1.7e-3 p_H)."""
-    co = coating(300 * B, 70e9)
+@pytest.mark.parametrize("thickness", [300 * B, 1e10])
+def test_thick_coating_gives_a_half_space_of_the_coating(thickness):
+    """t = 300 b and 1e10 m: the field in the top 2 b is the homogeneous one (stresses of a half-plane do not
+    depend on its material); tolerance 3e-3 p_H (the substrate's far effect, ~ W / (pi t) = 1.7e-3 p_H at
+    300 b).  The absurd thickness checks that the period stays finite (THICK_LAYER_EXTENT)."""
+    co = coating(thickness, 70e9)
     Xm, Ym = np.meshgrid(np.linspace(-1.5 * B, 1.5 * B, 31), np.array([0.0, 0.3, 0.78, 2.0]) * B)
     ours = stress_field(X, P, 0.2 * P, Xm, Ym, coating=co)
     ref = stress_field(X, P, 0.2 * P, Xm, Ym)
