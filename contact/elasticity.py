@@ -267,6 +267,15 @@ class Coating:
         """E' of the cam against a half-space of the coating, 2 / (c_cam + c_c) [Pa] (the t -> infinity limit)."""
         return 2.0 / (self.counterface_compliance(reduced_modulus) + self.coating_compliance)
 
+    def sizing_modulus(self, reduced_modulus: float) -> float:
+        """The smaller of E' and the coating half-space's E'_c [Pa]: the wider of the two Hertz contacts.
+
+        For sizing grids and domains of a coated contact (its width lies between the
+        two limits): a soft coating widens the contact up to sqrt(E' / E'_c) times.
+        """
+        return min(check.positive("reduced_modulus", reduced_modulus, "Pa"),
+                   self.coated_reduced_modulus(reduced_modulus))
+
     def kernel_ratio(self, wavenumber, reduced_modulus: float):
         """Coated over uncoated deflection kernel per wavenumber, (E'/2) (c_cam + c_c C(alpha t)) [-].
 
@@ -280,6 +289,11 @@ class Coating:
         c_cam = self.counterface_compliance(reduced_modulus)
         ratio = compliance_ratio(np.abs(np.asarray(wavenumber, dtype=float)) * self.thickness, self)
         return 0.5 * reduced_modulus * (c_cam + self.coating_compliance * ratio)
+
+
+def sizing_modulus(reduced_modulus: float, coating: Coating | None = None) -> float:
+    """E' [Pa] for sizing the grid of a contact: E' itself, or :meth:`Coating.sizing_modulus` with a coating."""
+    return reduced_modulus if coating is None else coating.sizing_modulus(reduced_modulus)
 
 
 def check_coating(coating, reduced_modulus: float):

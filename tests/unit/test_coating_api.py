@@ -52,6 +52,17 @@ def test_counterface_compliance_recovers_the_cam():
                                                                    rel=1e-12)
 
 
+def test_sizing_modulus_is_the_wider_contact():
+    from contact.elasticity import sizing_modulus
+
+    e_pair = reduced_modulus(210e9, 0.3, 210e9, 0.3)
+    soft = Coating(1e-6, 70e9, 0.22, **STEEL)
+    hard = Coating(1e-6, 630e9, 0.22, **STEEL)
+    assert sizing_modulus(e_pair) == e_pair
+    assert sizing_modulus(e_pair, soft) == pytest.approx(reduced_modulus(210e9, 0.3, 70e9, 0.22), rel=1e-12)
+    assert sizing_modulus(e_pair, hard) == e_pair
+
+
 def test_a_reduced_modulus_stiffer_than_the_substrate_allows_is_refused():
     coating = Coating(**GOOD)
     limit = 2 * 210e9 / (1 - 0.09)
