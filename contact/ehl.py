@@ -74,7 +74,7 @@ from .ehl_formulas import (  # noqa: F401  (re-exported: part of the contact.ehl
     rigid_squeeze_load,
 )
 from .ehl_solution import LineContactSolution, build_solution
-from .elasticity import hertz_half_width
+from .elasticity import check_coating, hertz_half_width, sizing_modulus
 from .errors import ContactSolverError, ParameterError
 from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
 from .rheology import Lubricant
@@ -299,7 +299,7 @@ def _steady_discrete(system: ReynoldsSystem, load, h_est, b, curvature, kappa_u,
 
 def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lubricant, *, rigid=False,
                  nodes=None, domain=None, sliding_speed=0.0, surfaces=None, tolerance=1e-8,
-                 max_iterations=80) -> LineContactSolution:
+                 max_iterations=80, coating=None) -> LineContactSolution:
     """Steady fully flooded EHL (or rigid) line contact with a given load per unit length.
 
     Parameters
@@ -323,6 +323,9 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
         Hertz semi-width b and the rigid length sqrt(2 R h_est):
         inlet max(4.5 b, 12 a), outlet max(1.5 b, 3 a) with a = sqrt(2 R h_est)
         (h_est from Moes' formula); rigid: inlet 30 a, outlet 3 a (h_est from Martin).
+        With a coating b (also the length scale and the width of the Hertz start)
+        is the wider of the uncoated and the coating half-space's Hertz semi-widths
+        (:func:`contact.elasticity.sizing_modulus`).
     sliding_speed : float
         u_s [m/s] for the friction (signed).
     surfaces : Surfaces, optional
@@ -331,6 +334,9 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
         Newton tolerance on the scaled residual [-].
     max_iterations : int
         Newton iteration limit per continuation stage.
+    coating : Coating, optional
+        A coated tappet (:class:`contact.elasticity.Coating`); ``reduced_modulus`` is then
+        the uncoated pair's E' (cam against substrate).  None: homogeneous bodies.
 
     Returns
     -------
@@ -353,15 +359,17 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     lubricant = _check_lubricant(lubricant)
     surfaces = _check_surfaces(surfaces)
     nodes = _check_nodes(nodes, 512)
-    domain = _check_domain(domain) or _steady_domain(load, radius, e_red, speed, lubricant, rigid)
-    b = hertz_half_width(load, radius, e_red)
-    scales = Scales(length=b, radius=radius, reduced_modulus=e_red)
+    coating = check_coating(coating, e_red)
+    domain = _check_domain(domain) or _steady_domain(load, radius, sizing_modulus(e_red, coating), speed,
+                                                     lubricant, rigid)
+    b = hertz_half_width(load, radius, sizing_modulus(e_red, coating))
+    scales = Scales(length=b, radius=radius, reduced_modulus=e_red, coating=coating)
     system = ReynoldsSystem(_grid(domain, nodes), scales, lubricant, rigid=rigid, surfaces=surfaces)
     curvature = 0.5
     kappa_u = scales.kappa_u(lubricant.eta0, speed)
     h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
     inputs = dict(load_per_length=load, radius=radius, reduced_modulus=e_red, entrainment_speed=speed,
-                  lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces)
+                  lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces, coating=coating)
     try:
         result, iterations = _steady_discrete(system, load, h_est, b, curvature, kappa_u, tolerance,
                                               max_iterations)
@@ -421,12 +429,17 @@ class TransientLineContact:
     load_stiffness : bool
         Compute ``load_stiffness`` of every step (one more linear solve per step); False leaves it
         None in the solutions of :meth:`step` (the coupled chain does not use it).
+    coating : Coating, optional
+        A coated tappet (:class:`contact.elasticity.Coating`); ``reduced_modulus`` is then the
+        uncoated pair's E'.  None: homogeneous bodies.
     """
 
     def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
-                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True):
+                 scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True,
+                 coating=None):
         self.load_stiffness = bool(load_stiffness)
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
+        self.coating = check_coating(coating, self.reduced_modulus)
         self.lubricant = _check_lubricant(lubricant)
         self.rigid = bool(rigid)
         self.nodes = _check_nodes(nodes, 256)
@@ -496,7 +509,7 @@ class TransientLineContact:
             if speed == 0.0:
                 raise ParameterError("entrainment_speed", speed, "m/s",
                                      "nonzero when starting from a load (use h0= at u = 0)")
-            b = hertz_half_width(load, radius, e_red)
+            b = hertz_half_width(load, radius, sizing_modulus(e_red, self.coating))
             a = np.sqrt(2.0 * radius * _film_estimate(load, radius, e_red, speed, lub, self.rigid))
             length = a if self.rigid else b
             half = RIGID_INLET * a if self.rigid else max(TRANSIENT_HALF_LENGTH * b, ELASTIC_MIN_INLET * a)
@@ -506,7 +519,7 @@ class TransientLineContact:
             length = a
             half = RIGID_INLET * a
         domain = self._domain_override or (-half, half)
-        scales = Scales(length=length, radius=radius, reduced_modulus=e_red)
+        scales = Scales(length=length, radius=radius, reduced_modulus=e_red, coating=self.coating)
         self.workspace = Workspace()
         self.system = ReynoldsSystem(_grid(domain, self.nodes), scales, lub, rigid=self.rigid,
                                      surfaces=self.surfaces)

@@ -60,7 +60,7 @@ from scipy.linalg import lapack
 
 from . import rheology
 from .asperity import Surfaces, asperity_pressure_with_derivative
-from .elasticity import InfluenceMatrix
+from .elasticity import Coating, influence_matrix
 from .precondition import GridTransfer, TwoGridPreconditioner, Workspace, gmres  # noqa: F401
 from .rheology import Lubricant
 
@@ -103,12 +103,15 @@ class Scales:
     radius : float
         R_ref [m].
     reduced_modulus : float
-        E' [Pa].
+        E' [Pa] (of the uncoated pair when ``coating`` is given).
+    coating : Coating or None
+        A coated tappet (:class:`contact.elasticity.Coating`): the deflection uses its layered kernel.
     """
 
     length: float
     radius: float
     reduced_modulus: float
+    coating: Coating | None = None
 
     @property
     def pressure(self) -> float:
@@ -200,7 +203,9 @@ class ReynoldsSystem:
         self.X = self.x / scales.length
         self.dX = float(self.X[1] - self.X[0])
         self.X2 = self.X**2
-        self.kernel = None if self.rigid else InfluenceMatrix(self.nodes, self.dX, -1.0 / np.pi)
+        self.kernel = None if self.rigid else influence_matrix(
+            self.nodes, self.dX, -1.0 / np.pi, coating=scales.coating, reduced_modulus=scales.reduced_modulus,
+            length=scales.length)
         alpha = lubricant.alpha if lubricant.viscosity != "isoviscous" else 0.0
         self._pressure_cap = (_LOG_VISCOSITY_CAP / alpha / scales.pressure) if alpha > 0 else np.inf
         self._couette_bands = {1: self._upwind_bands(+1), -1: self._upwind_bands(-1)}

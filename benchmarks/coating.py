@@ -1,0 +1,94 @@
+"""Benchmark: what a coated tappet costs, against the homogeneous bodies.
+
+Prints, never asserts a timing:
+
+* the one-off build of the coated influence coefficients (cached per grid and coating) for grids of
+  256 to 2048 nodes and t / dx from 0.01 to 100, against the homogeneous log column; products with the
+  matrix cost the same in both cases (same FFT size);
+* a steady EHL solve (512 nodes) uncoated and with a soft and a hard coating;
+* a 120 x 60 subsurface stress map from a 512-node field, homogeneous and coated.
+
+    python benchmarks/coating.py [--repeat N] [--threads N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+
+def _best(function, repeat):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--threads", type=int, default=1, help="BLAS threads (set before numpy loads)")
+    args = parser.parse_args(argv)
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(name, str(args.threads))
+
+    import numpy as np
+
+    from contact import elasticity
+    from contact.ehl import solve_steady
+    from contact.elasticity import Coating, hertz_half_width, influence_matrix, reduced_modulus
+    from contact.rheology import Lubricant
+    from contact.subsurface import stress_field
+
+    e_pair = reduced_modulus(210e9, 0.3, 210e9, 0.3)
+    steel = dict(substrate_modulus=210e9, substrate_poisson=0.3)
+    print("coated influence coefficients: one-off build (best of "
+          f"{args.repeat}, cache cleared) vs the homogeneous column")
+    spacing = 1e-6
+    for nodes in (256, 512, 2048):
+        for ratio in (0.01, 0.1, 1.0, 10.0, 100.0):
+            coating = Coating(ratio * spacing, 70e9, 0.22, **steel)
+
+            def build(nodes=nodes, coating=coating):
+                elasticity._layered_correction_column.cache_clear()
+                influence_matrix(nodes, spacing / 1e-4, -1 / np.pi, coating=coating, reduced_modulus=e_pair,
+                                 length=1e-4)
+
+            coated = _best(build, args.repeat)
+            plain = _best(lambda nodes=nodes: influence_matrix(nodes, spacing / 1e-4, -1 / np.pi), args.repeat)
+            print(f"  N = {nodes:5d}, t/dx = {ratio:6.2f}: {coated * 1e3:8.2f} ms   (homogeneous {plain * 1e3:.2f} ms)")
+
+    load, radius, speed = 2e5, 0.01, 2.0
+    b = hertz_half_width(load, radius, e_pair)
+    lubricant = Lubricant(0.01, 2e-8)
+    domain = (-4.5 * b, 1.5 * b)
+    print(f"steady EHL, w = {load:g} N/m, R = {radius} m, u = {speed} m/s, 512 nodes (b = {b * 1e6:.1f} um):")
+    cases = [("uncoated", None), ("soft 0.3 b, 70 GPa", Coating(0.3 * b, 70e9, 0.22, **steel)),
+             ("hard 0.3 b, 630 GPa", Coating(0.3 * b, 630e9, 0.22, **steel))]
+    for label, coating in cases:
+        elasticity._layered_correction_column.cache_clear()
+        start = time.perf_counter()
+        solution = solve_steady(load, radius, e_pair, speed, lubricant, nodes=512, domain=domain, coating=coating)
+        first = time.perf_counter() - start
+        again = _best(lambda coating=coating: solve_steady(load, radius, e_pair, speed, lubricant, nodes=512,
+                                                           domain=domain, coating=coating), args.repeat)
+        print(f"  {label:22s} first {first:.2f} s, cached kernel {again:.2f} s; h_c = {solution.h_central * 1e9:.1f}"
+              f" nm, h_min = {solution.h_min * 1e9:.1f} nm, p_max = {solution.p_max / 1e6:.0f} MPa")
+
+    x = np.linspace(-4 * b, 1.5 * b, 512)
+    p = 0.8e9 * np.sqrt(np.clip(1 - (x / b) ** 2, 0, None))
+    tau = 0.05 * p
+    X, Y = np.meshgrid(np.linspace(-2 * b, 2 * b, 120), np.linspace(0.0, 3 * b, 60))
+    plain = _best(lambda: stress_field(x, p, tau, X, Y), args.repeat)
+    print("stress map 120 x 60 from a 512-node field:")
+    print(f"  homogeneous {plain * 1e3:.0f} ms")
+    for label, coating in cases[1:]:
+        coated = _best(lambda coating=coating: stress_field(x, p, tau, X, Y, coating=coating), args.repeat)
+        print(f"  {label:22s} {coated * 1e3:.0f} ms ({coated / plain:.1f} x)")
+
+
+if __name__ == "__main__":
+    main()
