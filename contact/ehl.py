@@ -103,7 +103,7 @@ from .ehl_setup import (  # noqa: F401  (re-exported: part of the contact.ehl na
 )
 from .ehl_solution import LineContactSolution, build_solution
 from .ehl_transient import TransientLineContact  # noqa: F401
-from .elasticity import hertz_half_width
+from .elasticity import check_coating, hertz_half_width, sizing_modulus
 from .errors import ContactSolverError, ParameterError
 from .reynolds import NewtonFailure, ReynoldsSystem, Scales
 from .threads import limits_blas_threads
@@ -116,7 +116,7 @@ __all__ = ["LineContactSolution", "TransientLineContact", "solve_steady", "trans
 @limits_blas_threads
 def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lubricant, *, rigid=False,
                  nodes=None, domain=None, sliding_speed=0.0, surfaces=None, tolerance=1e-8,
-                 max_iterations=80, inlet_meniscus=None) -> LineContactSolution:
+                 max_iterations=80, inlet_meniscus=None, coating=None) -> LineContactSolution:
     """Steady EHL (or rigid) line contact with a given load per unit length, fully flooded by default.
 
     Parameters
@@ -160,6 +160,12 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
         model of Wedeven, Evans & Cameron 1971 and Wolveridge, Baglin & Archard
         1971, see :mod:`contact.ehl_starvation`).  None (default): fully
         flooded.  A meniscus beyond the default flooded inlet changes nothing.
+    coating : Coating, optional
+        A coated tappet (:class:`contact.elasticity.Coating`); ``reduced_modulus`` is then
+        the uncoated pair's E' (cam against substrate).  None: homogeneous bodies.  With a
+        coating the Hertz semi-width b that sizes the domain and the grid (and the length
+        scale) is the wider of the uncoated and the coating half-space's
+        (:func:`contact.elasticity.sizing_modulus`).
 
     Returns
     -------
@@ -194,15 +200,17 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
     max_iterations = check.integer("max_iterations", max_iterations, "-", 1, 10**5)
     lubricant = _check_lubricant(lubricant)
     surfaces = _check_surfaces(surfaces)
+    coating = check_coating(coating, e_red)
+    e_size = sizing_modulus(e_red, coating)
     explicit_nodes = nodes is not None
     nodes = _check_nodes(nodes, 512)
     meniscus = None if inlet_meniscus is None else check.positive("inlet_meniscus", inlet_meniscus, "m")
     domain = _check_domain(domain)
     if domain is None:
-        domain = _steady_domain(load, radius, e_red, speed, lubricant, rigid)
+        domain = _steady_domain(load, radius, e_size, speed, lubricant, rigid)
         if meniscus is not None:  # the domain starts at the meniscus (p = 0 there)
             domain = (max(domain[0], -meniscus), domain[1]) if speed > 0 else (domain[0], min(domain[1], meniscus))
-    b = hertz_half_width(load, radius, e_red)
+    b = hertz_half_width(load, radius, e_size)
     h_est = _film_estimate(load, radius, e_red, speed, lubricant, rigid)
     length = domain[1] - domain[0]
     moes_l_value = moes_l(radius, e_red, speed, lubricant)
@@ -210,12 +218,12 @@ def solve_steady(load_per_length, radius, reduced_modulus, entrainment_speed, lu
         check_resolution(nodes, length, b, h_est, radius, rigid, "solve_steady")
     elif not rigid:
         nodes = accurate_nodes(length, b, h_est, radius, moes_l_value, STEADY_MAX_NODES)
-    scales = Scales(length=b, radius=radius, reduced_modulus=e_red)
+    scales = Scales(length=b, radius=radius, reduced_modulus=e_red, coating=coating)
     system = ReynoldsSystem(_grid(domain, nodes), scales, lubricant, rigid=rigid, surfaces=surfaces)
     curvature = 0.5
     kappa_u = scales.kappa_u(lubricant.eta0, speed)
     inputs = dict(load_per_length=load, radius=radius, reduced_modulus=e_red, entrainment_speed=speed,
-                  lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces)
+                  lubricant=lubricant, rigid=rigid, nodes=nodes, domain=domain, surfaces=surfaces, coating=coating)
     try:
         result, iterations = _steady_discrete(system, load, h_est, b, curvature, kappa_u, tolerance,
                                               max_iterations, inlet_meniscus=meniscus)

@@ -30,7 +30,7 @@ from .ehl_setup import (
     dry_nodes,
 )
 from .ehl_solution import LineContactSolution, build_solution
-from .elasticity import hertz_half_width
+from .elasticity import check_coating, hertz_half_width, sizing_modulus
 from .errors import ContactSolverError, ParameterError
 from .reynolds import NewtonFailure, NewtonResult, Operating, ReynoldsSystem, Scales, Workspace, solve
 from .threads import limits_blas_threads
@@ -117,14 +117,19 @@ class TransientLineContact:
         each step; p = 0 beyond it; :mod:`contact.ehl_starvation`).  None
         (default): fully flooded.  The attribute of the same name may be
         changed between steps.
+    coating : Coating, optional
+        A coated tappet (:class:`contact.elasticity.Coating`); ``reduced_modulus`` is then the
+        uncoated pair's E'.  None: homogeneous bodies.
     """
 
     def __init__(self, reduced_modulus, lubricant, *, rigid=False, nodes=None, domain=None, surfaces=None,
                  scheme="bdf2", tolerance=1e-6, max_iterations=40, max_substep_levels=4, load_stiffness=True,
-                 inlet_meniscus=None):
+                 inlet_meniscus=None, coating=None):
         self.load_stiffness = check.boolean("load_stiffness", load_stiffness)
         self.inlet_meniscus = inlet_meniscus
         self.reduced_modulus = check.positive("reduced_modulus", reduced_modulus, "Pa")
+        self.coating = check_coating(coating, self.reduced_modulus)
+        self._sizing_modulus = sizing_modulus(self.reduced_modulus, self.coating)  # [Pa] of the Hertz widths
         self.lubricant = _check_lubricant(lubricant)
         self.rigid = check.boolean("rigid", rigid)
         self._explicit_nodes = nodes is not None
@@ -205,7 +210,7 @@ class TransientLineContact:
             if speed == 0.0:
                 raise ParameterError("entrainment_speed", speed, "m/s",
                                      "nonzero when starting from a load (use h0= at u = 0)")
-            b = hertz_half_width(load, radius, e_red)
+            b = hertz_half_width(load, radius, sizing_modulus(e_red, self.coating))
             h_est = _film_estimate(load, radius, e_red, speed, lub, self.rigid)
             a = np.sqrt(2.0 * radius * h_est)
             length = a if self.rigid else b
@@ -227,7 +232,7 @@ class TransientLineContact:
             length = a
             half = RIGID_INLET * a
         domain = self._domain_override or (-half, half)
-        scales = Scales(length=length, radius=radius, reduced_modulus=e_red)
+        scales = Scales(length=length, radius=radius, reduced_modulus=e_red, coating=self.coating)
         self.workspace = Workspace()
         self.system = ReynoldsSystem(_grid(domain, self.nodes), scales, lub, rigid=self.rigid,
                                      surfaces=self.surfaces)
@@ -386,7 +391,7 @@ class TransientLineContact:
         state = self._state
         if mode[0] == "load":  # refuse up front a grid that cannot resolve the contact at the new load and radius
             x = self.system.x
-            check_resolution(self.nodes, float(x[-1] - x[0]), hertz_half_width(mode[1], radius, self.reduced_modulus),
+            check_resolution(self.nodes, float(x[-1] - x[0]), hertz_half_width(mode[1], radius, self._sizing_modulus),
                              state["solution"].h_central * min(1.0, radius / state["radius"]), radius, self.rigid,
                              f"step at t = {state['time'] + dt:.6g} s")
         last_error = None
@@ -423,7 +428,7 @@ class TransientLineContact:
         _ensure_finite(solution, dict(dt=dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
                                       load_per_length=load_per_length, h0=h0, time=state["time"]))
         x = self.system.x
-        b_now = hertz_half_width(max(solution.load_per_length, 0.0), radius, self.reduced_modulus)
+        b_now = hertz_half_width(max(solution.load_per_length, 0.0), radius, self._sizing_modulus)
         if mode[0] == "load":  # a load-driven contact must resolve its film (h0-driven: the load is an output)
             check_resolution(self.nodes, float(x[-1] - x[0]), b_now, solution.h_central, radius, self.rigid,
                              f"step at t = {state['time'] + dt:.6g} s")
@@ -449,7 +454,7 @@ class TransientLineContact:
             problems.append(f"film {film_min * sc.film:.3e} m at or below its limit")
         x = self.system.x
         reach = min(-float(x[0]), float(x[-1]))
-        if not self.rigid and hertz_half_width(max(load, 0.0), state["radius"], self.reduced_modulus) > reach:
+        if not self.rigid and hertz_half_width(max(load, 0.0), state["radius"], self._sizing_modulus) > reach:
             problems.append(f"the Hertz semi-width of the load outgrows the domain (+-{reach:.3e} m)")
         if not self.rigid and load > 0.0:
             p_max = float(result.P.max()) * sc.pressure
