@@ -1,0 +1,351 @@
+"""Surface temperature of a half-space moving past a heat source (SPEC section 9, Jaeger's moving line source).
+
+A half-space of conductivity K [W/m/K] and diffusivity kappa [m^2/s] whose surface moves at V [m/s] along +x
+past a steady heat flux q(x') [W/m^2] on its surface y = 0 has the steady surface temperature rise (Jaeger 1942;
+Carslaw & Jaeger 1959, section 10.7)
+
+    T(x) = 1 / (pi K) * integral q(x') exp(V (x - x') / (2 kappa)) K_0(|V| |x - x'| / (2 kappa)) dx'.
+
+The heat is carried downstream (towards +x for V > 0, towards -x for V < 0). The Peclet number of a source of
+half-width b is Pe = |V| b / (2 kappa).
+
+Discretisation (exact for the interpolated flux). The flux is interpolated between the nodes of a uniform grid,
+piecewise linearly (``interpolation="linear"``, the default: the hat functions of the nodes, zero beyond the end
+nodes) or piecewise constantly (``"constant"``: node j carries q_j over [x_j - dx/2, x_j + dx/2]). The integral of
+the kernel against each hat or cell is done in closed form: with s = a (x - x'), a = |V| / (2 kappa), and
+g(s) = exp(s) K_0(|s|),
+
+    int_0^s g   = s (K_0(s) + K_1(s)) exp(s) - 1                       (s > 0)
+                = -(u (K_0(u) - K_1(u)) exp(-u) + 1),  u = -s         (s < 0)
+    int_0^s t g = s/3 (s K_0(s) + (s - 1) K_1(s)) exp(s) + 1/3        (s > 0)
+                = u/3 (u K_0(u) - (u + 1) K_1(u)) exp(-u) + 1/3       (s < 0)
+
+(differentiate to check; K_0' = -K_1, K_1' = -K_0 - K_1/s), evaluated with the exponentially scaled Bessel functions
+and, for |s| < 0.05, by their power series, so the log singularity of K_0 at s = 0 is integrated exactly and no
+quadrature error enters. The influence coefficients depend only on the offset of two nodes (a Toeplitz matrix):
+they are built once per (grid, speed) in O(n) and applied as an FFT convolution. Round-off in a coefficient grows
+as 1e-16 times the square of the node offset (below 1e-9 for n = 2048).
+
+Stationary limit. On an infinite half-plane a steady 2-D line source has no decaying steady state (the
+temperature grows as -ln r without bound), and the moving solution grows as ln(1 / V) when V -> 0. For V = 0 the
+function returns the temperature rise relative to the surface at the distance ``reference_length`` L from the
+source: T(x) = -1 / (pi K) * integral q(x') ln(|x - x'| / L) dx'. Two reference lengths are physical:
+L = 2 exp(-gamma/2) sqrt(kappa t) for a source switched on a time t earlier (the long-time form of the
+instantaneous line source, Carslaw & Jaeger 10.3), and L = 4 exp(-gamma) kappa / |V|, the length at which the
+moving solution at Pe -> 0 joins the stationary one (K_0(z) ~ -ln(z/2) - gamma); see
+:func:`stationary_reference_length`. Without ``reference_length`` the span of the grid, x[-1] - x[0], is used.
+
+References
+----------
+Jaeger, J.C. (1942) Moving sources of heat and the temperature at sliding contacts. Proc. R. Soc. N.S.W. 76, 203-224.
+Carslaw, H.S., Jaeger, J.C. (1959) Conduction of Heat in Solids, 2nd ed. Oxford, sections 10.3 and 10.7.
+Blok, H. (1937) Theoretical study of temperature rise at surfaces of actual contact under oiliness lubricating
+    conditions. Proc. General Discussion on Lubrication, IMechE 2, 222-235.
+Tian, X., Kennedy, F.E. (1994) Maximum and average flash temperatures in sliding contacts. J. Tribol. 116, 167-174.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal, special
+
+from . import validation as check
+from .errors import ParameterError
+
+#: Thermal properties of bearing / case-hardening steel used as defaults of the project (AISI 52100 class):
+#: conductivity 46.7 W/m/K, diffusivity 1.2e-5 m^2/s (Incropera & DeWitt, Fundamentals of Heat and Mass
+#: Transfer, table A.1, plain carbon / low-alloy steels: 42-52 W/m/K, 1.2-1.5e-5 m^2/s).
+STEEL_CONDUCTIVITY = 46.7  # [W/m/K]
+STEEL_DIFFUSIVITY = 1.2e-5  # [m^2/s]
+
+INTERPOLATIONS = ("linear", "constant")
+
+_EULER_GAMMA = 0.5772156649015329
+_SERIES_LIMIT = 0.05  # |s| below which the antiderivatives use their power series
+_SERIES_TERMS = 14
+
+
+def _series_coefficients(terms: int):
+    """Coefficients of exp(t) K_0(t) = -ln(t/2) A(t) + B(t), A = sum a_m t^m, B = sum b_m t^m (t > 0)."""
+    exp_c = np.array([1.0 / math.factorial(m) for m in range(terms)])
+    i0_c = np.zeros(terms)
+    k0_rest = np.zeros(terms)  # K_0 + ln(t/2) I_0 = -gamma I_0 + sum_k H_k (t^2/4)^k / (k!)^2
+    harmonic = 0.0
+    for k in range(terms // 2 + 1):
+        if 2 * k >= terms:
+            break
+        if k > 0:
+            harmonic += 1.0 / k
+        term = 1.0 / (4.0**k * math.factorial(k) ** 2)
+        i0_c[2 * k] = term
+        k0_rest[2 * k] = term * (harmonic - _EULER_GAMMA)
+    a = np.convolve(exp_c, i0_c)[:terms]
+    b = np.convolve(exp_c, k0_rest)[:terms]
+    return a, b
+
+
+_SERIES_A, _SERIES_B = _series_coefficients(_SERIES_TERMS)
+
+
+def _antiderivatives_series(s):
+    """int_0^s g and int_0^s t g by the power series (|s| small, s != 0)."""
+    u = np.abs(s)
+    sign = np.sign(s)
+    log_half = np.log(u / 2.0)
+    m0 = np.zeros_like(u)
+    m1 = np.zeros_like(u)
+    for m in range(_SERIES_TERMS):
+        coef_a = _SERIES_A[m] * sign**m
+        coef_b = _SERIES_B[m] * sign**m
+        p1 = m + 1.0
+        p2 = m + 2.0
+        m0 += (-coef_a * (log_half - 1.0 / p1) + coef_b) * u**p1 / p1
+        m1 += (-coef_a * (log_half - 1.0 / p2) + coef_b) * u**p2 / p2
+    return sign * m0, m1
+
+
+def kernel_antiderivatives(s):
+    """Closed-form int_0^s g(t) dt and int_0^s t g(t) dt of g(t) = exp(t) K_0(|t|) [-].
+
+    Exact to round-off for any real ``s`` (array); 0 at s = 0.
+    """
+    s = np.asarray(s, dtype=float)
+    m0 = np.zeros_like(s)
+    m1 = np.zeros_like(s)
+    small = (np.abs(s) < _SERIES_LIMIT) & (s != 0.0)
+    pos = s >= _SERIES_LIMIT
+    neg = s <= -_SERIES_LIMIT
+    if small.any():
+        m0[small], m1[small] = _antiderivatives_series(s[small])
+    if pos.any():
+        t = s[pos]
+        k0, k1 = special.k0e(t), special.k1e(t)
+        m0[pos] = t * (k0 + k1) - 1.0
+        m1[pos] = t / 3.0 * (t * k0 + (t - 1.0) * k1) + 1.0 / 3.0
+    if neg.any():
+        u = -s[neg]
+        k0, k1 = special.k0e(u), special.k1e(u)
+        decay = np.exp(-2.0 * u)
+        m0[neg] = -(u * decay * (k0 - k1) + 1.0)
+        m1[neg] = u / 3.0 * decay * (u * k0 - (u + 1.0) * k1) + 1.0 / 3.0
+    return m0, m1
+
+
+def _log_antiderivatives(t):
+    """int_0^t ln|t'| dt' and int_0^t t' ln|t'| dt' (0 at t = 0)."""
+    t = np.asarray(t, dtype=float)
+    safe = np.where(t == 0.0, 1.0, np.abs(t))
+    log_t = np.log(safe)
+    n0 = np.where(t == 0.0, 0.0, t * (log_t - 1.0))
+    n1 = np.where(t == 0.0, 0.0, 0.5 * t * t * (log_t - 0.5))
+    return n0, n1
+
+
+def stationary_reference_length(diffusivity: float, *, heating_time: float | None = None,
+                                speed: float | None = None) -> float:
+    """Reference length L [m] of the stationary limit (see the module notes).
+
+    ``heating_time`` t [s]: L = 2 exp(-gamma/2) sqrt(kappa t), the source switched on t earlier (accurate when
+    the heated width is small against sqrt(kappa t)). ``speed`` V [m/s]: L = 4 exp(-gamma) kappa / |V|, the length at
+    which the moving solution at low Peclet number joins the stationary one. Give exactly one.
+    """
+    kappa = check.positive("diffusivity", diffusivity, "m^2/s")
+    if (heating_time is None) == (speed is None):
+        raise ParameterError("heating_time/speed", (heating_time, speed), "", "exactly one of them")
+    if heating_time is not None:
+        t = check.positive("heating_time", heating_time, "s")
+        return 2.0 * math.exp(-0.5 * _EULER_GAMMA) * math.sqrt(kappa * t)
+    v = check.finite("speed", speed, "m/s")
+    if v == 0.0:
+        raise ParameterError("speed", speed, "m/s", "!= 0")
+    return 4.0 * math.exp(-_EULER_GAMMA) * kappa / abs(v)
+
+
+@dataclass(frozen=True)
+class MovingSourceKernel:
+    """Influence coefficients of the moving line source on a uniform grid of ``size`` nodes.
+
+    ``coefficients[d + size - 1]`` [K m^2/W] is the surface temperature at node i per unit flux at node j,
+    d = i - j, for a positive speed (a negative speed mirrors the grid); ``first_node`` and ``last_node``
+    replace it for the end nodes, whose hats (``"linear"``) reach only inwards.
+    Build with :func:`moving_source_kernel`.
+    """
+
+    size: int
+    spacing: float
+    speed: float
+    conductivity: float
+    diffusivity: float
+    interpolation: str
+    reference_length: float | None
+    coefficients: np.ndarray
+    first_node: np.ndarray
+    last_node: np.ndarray
+
+    def apply(self, heat_flux) -> np.ndarray:
+        """Surface temperature rise [K] at the nodes for the nodal heat flux ``heat_flux`` [W/m^2]."""
+        q = np.asarray(heat_flux, dtype=float)
+        if q.shape != (self.size,):
+            raise ParameterError("heat_flux", f"array with shape {q.shape}", "W/m^2", f"shape ({self.size},)")
+        if self.speed < 0.0:
+            q = q[::-1]
+        n = self.size
+        if n >= 64:
+            full = signal.fftconvolve(q, self.coefficients)
+        else:
+            full = np.convolve(q, self.coefficients)
+        temperature = full[n - 1:2 * n - 1]
+        if self.interpolation == "linear":
+            # end nodes: their hats are halves; replace the full-hat column by the half-hat one
+            d = np.arange(n)
+            temperature = temperature + q[0] * (self.first_node[d + n - 1] - self.coefficients[d + n - 1])
+            temperature = temperature + q[-1] * (self.last_node[d] - self.coefficients[d])
+        return temperature[::-1].copy() if self.speed < 0.0 else temperature
+
+    def offset_coefficients(self) -> np.ndarray:
+        """Coefficients by offset d = i - j, index d + size - 1, for the sign of the speed [K m^2/W].
+
+        The whole matrix is Toeplitz with them for ``"constant"``; for ``"linear"`` the end columns differ.
+        """
+        return self.coefficients[::-1].copy() if self.speed < 0.0 else self.coefficients.copy()
+
+    def matrix(self) -> np.ndarray:
+        """Dense influence matrix A [K m^2/W], T = A q (n x n)."""
+        n = self.size
+        index = np.arange(n)[:, None] - np.arange(n)[None, :] + n - 1
+        a = self.coefficients[index]
+        if self.interpolation == "linear":
+            a[:, 0] = self.first_node[index[:, 0]]
+            a[:, -1] = self.last_node[index[:, -1]]
+        return a[::-1, ::-1].copy() if self.speed < 0.0 else a
+
+
+def moving_source_kernel(size: int, spacing: float, speed: float, conductivity: float, diffusivity: float, *,
+                         interpolation: str = "linear", reference_length: float | None = None) -> MovingSourceKernel:
+    """Build the influence coefficients of :func:`flash_temperature` for a uniform grid (O(size) Bessel calls).
+
+    Parameters are those of :func:`flash_temperature`, with the grid given by its ``size`` and ``spacing`` [m];
+    ``reference_length`` [m] is used only at ``speed == 0`` (default: the grid span (size - 1) * spacing).
+    """
+    if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 2:
+        raise ParameterError("size", size, "", "an integer >= 2")
+    n = int(size)
+    h = check.positive("spacing", spacing, "m")
+    v = check.finite("speed", speed, "m/s")
+    k = check.positive("conductivity", conductivity, "W/m/K")
+    kappa = check.positive("diffusivity", diffusivity, "m^2/s")
+    check.choice("interpolation", interpolation, INTERPOLATIONS)
+    if reference_length is not None:
+        reference_length = check.positive("reference_length", reference_length, "m")
+    offsets = np.arange(-n, n + 1, dtype=float)  # interval edges k, k = -n..n (in units of the spacing)
+    if interpolation == "constant":
+        edges = offsets - 0.5
+    else:
+        edges = offsets
+    if v == 0.0:
+        length = (n - 1) * h if reference_length is None else reference_length
+        n0, n1 = _log_antiderivatives(edges)
+        scale = -h / (math.pi * k)
+        shift = math.log(h / length)
+        j0 = np.diff(n0) + shift  # int over each unit interval of ln|t| + ln(h/L)
+        j1 = np.diff(n1) - edges[:-1] * np.diff(n0) + 0.5 * shift
+    else:
+        a = abs(v) / (2.0 * kappa)
+        beta = a * h
+        m0, m1 = kernel_antiderivatives(edges * beta)
+        scale = 1.0 / (math.pi * k * a)
+        j0 = np.diff(m0)
+        j1 = (np.diff(m1) - edges[:-1] * beta * j0) / beta
+    j0 = j0 * scale
+    j1 = j1 * scale
+    # interval k (index k + n) spans [k, k + 1] (linear) or [k - 1/2, k + 1/2] (constant); offset d = i - j
+    d = np.arange(-(n - 1), n)
+    if interpolation == "constant":
+        coefficients = j0[d + n]
+        first = last = coefficients
+    else:
+        left = j1[d - 1 + n]               # rising half of the hat of node j: interval d - 1
+        right = j0[d + n] - j1[d + n]       # falling half: interval d
+        coefficients = left + right
+        first = left                        # node 0: only [x_0, x_0 + dx], i.e. s in interval d - 1
+        last = right                        # node n - 1: only [x_n-1 - dx, x_n-1]
+    return MovingSourceKernel(size=n, spacing=h, speed=v, conductivity=k, diffusivity=kappa,
+                              interpolation=interpolation, reference_length=reference_length,
+                              coefficients=coefficients, first_node=first, last_node=last)
+
+
+def uniform_spacing(x) -> float:
+    """Spacing [m] of the uniform, increasing grid ``x``; ParameterError if it is not uniform (1e-6 relative)."""
+    x = check.finite_array("x", x, "m", min_size=2)
+    steps = np.diff(x)
+    h = float((x[-1] - x[0]) / (x.size - 1))
+    if not h > 0.0 or np.max(np.abs(steps - h)) > 1e-6 * h:
+        raise ParameterError("x", f"grid from {x[0]:g} to {x[-1]:g} with steps {steps.min():g}..{steps.max():g}",
+                             "m", "a uniform, strictly increasing grid (steps equal to 1e-6)")
+    return h
+
+
+def flash_temperature(x, heat_flux, speed, conductivity, diffusivity, *, interpolation="linear",
+                      reference_length=None):
+    """Surface temperature rise [K] of a half-space moving at ``speed`` past the heat flux ``heat_flux``.
+
+    Jaeger's moving line source (module notes), integrated exactly over the interpolated flux, for any Peclet
+    number and either sign of the speed.
+
+    Parameters
+    ----------
+    x : array_like
+        Uniform, increasing grid [m] (at least 2 nodes).
+    heat_flux : array_like or callable
+        Heat flux into the body at the nodes [W/m^2] (or a function of x returning it).
+    speed : float
+        Surface speed of the body relative to the source [m/s]: > 0 carries the heat towards +x, < 0 towards -x,
+        0 the stationary limit (relative to ``reference_length``).
+    conductivity : float
+        K [W/m/K].
+    diffusivity : float
+        kappa [m^2/s].
+    interpolation : str
+        ``"linear"`` (default; hats, zero flux beyond the end nodes) or ``"constant"`` (cells of width dx centred
+        on the nodes).
+    reference_length : float, optional
+        L [m] of the stationary limit (speed 0 only; default the grid span).
+
+    Returns
+    -------
+    ndarray
+        Temperature rise at the nodes [K]. Exact for the interpolated flux (round-off ~1e-16 n^2); for a smooth
+        flux the interpolation error is O(dx^2) (linear); for a flux with a square-root edge (Hertzian) O(dx^1.5).
+
+    Cost: about 0.2 ms per 1000 nodes for the coefficients and an FFT convolution (see benchmarks/thermal.py).
+    """
+    h = uniform_spacing(x)
+    x = np.asarray(x, dtype=float)
+    if callable(heat_flux):
+        heat_flux = heat_flux(x)
+    q = check.finite_array("heat_flux", heat_flux, "W/m^2")
+    if q.shape != x.shape:
+        raise ParameterError("heat_flux", f"array with shape {q.shape}", "W/m^2", f"the shape of x, {x.shape}")
+    kernel = moving_source_kernel(x.size, h, speed, conductivity, diffusivity, interpolation=interpolation,
+                                  reference_length=reference_length)
+    return kernel.apply(q)
+
+
+def blok_band_maximum(heat_flux: float, half_width: float, speed: float, conductivity: float,
+                      diffusivity: float) -> float:
+    """Blok's high-Peclet maximum temperature rise [K] of a uniform band source.
+
+    T_max = (2 q / K) sqrt(2 kappa b / (pi |V|)): the one-dimensional transient conduction into a surface point
+    heated for the transit time 2 b / |V| (Blok 1937; Jaeger 1942). Asymptotic as Pe = |V| b / (2 kappa) -> oo.
+    """
+    q = check.finite("heat_flux", heat_flux, "W/m^2")
+    b = check.positive("half_width", half_width, "m")
+    v = check.finite("speed", speed, "m/s")
+    if v == 0.0:
+        raise ParameterError("speed", speed, "m/s", "!= 0 (the closed form is the high-Peclet limit)")
+    k = check.positive("conductivity", conductivity, "W/m/K")
+    kappa = check.positive("diffusivity", diffusivity, "m^2/s")
+    return 2.0 * q / k * math.sqrt(2.0 * kappa * b / (math.pi * abs(v)))
