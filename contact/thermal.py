@@ -26,14 +26,19 @@ quadrature error enters. The influence coefficients depend only on the offset of
 they are built once per (grid, speed) in O(n) and applied as an FFT convolution. Round-off in a coefficient grows
 as 1e-16 times the square of the node offset (below 1e-9 for n = 2048).
 
-Stationary limit. On an infinite half-plane a steady 2-D line source has no decaying steady state (the
-temperature grows as -ln r without bound), and the moving solution grows as ln(1 / V) when V -> 0. For V = 0 the
-function returns the temperature rise relative to the surface at the distance ``reference_length`` L from the
-source: T(x) = -1 / (pi K) * integral q(x') ln(|x - x'| / L) dx'. Two reference lengths are physical:
-L = 2 exp(-gamma/2) sqrt(kappa t) for a source switched on a time t earlier (the long-time form of the
-instantaneous line source, Carslaw & Jaeger 10.3), and L = 4 exp(-gamma) kappa / |V|, the length at which the
-moving solution at Pe -> 0 joins the stationary one (K_0(z) ~ -ln(z/2) - gamma); see
-:func:`stationary_reference_length`. Without ``reference_length`` the span of the grid, x[-1] - x[0], is used.
+Stationary limit. On an infinite half-plane a steady 2-D line source has no steady state (its temperature grows
+as ln t without bound), and the steady moving solution grows as ln(1 / |V|) when V -> 0. So ``speed = 0`` needs
+the time t [s] the source has been on, ``heating_time``: the surface temperature of the half-space heated by the
+stationary flux from t = 0 on (Carslaw & Jaeger 10.3, continuous line source, doubled for the insulated surface),
+
+    T(x, t) = 1 / (2 pi K) * integral q(x') E_1((x - x')^2 / (4 kappa t)) dx',
+
+also integrated in closed form per cell (int_0^r E_1(s^2/c) ds = r E_1(r^2/c) + sqrt(pi c) erf(r / sqrt(c)), and
+int_0^r s E_1(s^2/c) ds = c/2 (z E_1(z) - exp(-z) + 1), z = r^2/c). It is positive, symmetric and decays beyond
+sqrt(4 kappa t). Near the source both it and the moving solution at Pe -> 0 are the log profile
+-1/(pi K) int q ln(|x - x'| / L): L = 2 exp(-gamma/2) sqrt(kappa t) and L = 4 exp(-gamma) kappa / |V|, which agree
+when t = 4 exp(-gamma) kappa / V^2 (about 2.2 kappa / V^2, the time the moving source needs to reach its steady
+state); :func:`crossover_speed` gives that speed for a heating time.
 
 References
 ----------
@@ -134,34 +139,27 @@ def kernel_antiderivatives(s):
     return m0, m1
 
 
-def _log_antiderivatives(t):
-    """int_0^t ln|t'| dt' and int_0^t t' ln|t'| dt' (0 at t = 0)."""
-    t = np.asarray(t, dtype=float)
-    safe = np.where(t == 0.0, 1.0, np.abs(t))
-    log_t = np.log(safe)
-    n0 = np.where(t == 0.0, 0.0, t * (log_t - 1.0))
-    n1 = np.where(t == 0.0, 0.0, 0.5 * t * t * (log_t - 0.5))
-    return n0, n1
+def crossover_speed(diffusivity: float, heating_time: float) -> float:
+    """Speed [m/s] below which a source heated for ``heating_time`` t [s] is closer to stationary than steady-moving.
 
-
-def stationary_reference_length(diffusivity: float, *, heating_time: float | None = None,
-                                speed: float | None = None) -> float:
-    """Reference length L [m] of the stationary limit (see the module notes).
-
-    ``heating_time`` t [s]: L = 2 exp(-gamma/2) sqrt(kappa t), the source switched on t earlier (accurate when
-    the heated width is small against sqrt(kappa t)). ``speed`` V [m/s]: L = 4 exp(-gamma) kappa / |V|, the length at
-    which the moving solution at low Peclet number joins the stationary one. Give exactly one.
+    V* = 2 exp(-gamma/2) sqrt(kappa / t): the steady moving solution at |V| = V* and the stationary source heated for
+    t share their near-field log profile (module notes).
     """
     kappa = check.positive("diffusivity", diffusivity, "m^2/s")
-    if (heating_time is None) == (speed is None):
-        raise ParameterError("heating_time/speed", (heating_time, speed), "", "exactly one of them")
-    if heating_time is not None:
-        t = check.positive("heating_time", heating_time, "s")
-        return 2.0 * math.exp(-0.5 * _EULER_GAMMA) * math.sqrt(kappa * t)
-    v = check.finite("speed", speed, "m/s")
-    if v == 0.0:
-        raise ParameterError("speed", speed, "m/s", "!= 0")
-    return 4.0 * math.exp(-_EULER_GAMMA) * kappa / abs(v)
+    t = check.positive("heating_time", heating_time, "s")
+    return 2.0 * math.exp(-0.5 * _EULER_GAMMA) * math.sqrt(kappa / t)
+
+
+def _stationary_antiderivatives(r, c):
+    """int_0^r E_1(s^2/c) ds (odd in r) and int_0^r s E_1(s^2/c) ds (even) [m, m^2]."""
+    r = np.asarray(r, dtype=float)
+    u = np.abs(r)
+    z = u * u / c
+    safe = np.where(z == 0.0, 1.0, z)
+    e1 = special.exp1(safe)
+    p0 = np.where(z == 0.0, 0.0, u * e1) + math.sqrt(math.pi * c) * special.erf(u / math.sqrt(c))
+    p1 = 0.5 * c * (np.where(z == 0.0, 0.0, z * e1) - np.expm1(-z))
+    return np.sign(r) * p0, p1
 
 
 @dataclass(frozen=True)
@@ -180,7 +178,7 @@ class MovingSourceKernel:
     conductivity: float
     diffusivity: float
     interpolation: str
-    reference_length: float | None
+    heating_time: float | None
     coefficients: np.ndarray
     first_node: np.ndarray
     last_node: np.ndarray
@@ -224,11 +222,10 @@ class MovingSourceKernel:
 
 
 def moving_source_kernel(size: int, spacing: float, speed: float, conductivity: float, diffusivity: float, *,
-                         interpolation: str = "linear", reference_length: float | None = None) -> MovingSourceKernel:
+                         interpolation: str = "linear", heating_time: float | None = None) -> MovingSourceKernel:
     """Build the influence coefficients of :func:`flash_temperature` for a uniform grid (O(size) Bessel calls).
 
-    Parameters are those of :func:`flash_temperature`, with the grid given by its ``size`` and ``spacing`` [m];
-    ``reference_length`` [m] is used only at ``speed == 0`` (default: the grid span (size - 1) * spacing).
+    Parameters are those of :func:`flash_temperature`, with the grid given by its ``size`` and ``spacing`` [m].
     """
     if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 2:
         raise ParameterError("size", size, "", "an integer >= 2")
@@ -238,20 +235,21 @@ def moving_source_kernel(size: int, spacing: float, speed: float, conductivity: 
     k = check.positive("conductivity", conductivity, "W/m/K")
     kappa = check.positive("diffusivity", diffusivity, "m^2/s")
     check.choice("interpolation", interpolation, INTERPOLATIONS)
-    if reference_length is not None:
-        reference_length = check.positive("reference_length", reference_length, "m")
+    if heating_time is not None:
+        heating_time = check.positive("heating_time", heating_time, "s")
+    elif v == 0.0:
+        raise ParameterError("heating_time", None, "s", "> 0, required at speed = 0",
+                             "a steady stationary 2-D source has no finite temperature")
     offsets = np.arange(-n, n + 1, dtype=float)  # interval edges k, k = -n..n (in units of the spacing)
     if interpolation == "constant":
         edges = offsets - 0.5
     else:
         edges = offsets
     if v == 0.0:
-        length = (n - 1) * h if reference_length is None else reference_length
-        n0, n1 = _log_antiderivatives(edges)
-        scale = -h / (math.pi * k)
-        shift = math.log(h / length)
-        j0 = np.diff(n0) + shift  # int over each unit interval of ln|t| + ln(h/L)
-        j1 = np.diff(n1) - edges[:-1] * np.diff(n0) + 0.5 * shift
+        p0, p1 = _stationary_antiderivatives(edges * h, 4.0 * kappa * heating_time)
+        scale = 1.0 / (2.0 * math.pi * k)
+        j0 = np.diff(p0)
+        j1 = np.diff(p1) / h - edges[:-1] * j0
     else:
         a = abs(v) / (2.0 * kappa)
         beta = a * h
@@ -273,7 +271,7 @@ def moving_source_kernel(size: int, spacing: float, speed: float, conductivity: 
         first = left                        # node 0: only [x_0, x_0 + dx], i.e. s in interval d - 1
         last = right                        # node n - 1: only [x_n-1 - dx, x_n-1]
     return MovingSourceKernel(size=n, spacing=h, speed=v, conductivity=k, diffusivity=kappa,
-                              interpolation=interpolation, reference_length=reference_length,
+                              interpolation=interpolation, heating_time=heating_time,
                               coefficients=coefficients, first_node=first, last_node=last)
 
 
@@ -289,7 +287,7 @@ def uniform_spacing(x) -> float:
 
 
 def flash_temperature(x, heat_flux, speed, conductivity, diffusivity, *, interpolation="linear",
-                      reference_length=None):
+                      heating_time=None):
     """Surface temperature rise [K] of a half-space moving at ``speed`` past the heat flux ``heat_flux``.
 
     Jaeger's moving line source (module notes), integrated exactly over the interpolated flux, for any Peclet
@@ -303,7 +301,7 @@ def flash_temperature(x, heat_flux, speed, conductivity, diffusivity, *, interpo
         Heat flux into the body at the nodes [W/m^2] (or a function of x returning it).
     speed : float
         Surface speed of the body relative to the source [m/s]: > 0 carries the heat towards +x, < 0 towards -x,
-        0 the stationary limit (relative to ``reference_length``).
+        0 the stationary source heated for ``heating_time``.
     conductivity : float
         K [W/m/K].
     diffusivity : float
@@ -311,8 +309,8 @@ def flash_temperature(x, heat_flux, speed, conductivity, diffusivity, *, interpo
     interpolation : str
         ``"linear"`` (default; hats, zero flux beyond the end nodes) or ``"constant"`` (cells of width dx centred
         on the nodes).
-    reference_length : float, optional
-        L [m] of the stationary limit (speed 0 only; default the grid span).
+    heating_time : float, optional
+        t [s] the source has been on: used, and required, only at speed 0 (module notes).
 
     Returns
     -------
@@ -330,7 +328,7 @@ def flash_temperature(x, heat_flux, speed, conductivity, diffusivity, *, interpo
     if q.shape != x.shape:
         raise ParameterError("heat_flux", f"array with shape {q.shape}", "W/m^2", f"the shape of x, {x.shape}")
     kernel = moving_source_kernel(x.size, h, speed, conductivity, diffusivity, interpolation=interpolation,
-                                  reference_length=reference_length)
+                                  heating_time=heating_time)
     return kernel.apply(q)
 
 

@@ -8,10 +8,10 @@ from scipy import integrate, special
 
 from contact.errors import ParameterError
 from contact.thermal import (
+    crossover_speed,
     flash_temperature,
     kernel_antiderivatives,
     moving_source_kernel,
-    stationary_reference_length,
 )
 
 K, KAPPA = 46.7, 1.2e-5
@@ -56,7 +56,7 @@ def test_matrix_and_convolution_agree_both_signs():
     q = rng.uniform(0.0, 1e9, 100)
     for speed in (2.0, -2.0, 0.0):
         for interpolation in ("linear", "constant"):
-            kern = moving_source_kernel(100, 1e-6, speed, K, KAPPA, interpolation=interpolation)
+            kern = moving_source_kernel(100, 1e-6, speed, K, KAPPA, interpolation=interpolation, heating_time=1e-3)
             assert np.allclose(kern.matrix() @ q, kern.apply(q), rtol=1e-10, atol=0.0)
 
 
@@ -69,15 +69,14 @@ def test_temperature_is_linear_and_positive_for_positive_flux():
     assert np.allclose(t2, 2.0 * t1, rtol=1e-12)
 
 
-def test_reference_lengths():
+def test_crossover_speed_and_stationary_requirements():
     gamma = 0.5772156649015329
-    assert stationary_reference_length(1e-5, speed=-2.0) == pytest.approx(4 * math.exp(-gamma) * 1e-5 / 2.0)
-    assert stationary_reference_length(1e-5, heating_time=1e-3) == pytest.approx(
-        2 * math.exp(-gamma / 2) * math.sqrt(1e-8))
-    with pytest.raises(ParameterError):
-        stationary_reference_length(1e-5)
-    with pytest.raises(ParameterError):
-        stationary_reference_length(1e-5, speed=0.0)
+    assert crossover_speed(1e-5, 1e-3) == pytest.approx(2 * math.exp(-gamma / 2) * math.sqrt(1e-2))
+    with pytest.raises(ParameterError, match="heating_time"):
+        flash_temperature(np.linspace(0, 1e-4, 5), np.ones(5), 0.0, K, KAPPA)
+    x = np.linspace(-1e-4, 1e-4, 51)
+    t = flash_temperature(x, np.ones(51), 0.0, K, KAPPA, heating_time=1e-3)
+    assert np.all(t > 0.0) and np.allclose(t, t[::-1], rtol=1e-12)  # positive and symmetric
 
 
 @pytest.mark.parametrize("bad", [
@@ -90,12 +89,12 @@ def test_reference_lengths():
     dict(conductivity=0.0),
     dict(diffusivity=-1.0),
     dict(interpolation="cubic"),
-    dict(reference_length=0.0),
+    dict(heating_time=0.0),
 ])
 def test_bad_inputs_raise_named_errors(bad):
     args = dict(x=np.array([0.0, 1.0, 2.0]), q=np.ones(3), speed=1.0, conductivity=K, diffusivity=KAPPA,
-                interpolation="linear", reference_length=None)
+                interpolation="linear", heating_time=None)
     args.update(bad)
     with pytest.raises(ParameterError):
         flash_temperature(args["x"], args["q"], args["speed"], args["conductivity"], args["diffusivity"],
-                          interpolation=args["interpolation"], reference_length=args["reference_length"])
+                          interpolation=args["interpolation"], heating_time=args["heating_time"])

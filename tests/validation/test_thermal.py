@@ -29,8 +29,8 @@ from contact.thermal import (
     STEEL_CONDUCTIVITY,
     STEEL_DIFFUSIVITY,
     blok_band_maximum,
+    crossover_speed,
     flash_temperature,
-    stationary_reference_length,
 )
 
 pytestmark = pytest.mark.validation
@@ -115,31 +115,57 @@ def test_blok_high_peclet_band(peclet):
     assert t[inside].mean() == pytest.approx(2.0 / 3.0 * blok, rel=1.0 / peclet)
 
 
-def test_stationary_limit_matches_log_strip_closed_form():
-    # V = 0: T = -(q/(pi K)) int_-b^b ln(|x - x'|/L) dx' (closed form below), relative to the far field at L
+@pytest.mark.parametrize("heating_time", [1e-4, 1e-2])
+def test_stationary_source_matches_quadrature(heating_time):
+    # V = 0: the stationary source switched on t earlier, T = 1/(2 pi K) int q E1((x - x')^2/(4 kappa t)) dx'
+    # (Carslaw & Jaeger 10.3), against quad, band on aligned cells: 1e-9
     x, q = _band_grid()
-    length = 5e-3
-    t = flash_temperature(x, q, 0.0, K, KAPPA, interpolation="constant", reference_length=length)
+    t = flash_temperature(x, q, 0.0, K, KAPPA, interpolation="constant", heating_time=heating_time)
+    c = 4.0 * KAPPA * heating_time
 
-    def f(r):
-        return r * (np.log(r / length) - 1.0) if r > 0 else 0.0
+    def integrand(s, xi):
+        return special.exp1((xi - s) ** 2 / c)
 
     for i in (30, 61, 100, 170):
         xi = x[i]
-        if abs(xi) < B:
-            integral = f(B + xi) + f(B - xi)
-        else:
-            integral = np.sign(xi) * (f(abs(xi) + B) - f(abs(xi) - B)) * np.sign(xi)
-        assert t[i] == pytest.approx(-Q0 / (math.pi * K) * integral, rel=1e-9)
+        parts = [(-B, B)] if not -B < xi < B else [(-B, xi), (xi, B)]
+        ref = sum(integrate.quad(integrand, lo, hi, args=(xi,), limit=400, epsrel=1e-12, epsabs=0)[0]
+                  for lo, hi in parts) * Q0 / (2 * math.pi * K)
+        assert t[i] == pytest.approx(ref, rel=1e-9)
 
 
-def test_low_peclet_joins_stationary_limit():
-    # K_0(z) ~ -ln(z/2) - gamma: at Pe -> 0 the moving solution is the stationary one with L = 4 exp(-gamma) kappa/V;
-    # the difference is O(Pe ln Pe) of the temperature: below 1 % at Pe = 1e-3
+def test_low_peclet_and_stationary_share_the_near_field():
+    # K0(z) ~ -ln(z/2) - gamma and E1(z) ~ -gamma - ln z: at Pe -> 0 the moving solution and the stationary one
+    # heated for t = 4 exp(-gamma) kappa / V^2 (speed = crossover_speed) coincide near the source: the difference,
+    # O(Pe ln Pe) of the temperature, below 1 % at Pe = 1e-3
     x = np.linspace(-2 * B, 2 * B, 201)
     speed = _speed(1e-3)
+    heating_time = 4.0 * math.exp(-0.5772156649015329) * KAPPA / speed**2
+    assert crossover_speed(KAPPA, heating_time) == pytest.approx(speed, rel=1e-12)
     moving = flash_temperature(x, _hertz, speed, K, KAPPA)
-    length = stationary_reference_length(KAPPA, speed=speed)
-    still = flash_temperature(x, _hertz, 0.0, K, KAPPA, reference_length=length)
+    still = flash_temperature(x, _hertz, 0.0, K, KAPPA, heating_time=heating_time)
     assert np.max(np.abs(moving - still)) < 1e-2 * moving.max()
     assert np.max(np.abs(moving - still)) > 0.0
+
+
+# ---- two bodies: Blok's postulate ------------------------------------------------------------------------------
+# Source: Blok (1937), Jaeger (1942): at high Peclet number each surface sees the 1-D kernel
+# T = q_i / (e_i sqrt(pi V_i)) * int q(x')/sqrt(x - x') dx' (e = K / sqrt(kappa), the effusivity), so equal surface
+# temperatures give the constant partition f / q = e_1 sqrt(V_1) / (e_1 sqrt(V_1) + e_2 sqrt(V_2)).
+# Tolerance: the heat into the first body within 1 % of that fraction at Pe >= 100 for both bodies (the 2-D
+# corrections of the two kernels are both O(ln Pe / Pe) and largely cancel in the ratio).
+
+
+@pytest.mark.parametrize("second", [(STEEL_CONDUCTIVITY, STEEL_DIFFUSIVITY), (30.0, 8.0e-6)])
+def test_blok_partition_at_high_peclet(second):
+    from contact.heat_partition import ThermalBody, partition_heat
+
+    cam = ThermalBody()
+    tappet = ThermalBody(*second)
+    v_cam, v_tappet = _speed(400.0), _speed(100.0)
+    x = np.linspace(-2 * B, 2 * B, 400)
+    result = partition_heat(x, _hertz(x), v_cam, v_tappet, cam, tappet)
+    weight_cam = cam.effusivity * math.sqrt(v_cam)
+    expected = weight_cam / (weight_cam + tappet.effusivity * math.sqrt(v_tappet))
+    assert result.cam_heat / result.friction_power == pytest.approx(expected, rel=1e-2)
+    assert np.max(np.abs(result.cam_temperature - result.tappet_temperature)) < 1e-9 * result.flash_temperature

@@ -1,0 +1,74 @@
+"""contact.heat_partition: Blok's postulate node by node, the reversal and the stationary tappet, energy balance."""
+
+import math
+
+import numpy as np
+import pytest
+
+from contact.asperity import Surfaces
+from contact.ehl import solve_steady
+from contact.errors import ParameterError
+from contact.heat_partition import STEEL, ThermalBody, frictional_heat_flux, partition_heat
+from contact.rheology import Lubricant
+from contact.thermal import crossover_speed
+
+B = 1e-4
+X = np.linspace(-3 * B, 3 * B, 241)
+Q = 1e9 * np.sqrt(np.clip(1 - (X / B) ** 2, 0.0, None))
+
+
+def test_reversal_equal_and_opposite_speeds_split_evenly():
+    # u = 0: the surfaces move at equal speed in opposite directions; a symmetric source and equal bodies give
+    # mirrored shares and half of the heat each (to round-off), with equal temperatures
+    result = partition_heat(X, Q, 2.0, -2.0)
+    assert result.cam_heat == pytest.approx(0.5 * result.friction_power, rel=1e-9)
+    assert np.allclose(result.cam_heat_flux, result.tappet_heat_flux[::-1], rtol=0, atol=1e-6 * Q.max())
+    assert np.max(np.abs(result.cam_temperature - result.tappet_temperature)) < 1e-9 * result.flash_temperature
+
+
+def test_stationary_tappet_takes_less_heat():
+    # u_t = 0 on the flanks: the tappet is the stationary source heated for 1 ms; it heats up more per watt than a
+    # tappet as fast as the cam (which takes half), so the cam takes the larger share
+    still = partition_heat(X, Q, 3.0, 0.0, heating_time=1e-3)
+    equal = partition_heat(X, Q, 3.0, 3.0, heating_time=1e-3)
+    assert still.tappet_speed == 0.0
+    assert equal.cam_heat == pytest.approx(0.5 * equal.friction_power, rel=1e-9)
+    assert still.cam_heat > 0.6 * still.friction_power
+    assert np.all(np.isfinite(still.cam_temperature)) and still.flash_temperature > 0.0
+    assert np.max(np.abs(still.cam_temperature - still.tappet_temperature)) < 1e-9 * still.flash_temperature
+    # continuity through zero: below the crossover speed the stationary answer, just above it the moving one
+    floor = crossover_speed(STEEL.diffusivity, 1e-3)
+    below = partition_heat(X, Q, 3.0, -0.99 * floor, heating_time=1e-3)
+    above = partition_heat(X, Q, 3.0, 1.01 * floor, heating_time=1e-3)
+    assert below.cam_heat == pytest.approx(still.cam_heat, rel=1e-12)
+    assert above.flash_temperature == pytest.approx(still.flash_temperature, rel=0.05)
+
+
+def test_energy_balance_of_a_mixed_ehl_contact():
+    # heat into both bodies = friction power F u_s of the EHL solution (its own friction force), 1 %
+    lub = Lubricant(eta0=0.0125, alpha=1.4e-8)
+    sliding = 3.0
+    solution = solve_steady(2.0e5, 6e-3, 2.26e11, 0.3, lub, nodes=256, sliding_speed=sliding, surfaces=Surfaces())
+    assert solution.boundary_friction > 0.0 and solution.viscous_friction > 0.0
+    q = frictional_heat_flux(solution.tau_viscous, solution.tau_boundary, sliding)
+    result = partition_heat(solution.x, q, 0.3 + sliding / 2, 0.3 - sliding / 2)
+    power = solution.friction_force * sliding
+    assert result.cam_heat + result.tappet_heat == pytest.approx(power, rel=1e-2)
+    assert result.cam_heat > 0.0 and result.tappet_heat > 0.0
+
+
+def test_no_heat_no_temperature():
+    result = partition_heat(X, np.zeros_like(X), 3.0, 1.0)
+    assert result.flash_temperature == 0.0 and result.cam_heat == 0.0
+
+
+@pytest.mark.parametrize("bad", [dict(q=-Q), dict(q=Q[:-1]), dict(speed=float("nan"))])
+def test_bad_inputs(bad):
+    with pytest.raises(ParameterError):
+        partition_heat(X, bad.get("q", Q), bad.get("speed", 1.0), 1.0)
+
+
+def test_thermal_body_validation():
+    with pytest.raises(ParameterError):
+        ThermalBody(conductivity=-1.0)
+    assert ThermalBody().effusivity == pytest.approx(46.7 / math.sqrt(1.2e-5))
