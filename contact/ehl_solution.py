@@ -69,6 +69,9 @@ class LineContactSolution:
         a large value means the domain is too short.
     nodes_per_half_width : float
         Hertz semi-width of the current load over the node spacing [-].
+    extra : dict
+        ``"viscosity"`` [Pa s] and ``"shear_film"`` [m] at the nodes: the viscosity and the film thickness the
+        viscous shear was computed with (for post-processing such as :mod:`contact.thermal_contact`).
     """
 
     x: np.ndarray
@@ -151,4 +154,4 @@ def build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, spee
         residual=float(result.residual), radius=float(radius), entrainment_speed=float(speed),
         sliding_speed=float(sliding), time=float(time), substeps=int(substeps),
         boundary_pressure_ratio=float(edge), nodes_per_half_width=float(b_now / dx),
-        deflection_datum=float(sc.length))
+        deflection_datum=float(sc.length), extra={"viscosity": eta, "shear_film": h_shear})

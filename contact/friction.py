@@ -16,6 +16,15 @@ law tau_E asinh(eta u_s / (h tau_E)) (``"eyring"``), or purely Newtonian.
 All stresses carry the sign of the sliding speed u_s (the traction that the
 lubricant exerts on the slower surface points in +x when u_s > 0).
 
+At temperature. The film's viscosity and limiting shear follow the film temperature
+(:func:`contact.rheology.viscosity_at_temperature`): the temperature of its walls plus its
+own shear heating. In Couette flow the dissipation |tau u_s| / h per unit volume is
+uniform across the film; with both walls at the same temperature the profile is a parabola,
+its mean |tau u_s| h / (12 K_f) and its mid-plane maximum |tau u_s| h / (8 K_f) above the
+walls (conduction across the film only, no convection: the film is much thinner than the
+contact is long). :func:`shear_at_film_temperature` solves tau = law(eta(p, T_wall + mean
+rise(tau))) node by node (the rise grows and the law falls with |tau|: one root, bracketed).
+
 References
 ----------
 Teodorescu, M. et al. (2007) Proc. IMechE K 221, eqs (14)-(17).
@@ -30,7 +39,7 @@ import numpy as np
 from .rheology import Lubricant
 
 
-def lubricant_shear_stress(p, h, eta, sliding_speed: float, lubricant: Lubricant):
+def lubricant_shear_stress(p, h, eta, sliding_speed: float, lubricant: Lubricant, temperature_rise=None):
     """Shear stress in the lubricant film tau_v [Pa] by ``lubricant.shear_law``.
 
     Parameters
@@ -45,6 +54,9 @@ def lubricant_shear_stress(p, h, eta, sliding_speed: float, lubricant: Lubricant
         u_s, surface speed difference [m/s] (signed).
     lubricant : Lubricant
         Carries eyring_stress tau_E [Pa], limiting_shear_slope gamma [-] and shear_law.
+    temperature_rise : array_like, optional
+        Film temperature above the inlet [K]: scales tau_E and the limit by
+        :meth:`~contact.rheology.Lubricant.shear_limit_factor` (``eta`` must already be at that temperature).
     """
     p = np.asarray(p, dtype=float)
     h = np.asarray(h, dtype=float)
@@ -52,10 +64,11 @@ def lubricant_shear_stress(p, h, eta, sliding_speed: float, lubricant: Lubricant
     newtonian = eta * sliding_speed / h
     if lubricant.shear_law == "newtonian":
         return newtonian
-    tau_e = lubricant.eyring_stress
+    factor = 1.0 if temperature_rise is None else lubricant.shear_limit_factor(temperature_rise)
+    tau_e = lubricant.eyring_stress * factor
     if lubricant.shear_law == "eyring":
         return tau_e * np.arcsinh(newtonian / tau_e)
-    limit = tau_e + lubricant.limiting_shear_slope * np.maximum(p, 0.0)
+    limit = tau_e + lubricant.limiting_shear_slope * factor * np.maximum(p, 0.0)
     return np.where(np.abs(newtonian) <= limit, newtonian, np.sign(newtonian) * limit)
 
 
@@ -76,3 +89,79 @@ def shear_stresses(p, h, eta, p_asperity, area_fraction, sliding_speed: float,
         boundary_shear_strength * area_fraction
         + boundary_pressure_coefficient * np.asarray(p_asperity, dtype=float))
     return tau_viscous, tau_boundary
+
+
+def film_shear_heating_rise(tau, sliding_speed: float, h, conductivity: float, *, where: str = "mean"):
+    """Temperature rise of a sheared film above its walls [K] (Couette flow, walls at one temperature).
+
+    ``where="mean"``: the mean over the thickness, |tau u_s| h / (12 K_f); ``"mid"``: the mid-plane maximum,
+    |tau u_s| h / (8 K_f). ``tau`` [Pa], ``sliding_speed`` [m/s], ``h`` film [m] (negative values taken as 0),
+    ``conductivity`` K_f [W/m/K].
+    """
+    divisor = {"mean": 12.0, "mid": 8.0}.get(where)
+    if divisor is None:
+        from . import validation as check
+
+        check.choice("where", where, ("mean", "mid"))
+    h = np.maximum(np.asarray(h, dtype=float), 0.0)
+    return np.abs(np.asarray(tau, dtype=float) * sliding_speed) * h / (divisor * conductivity)
+
+
+def shear_at_film_temperature(p, h, wall_temperature_rise, sliding_speed: float, lubricant: Lubricant, *,
+                              tolerance: float = 1e-10, max_iterations: int = 100):
+    """Lubricant shear stress tau_v [Pa] with the film at its own temperature, and that temperature rise [K].
+
+    Solves g(tau) = tau - tau_law(p, h, eta(p, dT), u_s) = 0 with dT = ``wall_temperature_rise`` +
+    |tau u_s| h / (12 K_f) (mean film temperature; module notes) node by node by the Illinois (modified regula
+    falsi) method on the bracket [0, tau_law at dT = wall rise] of |tau|, to ``tolerance`` relative to the bracket
+    (|g| or the bracket width); ContactSolverError if a node has not converged in ``max_iterations``.
+    Returns (tau_v signed with u_s, film temperature rise dT) as arrays.
+    """
+    p = np.asarray(p, dtype=float)
+    h = np.maximum(np.asarray(h, dtype=float), 0.0)
+    wall = np.broadcast_to(np.asarray(wall_temperature_rise, dtype=float), p.shape)
+    speed = abs(float(sliding_speed))
+    heating = speed * h / (12.0 * lubricant.thermal_conductivity)
+
+    def law(magnitude):
+        rise = wall + magnitude * heating
+        eta = lubricant.viscosity_at(p, rise)
+        return np.abs(lubricant_shear_stress(p, h, eta, speed, lubricant, rise)), rise
+
+    top, _ = law(np.zeros_like(p))
+    low, high = np.zeros_like(p), top.copy()
+    g_low = -top
+    g_high = high - law(high)[0]
+    side = np.zeros(p.shape, dtype=int)
+    scale = np.maximum(top, np.finfo(float).tiny)
+    magnitude = high.copy()
+    done = np.abs(g_high) <= tolerance * scale  # the root at the top of the bracket (e.g. the limiting shear)
+    for _ in range(int(max_iterations)):
+        if np.all(done):
+            break
+        width = high - low
+        denominator = g_high - g_low
+        safe = np.where(denominator > 0.0, denominator, 1.0)
+        trial = np.where(denominator > 0.0, low - g_low * width / safe, 0.5 * (low + high))
+        trial = np.clip(trial, low, high)
+        g_trial = trial - law(trial)[0]
+        settled = ~done & ((np.abs(g_trial) <= tolerance * scale) | (width <= tolerance * scale))
+        magnitude = np.where(settled, trial, magnitude)
+        done = done | settled
+        right = g_trial >= 0.0  # the root lies in [low, trial]
+        # Illinois: halve the function value kept at the end that stays twice in a row
+        g_low = np.where(right & (side == 1), 0.5 * g_low, g_low)
+        g_high = np.where(~right & (side == -1), 0.5 * g_high, g_high)
+        high = np.where(right, trial, high)
+        g_high = np.where(right, g_trial, g_high)
+        low = np.where(right, low, trial)
+        g_low = np.where(right, g_low, g_trial)
+        side = np.where(right, 1, -1)
+    else:
+        if not np.all(done):
+            from .errors import ContactSolverError
+
+            raise ContactSolverError(f"shear at film temperature: not converged in {max_iterations} iterations",
+                                     inputs=dict(sliding_speed=sliding_speed))
+    _, rise = law(magnitude)
+    return np.sign(sliding_speed) * magnitude, rise

@@ -151,6 +151,50 @@ def _solve_postulate(cam_kernel, tappet_kernel, q):
         raise ContactSolverError(f"heat partition: singular system ({error})", inputs=dict(nodes=n)) from None
 
 
+class HeatPartitioner:
+    """Blok's partition on one grid for one pair of surface speeds: the kernels built once, applied to many fluxes.
+
+    Parameters are those of :func:`partition_heat` without the flux; call it with the flux [W/m^2].
+    """
+
+    def __init__(self, x, cam_speed, tappet_speed, cam: ThermalBody = STEEL, tappet: ThermalBody = STEEL, *,
+                 heating_time=None):
+        self.spacing = uniform_spacing(x)
+        self.x = np.asarray(x, dtype=float).copy()
+        uc = check.finite("cam_speed", cam_speed, "m/s")
+        ut = check.finite("tappet_speed", tappet_speed, "m/s")
+        if heating_time is not None:
+            heating_time = check.positive("heating_time", heating_time, "s")
+        n = self.x.size
+        self.cam_kernel, self.cam_speed = _kernel(n, self.spacing, uc, cam, heating_time)
+        self.tappet_kernel, self.tappet_speed = _kernel(n, self.spacing, ut, tappet, heating_time)
+
+    def __call__(self, heat_flux) -> HeatPartition:
+        x, h, n = self.x, self.spacing, self.x.size
+        q = check.finite_array("heat_flux", heat_flux, "W/m^2")
+        if q.shape != x.shape:
+            raise ParameterError("heat_flux", f"array with shape {q.shape}", "W/m^2", f"the shape of x, {x.shape}")
+        if np.any(q < 0.0):
+            i = int(np.argmin(q))
+            check.non_negative(f"heat_flux[{i}]", q[i], "W/m^2")
+        total = float(q.sum() * h)
+        if total == 0.0:
+            zero = np.zeros(n)
+            return HeatPartition(x=x.copy(), heat_flux=q.copy(), cam_heat_flux=zero, tappet_heat_flux=zero.copy(),
+                                 cam_temperature=zero.copy(), tappet_temperature=zero.copy(),
+                                 cam_speed=self.cam_speed, tappet_speed=self.tappet_speed, friction_power=0.0,
+                                 cam_heat=0.0, tappet_heat=0.0)
+        f = _solve_postulate(self.cam_kernel, self.tappet_kernel, q)
+        if not np.all(np.isfinite(f)):
+            raise ContactSolverError("heat partition: non-finite heat flux",
+                                     inputs=dict(cam_speed=self.cam_speed, tappet_speed=self.tappet_speed))
+        g = q - f
+        return HeatPartition(x=x.copy(), heat_flux=q.copy(), cam_heat_flux=f, tappet_heat_flux=g,
+                             cam_temperature=self.cam_kernel.apply(f), tappet_temperature=self.tappet_kernel.apply(g),
+                             cam_speed=self.cam_speed, tappet_speed=self.tappet_speed, friction_power=total,
+                             cam_heat=float(f.sum() * h), tappet_heat=float(g.sum() * h))
+
+
 def partition_heat(x, heat_flux, cam_speed, tappet_speed, cam: ThermalBody = STEEL, tappet: ThermalBody = STEEL, *,
                    heating_time=None) -> HeatPartition:
     """Divide the frictional heat between cam and tappet so that their surface temperatures agree.
@@ -172,38 +216,10 @@ def partition_heat(x, heat_flux, cam_speed, tappet_speed, cam: ThermalBody = STE
     Returns
     -------
     HeatPartition
-        Blok's postulate holds at every node to the round-off of the dense solve (~1e-10 relative); the shares add
-        up to the heat generated to round-off.
+        Blok's postulate holds at every node to the round-off of the solve (checked to 1e-9 of the right-hand
+        side); the shares add up to the heat generated to round-off.
     """
-    h = uniform_spacing(x)
-    x = np.asarray(x, dtype=float)
-    q = check.finite_array("heat_flux", heat_flux, "W/m^2")
-    if q.shape != x.shape:
-        raise ParameterError("heat_flux", f"array with shape {q.shape}", "W/m^2", f"the shape of x, {x.shape}")
-    if np.any(q < 0.0):
-        i = int(np.argmin(q))
-        check.non_negative(f"heat_flux[{i}]", q[i], "W/m^2")
-    uc = check.finite("cam_speed", cam_speed, "m/s")
-    ut = check.finite("tappet_speed", tappet_speed, "m/s")
-    n = x.size
-    if heating_time is not None:
-        heating_time = check.positive("heating_time", heating_time, "s")
-    cam_kernel, uc_used = _kernel(n, h, uc, cam, heating_time)
-    tappet_kernel, ut_used = _kernel(n, h, ut, tappet, heating_time)
-    total = float(q.sum() * h)
-    if total == 0.0:
-        zero = np.zeros(n)
-        return HeatPartition(x=x.copy(), heat_flux=q.copy(), cam_heat_flux=zero, tappet_heat_flux=zero.copy(),
-                             cam_temperature=zero.copy(), tappet_temperature=zero.copy(), cam_speed=uc_used,
-                             tappet_speed=ut_used, friction_power=0.0, cam_heat=0.0, tappet_heat=0.0)
-    f = _solve_postulate(cam_kernel, tappet_kernel, q)
-    if not np.all(np.isfinite(f)):
-        raise ContactSolverError("heat partition: non-finite heat flux", inputs=dict(cam_speed=uc, tappet_speed=ut))
-    g = q - f
-    return HeatPartition(x=x.copy(), heat_flux=q.copy(), cam_heat_flux=f, tappet_heat_flux=g,
-                         cam_temperature=cam_kernel.apply(f), tappet_temperature=tappet_kernel.apply(g),
-                         cam_speed=uc_used, tappet_speed=ut_used, friction_power=total,
-                         cam_heat=float(f.sum() * h), tappet_heat=float(g.sum() * h))
+    return HeatPartitioner(x, cam_speed, tappet_speed, cam, tappet, heating_time=heating_time)(heat_flux)
 
 
 def frictional_heat_flux(tau_viscous, tau_boundary, sliding_speed: float) -> np.ndarray:

@@ -169,3 +169,69 @@ def test_blok_partition_at_high_peclet(second):
     expected = weight_cam / (weight_cam + tappet.effusivity * math.sqrt(v_tappet))
     assert result.cam_heat / result.friction_power == pytest.approx(expected, rel=1e-2)
     assert np.max(np.abs(result.cam_temperature - result.tappet_temperature)) < 1e-9 * result.flash_temperature
+
+
+# ---- the film at temperature -----------------------------------------------------------------------------------
+# Sources: ASTM D341 (Walther) viscosity-temperature line; Roelands (1966) pressure-temperature form; Couette flow
+# with uniform dissipation (conduction across the film); Lambert-W solution of tau = tau_N exp(-beta dT(tau)).
+
+
+def _walther(nu40, nu100):
+    t1, t2 = 313.15, 373.15
+    y1, y2 = np.log10(np.log10(nu40 + 0.7)), np.log10(np.log10(nu100 + 0.7))
+    slope = (y1 - y2) / (np.log10(t2) - np.log10(t1))
+    const = y1 + slope * np.log10(t1)
+    return lambda t: 10 ** (10 ** (const - slope * np.log10(t))) - 0.7
+
+
+def test_roelands_temperature_form_follows_astm_d341():
+    # SAE 10W-30 class oil, nu40 = 70 and nu100 = 10.8 mm^2/s; Roelands' form with beta (the D341 slope at 90 C)
+    # follows the D341 line within 2 % over 60-120 C and 6 % at 40 and 150 C (measured 0.1-1.6 %, 5.3 %, 3.1 %)
+    from contact.rheology import Lubricant
+
+    nu = _walther(70.0, 10.8)
+    t0 = 363.15
+    beta = -(np.log(nu(t0 + 1e-3)) - np.log(nu(t0 - 1e-3))) / 2e-3
+    assert 0.0239 < beta < 0.0248  # the documented default 0.024 1/K lies in this band
+    lub = Lubricant(eta0=nu(t0) * 850e-6, alpha=1.4e-8, temperature_viscosity_coefficient=beta)
+    for celsius, tol in ((60.0, 0.02), (100.0, 0.02), (120.0, 0.02), (40.0, 0.06), (150.0, 0.06)):
+        t = celsius + 273.15
+        ratio = lub.viscosity_at(0.0, t - t0) / lub.eta0
+        assert ratio == pytest.approx(nu(t) / nu(t0), rel=tol)
+
+
+def test_film_shear_heating_matches_conduction_across_the_film():
+    # K_f T'' = -tau u_s / h, T(0) = T(h) = 0, finite differences on 2001 points: mean and mid-plane within 1e-5
+    from contact.friction import film_shear_heating_rise
+
+    tau, us, h, kf = 8e6, 3.0, 4e-7, 0.13
+    z = np.linspace(0.0, h, 2001)
+    dz = z[1] - z[0]
+    n = z.size - 2
+    main = np.full(n, -2.0) / dz**2
+    off = np.ones(n - 1) / dz**2
+    matrix = np.diag(main) + np.diag(off, 1) + np.diag(off, -1)
+    inner = np.linalg.solve(matrix, np.full(n, -tau * us / (h * kf)))
+    profile = np.concatenate(([0.0], inner, [0.0]))
+    assert film_shear_heating_rise(tau, us, h, kf) == pytest.approx(integrate.trapezoid(profile, z) / h, rel=1e-5)
+    assert film_shear_heating_rise(tau, us, h, kf, where="mid") == pytest.approx(profile.max(), rel=1e-5)
+
+
+def test_shear_at_film_temperature_lambert_w():
+    # exponential law (Barus oil), Newtonian: tau = tau_N exp(-beta c tau), c = u_s h / (12 K_f), so
+    # tau = W(beta c tau_N) / (beta c) (Lambert W), to 1e-8
+    from contact.friction import shear_at_film_temperature
+    from contact.rheology import Lubricant
+
+    lub = Lubricant(eta0=0.02, alpha=1.5e-8, viscosity="barus", shear_law="newtonian",
+                    temperature_viscosity_coefficient=0.03)
+    p = np.array([0.0, 3e8, 6e8, 9e8])
+    h = np.array([1e-6, 5e-7, 3e-7, 2e-7])
+    wall = np.array([0.0, 10.0, 30.0, 60.0])
+    us = -2.5
+    tau, rise = shear_at_film_temperature(p, h, wall, us, lub)
+    tau_n = lub.viscosity_at(p, wall) * abs(us) / h
+    c = 0.03 * abs(us) * h / (12.0 * lub.thermal_conductivity)
+    expected = special.lambertw(c * tau_n).real / c
+    assert np.allclose(-tau, expected, rtol=1e-8)
+    assert np.allclose(rise, wall + expected * c / 0.03, rtol=1e-8)

@@ -1,0 +1,157 @@
+"""Thermal state of a solved line contact: flash temperatures of both surfaces and the film at temperature.
+
+Post-processing of an isothermal EHL solution (:class:`contact.ehl_solution.LineContactSolution`): the pressure and
+the film are kept, and the friction is evaluated again with the film at its temperature. The surface temperature
+rise T_s(x) (equal on cam and tappet, Blok's postulate, :func:`contact.heat_partition.partition_heat`) follows from
+the frictional heat q = |(tau_v (1 - A_a/A) + tau_b) u_s|; the film's viscosity and limiting shear follow the film
+temperature T_s + |tau_v u_s| h / (12 K_f) (:func:`contact.friction.shear_at_film_temperature`); tau_v and q depend
+on T_s in turn. The fixed point T_s = F(T_s) is solved by Anderson-accelerated iteration (depth 3) until the
+surface temperature changes by less than ``tolerance`` [K] (the viscous shear falls with temperature, so F is
+decreasing: plain iteration oscillates when the feedback is strong, the acceleration removes that). The boundary
+shear (tau0 A_a/A + m p_a) is taken independent of temperature.
+
+What is left out: the film thickness and pressure do not see the temperature (no inlet shear-heating reduction of
+the film; a thermal correction factor such as Murch & Wilson's is not applied), nor does the bulk temperature of the
+bodies rise over the cycle (the flash temperatures are rises above the inlet temperature of the oil).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import validation as check
+from .asperity import asperity_area_fraction
+from .errors import ContactSolverError
+from .friction import shear_at_film_temperature
+from .heat_partition import STEEL, HeatPartition, HeatPartitioner, ThermalBody, frictional_heat_flux
+
+
+@dataclass
+class ThermalContactState:
+    """Temperatures and the friction of a line contact at temperature (rises above the oil's inlet temperature).
+
+    Attributes
+    ----------
+    partition : HeatPartition
+        Heat into cam and tappet and their surface temperature rises [K] at the nodes.
+    film_temperature_rise : ndarray
+        Mean film temperature above the inlet [K] at the nodes (surface rise + shear heating).
+    tau_viscous : ndarray
+        Viscous shear on the nominal area at temperature [Pa].
+    viscous_friction, isothermal_viscous_friction, boundary_friction : float
+        Friction per unit length [N/m], signed with u_s.
+    iterations : int
+        Fixed-point iterations.
+    """
+
+    partition: HeatPartition
+    film_temperature_rise: np.ndarray
+    tau_viscous: np.ndarray
+    viscous_friction: float
+    isothermal_viscous_friction: float
+    boundary_friction: float
+    iterations: int
+
+    @property
+    def flash_temperature(self) -> float:
+        """The larger surface temperature rise of cam and tappet [K]."""
+        return self.partition.flash_temperature
+
+    @property
+    def cam_surface_temperature_rise(self) -> float:
+        """Maximum surface temperature rise of the cam [K]."""
+        return float(self.partition.cam_temperature.max())
+
+    @property
+    def tappet_surface_temperature_rise(self) -> float:
+        """Maximum surface temperature rise of the tappet [K]."""
+        return float(self.partition.tappet_temperature.max())
+
+    @property
+    def film_temperature_rise_max(self) -> float:
+        """Maximum mean-film temperature rise [K]."""
+        return float(self.film_temperature_rise.max())
+
+    @property
+    def friction_force(self) -> float:
+        """Viscous + boundary friction per unit length at temperature [N/m]."""
+        return self.viscous_friction + self.boundary_friction
+
+
+def thermal_contact_state(solution, lubricant, surfaces, cam_speed: float, tappet_speed: float,
+                          cam: ThermalBody = STEEL, tappet: ThermalBody = STEEL, *, heating_time: float = 1e-3,
+                          tolerance: float = 0.05, max_iterations: int = 60) -> ThermalContactState:
+    """Flash temperatures and the friction at temperature of a solved line contact (module notes).
+
+    Parameters
+    ----------
+    solution : LineContactSolution
+        The isothermal solution (its ``extra`` holds the viscosity and the shear film).
+    lubricant : Lubricant
+        The oil (temperature laws and conductivity).
+    surfaces : Surfaces or None
+        Roughness and boundary friction (None: smooth, no boundary shear).
+    cam_speed, tappet_speed : float
+        Surface speeds relative to the conjunction [m/s], signed along the solution's x.
+    cam, tappet : ThermalBody
+        Thermal properties (default steel).
+    heating_time : float
+        Heating time [s] of a slow surface (:func:`contact.heat_partition.partition_heat`).
+    tolerance : float
+        Convergence of the surface temperature rise [K].
+    max_iterations : int
+        Limit of the fixed-point iterations; ContactSolverError beyond it.
+    """
+    tolerance = check.positive("tolerance", tolerance, "K")
+    x = solution.x
+    dx = float(x[1] - x[0])
+    sliding = float(solution.sliding_speed)
+    p = solution.p
+    h_shear = solution.extra.get("shear_film", np.maximum(solution.h, 0.0))
+    area = (np.zeros_like(p) if surfaces is None
+            else np.minimum(asperity_area_fraction(solution.h, surfaces), 1.0))
+    tau_b = solution.tau_boundary
+    partitioner = HeatPartitioner(x, cam_speed, tappet_speed, cam, tappet, heating_time=heating_time)
+
+    def evaluate(wall):
+        tau_v, film_rise = shear_at_film_temperature(p, h_shear, wall, sliding, lubricant)
+        tau_viscous = tau_v * (1.0 - area)
+        partition = partitioner(frictional_heat_flux(tau_viscous, tau_b, sliding))
+        return partition.temperature, (partition, film_rise, tau_viscous)
+
+    wall = np.zeros_like(p)
+    history_x, history_r = [], []
+    change = np.inf
+    iterations = 0
+    for _ in range(int(max_iterations)):
+        iterations += 1
+        target, state = evaluate(wall)
+        residual = target - wall
+        change = float(np.max(np.abs(residual)))
+        if change <= tolerance:
+            break
+        history_x.append(wall.copy())
+        history_r.append(residual)
+        if len(history_x) > 4:
+            history_x.pop(0)
+            history_r.pop(0)
+        if len(history_x) > 1:
+            dx_hist = np.diff(np.array(history_x), axis=0).T
+            dr_hist = np.diff(np.array(history_r), axis=0).T
+            gamma, *_ = np.linalg.lstsq(dr_hist, residual, rcond=None)
+            wall = wall + residual - (dx_hist + dr_hist) @ gamma
+        else:
+            wall = wall + 0.5 * residual
+        wall = np.maximum(wall, 0.0)  # a heated surface never cools below the inlet: a bound, not a clip of the answer
+    else:
+        raise ContactSolverError(
+            f"thermal contact: surface temperature not converged to {tolerance} K in {max_iterations} iterations "
+            f"(last change {change:.3g} K)", inputs=dict(cam_speed=cam_speed, tappet_speed=tappet_speed,
+                                                         sliding_speed=sliding), state=dict(wall=wall))
+    partition, film_rise, tau_viscous = state
+    return ThermalContactState(
+        partition=partition, film_temperature_rise=film_rise, tau_viscous=tau_viscous,
+        viscous_friction=float(tau_viscous.sum() * dx), isothermal_viscous_friction=float(solution.viscous_friction),
+        boundary_friction=float(tau_b.sum() * dx), iterations=iterations)
