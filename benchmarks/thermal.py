@@ -1,10 +1,13 @@
 """Benchmark: flash temperature (contact.thermal) on 256-1024-node grids, and the two-body heat partition.
 
 Prints the minimum over ``--repeat`` runs of: building the influence coefficients, applying them (FFT convolution),
-the whole ``flash_temperature`` call, and the Blok partition of :func:`contact.heat_partition.partition_heat`
-(two kernels and one dense solve); never asserts a timing.
+the whole ``flash_temperature`` call, the Blok partition of :func:`contact.heat_partition.partition_heat` (two
+kernels and one Levinson solve) and the thermal state of a solved nose-like contact
+(:func:`contact.thermal_contact.thermal_contact_state`, cold start and warm start); with ``--coupled`` also one
+revolution of the coupled EHL run at 3000 rpm with and without ``contact_options={"thermal": True}`` and the time
+spent in the thermal post-processing. Never asserts a timing.
 
-    python benchmarks/thermal.py [--repeat N] [--quick]
+    python benchmarks/thermal.py [--repeat N] [--quick] [--coupled]
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=20)
     parser.add_argument("--quick", action="store_true", help="one grid, few repeats")
+    parser.add_argument("--coupled", action="store_true", help="also a coupled revolution with and without heat")
     parser.add_argument("--threads", type=int, default=1, help="BLAS threads (set before numpy loads)")
     args = parser.parse_args(argv)
     for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -52,6 +56,53 @@ def main(argv=None):
         t_call = _best(repeat, flash_temperature, x, q, 3.0, K, KAPPA)
         t_part = _best(repeat, heat_partition.partition_heat, x, q, 3.1, 0.2)
         print(f"{n:6d} {1e3 * t_kernel:12.3f} {1e3 * t_apply:11.3f} {1e3 * t_call:23.3f} {1e3 * t_part:15.2f}")
+    _contact_state(repeat)
+    if args.coupled:
+        _coupled()
+
+
+def _contact_state(repeat):
+    from contact.asperity import Surfaces
+    from contact.ehl import solve_steady
+    from contact.rheology import Lubricant
+    from contact.thermal_contact import thermal_contact_state
+
+    lub = Lubricant(eta0=0.0125, alpha=1.4e-8, rho0=850.0)
+    solution = solve_steady(1.5e5, 6e-3, 2.26e11, 2.0, lub, nodes=256, sliding_speed=3.0, surfaces=Surfaces())
+    state = thermal_contact_state(solution, lub, Surfaces(), 3.5, 0.5)
+    cold = _best(repeat, thermal_contact_state, solution, lub, Surfaces(), 3.5, 0.5)
+    start = time.perf_counter()
+    warm_state = thermal_contact_state(solution, lub, Surfaces(), 3.5, 0.5,
+                                       initial_temperature=state.partition.temperature)
+    warm = time.perf_counter() - start
+    print(f"thermal state, 256 nodes (w 150 kN/m, u 2 m/s, us 3 m/s): cold start {1e3 * cold:.1f} ms "
+          f"({state.iterations} iterations), warm start {1e3 * warm:.1f} ms ({warm_state.iterations}); "
+          f"flash {state.flash_temperature:.1f} K, viscous friction {state.viscous_friction:.0f} N/m "
+          f"(isothermal {solution.viscous_friction:.0f})")
+
+
+def _coupled():
+    import vtmodel
+    from vtmodel import engines, thermal_channels
+
+    spent = []
+    update = thermal_channels.ThermalChannels.update
+
+    def timed(self, *args):
+        start = time.perf_counter()
+        out = update(self, *args)
+        spent.append(time.perf_counter() - start)
+        return out
+
+    thermal_channels.ThermalChannels.update = timed
+    params = engines.get(engines.DEFAULT)
+    for thermal in (False, True):
+        spent.clear()
+        start = time.perf_counter()
+        vtmodel.simulate(params, engine_speed_rpm=3000.0, contact="ehl", contact_options={"thermal": thermal})
+        total = time.perf_counter() - start
+        print(f"coupled revolution at 3000 rpm, thermal={thermal}: {total:.2f} s, thermal post-processing "
+              f"{sum(spent):.2f} s over {len(spent)} EHL steps")
 
 
 if __name__ == "__main__":

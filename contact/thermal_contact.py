@@ -82,7 +82,8 @@ class ThermalContactState:
 
 def thermal_contact_state(solution, lubricant, surfaces, cam_speed: float, tappet_speed: float,
                           cam: ThermalBody = STEEL, tappet: ThermalBody = STEEL, *, heating_time: float = 1e-3,
-                          tolerance: float = 0.05, max_iterations: int = 60) -> ThermalContactState:
+                          tolerance: float = 0.05, max_iterations: int = 60,
+                          initial_temperature=None) -> ThermalContactState:
     """Flash temperatures and the friction at temperature of a solved line contact (module notes).
 
     Parameters
@@ -103,6 +104,8 @@ def thermal_contact_state(solution, lubricant, surfaces, cam_speed: float, tappe
         Convergence of the surface temperature rise [K].
     max_iterations : int
         Limit of the fixed-point iterations; ContactSolverError beyond it.
+    initial_temperature : array_like, optional
+        Start of the iteration [K] at the nodes (e.g. the previous time step's surface temperature); default 0.
     """
     tolerance = check.positive("tolerance", tolerance, "K")
     x = solution.x
@@ -121,7 +124,12 @@ def thermal_contact_state(solution, lubricant, surfaces, cam_speed: float, tappe
         partition = partitioner(frictional_heat_flux(tau_viscous, tau_b, sliding))
         return partition.temperature, (partition, film_rise, tau_viscous)
 
-    wall = np.zeros_like(p)
+    if initial_temperature is None:
+        wall = np.zeros_like(p)
+    else:
+        wall = np.maximum(check.finite_array("initial_temperature", initial_temperature, "K"), 0.0)
+        if wall.shape != p.shape:
+            wall = np.zeros_like(p)
     history_x, history_r = [], []
     change = np.inf
     iterations = 0

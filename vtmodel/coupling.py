@@ -82,6 +82,7 @@ from contact.film_diagnostics import squeeze_cave
 from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
 from .stress_stream import StressStream, stream_mode
+from .thermal_channels import ThermalChannels
 
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
 DEFAULT_STEP_GROWTH = 2.5
@@ -167,6 +168,8 @@ class EhlContact(CamContactLaw):
         Time discretisation of the EHL: ``"bdf2"`` (default) or ``"euler"``.
     max_force_change : float
         Relative change of the contact force that triggers an early EHL solve [-].
+    thermal : bool
+        Flash temperatures and the friction at temperature per EHL step (:mod:`vtmodel.thermal_channels`).
     """
 
     name = "ehl"
@@ -182,8 +185,11 @@ class EhlContact(CamContactLaw):
                  reversal_step_window=DEFAULT_REVERSAL_STEP_WINDOW, field_every=5,
                  window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, separation_load_fraction=0.01,
                  newton_tolerance=1e-4, stress_workers=None, scheme="bdf2",
-                 max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW):
+                 max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW, thermal=False):
         self.params = params
+        if not isinstance(thermal, bool):
+            raise ParameterError("thermal", thermal, "", "True or False")
+        self.thermal = ThermalChannels(params.lubricant, params.surfaces, params.cam.width) if thermal else None
         self.nodes = 256 if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
         self.ehl_step_angle = check.in_range("ehl_step_angle", ehl_step_angle, "rad", 1e-6, math.radians(2.0))
         self.step_growth = check.in_range("step_growth", step_growth, "-", 1.0, 10.0)
@@ -228,6 +234,8 @@ class EhlContact(CamContactLaw):
         self.friction_coefficient = 0.0
         self._last_solve = 0.0
         self._last_force = 0.0
+        if self.thermal is not None:
+            self.thermal.reset()
         self._last_sample = self._quiet_sample(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
         self._sampled = (None, ())
         if getattr(self, "_stress", None) is not None:
@@ -305,6 +313,7 @@ class EhlContact(CamContactLaw):
                 "window_load_fraction": self.window_load_fraction, "domain_factor": self.domain_factor,
                 "separation_gap": self.separation_gap, "separation_load_fraction": self.separation_load_fraction,
                 "newton_tolerance": self.newton_tolerance, "stress_workers": self.stress_workers,
+                "thermal": self.thermal is not None,
                 "stress_maps": None if getattr(self, "_stress", None) is None else self._stress.mode,
                 "dry_law": self.dry.describe(),
                 "window": list(getattr(self, "_window", (None, None))),
@@ -471,6 +480,9 @@ class EhlContact(CamContactLaw):
             "ehl_load": self._last_force,
             "rigid_separation": solution.h0,
         }
+        if self.thermal is not None:  # flash temperatures, and the friction at temperature fed back to the chain
+            self._last_sample.update(self.thermal.update(solution, time, us))
+            self.friction_coefficient = self._last_sample["friction_coefficient"]
         near_reversal = any(abs(wrap_angle(float(theta - r))) <= self.field_reversal_window for r in self._reversals)
         if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal):
             if self.field_x is None:
@@ -489,7 +501,8 @@ class EhlContact(CamContactLaw):
 
     # ---------------------------------------------------------------- outside the window
     def _quiet_sample(self, h_min, h_central, radius, u, us, force, active=0.0):
-        return {"ehl_active": active, "film_thickness_min": h_min, "film_thickness_central": h_central,
+        thermal = {} if self.thermal is None else self.thermal.quiet()
+        return {**thermal, "ehl_active": active, "film_thickness_min": h_min, "film_thickness_central": h_central,
                 "film_min_position": 0.0, "pressure_max": 0.0, "lambda_min": h_min / self.surfaces.roughness,
                 "asperity_load_share": 0.0, "friction_force": 0.0, "viscous_friction": 0.0,
                 "boundary_friction": 0.0, "friction_coefficient": 0.0, "friction_power": 0.0,
@@ -509,12 +522,12 @@ class EhlContact(CamContactLaw):
 
     # ---------------------------------------------------------------- outputs
     def result_channels(self) -> dict:
-        return dict(CHANNELS)
+        return dict(CHANNELS) if self.thermal is None else {**CHANNELS, **self.thermal.channels()}
 
     def sample(self) -> tuple:
         last = self._last_sample
         if last is not self._sampled[0]:   # the tuple is rebuilt only when a new sample dict is made
-            self._sampled = (last, tuple(float(last[name]) for name in CHANNELS))
+            self._sampled = (last, tuple(float(last[name]) for name in self.result_channels()))
         return self._sampled[1]
 
     def _cycle_stress(self, out):

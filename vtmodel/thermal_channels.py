@@ -1,0 +1,120 @@
+"""Thermal channels of the coupled EHL contact: flash temperatures and the friction at temperature per EHL step.
+
+With ``simulate(..., contact="ehl", contact_options={"thermal": True})`` every committed EHL solve is followed by
+:func:`contact.thermal_contact.thermal_contact_state`: the frictional heat divided between cam and tappet (Blok's
+postulate, each body a half-space moving at its own surface speed, u_c = u + u_s/2 and u_t = u - u_s/2 along the
+entrainment direction of the EHL grid), the film's viscosity and limiting shear at the film temperature, and the
+viscous friction evaluated again at that temperature. The friction channels of the step (``friction_force``,
+``viscous_friction``, ``friction_coefficient``, ``friction_power``) and the coefficient of friction fed back to the
+chain then hold the thermal values; the film and the pressure stay those of the isothermal EHL solve (the inlet
+shear heating, which would thin the film by a few per cent at these speeds, is not modelled). The stored fields
+(p, h, tau) are the isothermal ones.
+
+Channels (temperatures absolute, [K]; the bulk of both bodies at the oil's inlet temperature T0):
+``flash_temperature`` the larger surface temperature rise of the two bodies above T0 [K];
+``cam_surface_temperature`` and ``tappet_surface_temperature`` T0 + their maximum rise; ``film_temperature``
+T0 + the maximum mean-film temperature rise (surface + the film's own shear heating). Outside the EHL window (no
+friction) the rises are 0.
+
+Heating time of a slow surface. The tappet's surface speed passes through zero on the flanks; a body slower than
+the crossover speed of its heating time is taken as the stationary source heated for that time
+(:mod:`contact.heat_partition`). The heating time is the dwell of the contact within one Hertz semi-width b on the
+slow surface: the shorter of its transit time 2 b / |u| and, as u passes through zero, 2 sqrt(2 b / |du/dt|) (du/dt
+from the change of that surface speed between EHL steps); never below the other surface's transit time and at most
+``MAX_HEATING_TIME``. Below the crossover speed of that time a surface is close to the stationary limit anyway
+(Peclet number below about 1).
+"""
+
+from __future__ import annotations
+
+import math
+
+from contact.heat_partition import STEEL, ThermalBody
+from contact.thermal_contact import thermal_contact_state
+
+#: Longest heating time of a slow surface [s] (about a cam event at 3000 rpm).
+MAX_HEATING_TIME = 0.01
+
+THERMAL_CHANNELS = {
+    "flash_temperature": "K",
+    "cam_surface_temperature": "K",
+    "tappet_surface_temperature": "K",
+    "film_temperature": "K",
+}
+
+
+class ThermalChannels:
+    """Thermal post-processing of the committed EHL steps of one run (state: the last surface temperature).
+
+    Parameters
+    ----------
+    lubricant : Lubricant
+        The oil (inlet temperature, viscosity-temperature law, conductivity).
+    surfaces : Surfaces
+        Roughness and boundary friction.
+    width : float
+        Contact length B [m] (the friction channels are per contact).
+    cam, tappet : ThermalBody
+        Thermal properties (default steel, :data:`contact.heat_partition.STEEL`).
+    """
+
+    def __init__(self, lubricant, surfaces, width: float, cam: ThermalBody = STEEL, tappet: ThermalBody = STEEL):
+        self.lubricant = lubricant
+        self.surfaces = surfaces
+        self.width = float(width)
+        self.cam = cam
+        self.tappet = tappet
+        self.reset()
+
+    def reset(self):
+        """Forget the previous steps (a new run)."""
+        self._previous = None  # (time, cam speed, tappet speed, surface temperature on the grid)
+
+    def channels(self) -> dict:
+        return dict(THERMAL_CHANNELS)
+
+    def quiet(self) -> dict:
+        """Channel values without friction heat (outside the EHL window or separated)."""
+        self._previous = None
+        t0 = self.lubricant.inlet_temperature
+        return {"flash_temperature": 0.0, "cam_surface_temperature": t0, "tappet_surface_temperature": t0,
+                "film_temperature": t0}
+
+    def _heating_time(self, time, uc, ut, half_width):
+        speeds = (abs(uc), abs(ut))
+        slow = 0 if speeds[0] < speeds[1] else 1
+        least = 2.0 * half_width / max(speeds[1 - slow], 1e-9)
+        transit = 2.0 * half_width / max(speeds[slow], 1e-12)
+        dwell = math.inf
+        if self._previous is not None and time > self._previous[0]:
+            rate = abs((uc, ut)[slow] - self._previous[1 + slow]) / (time - self._previous[0])
+            if rate > 0.0:
+                dwell = 2.0 * math.sqrt(2.0 * half_width / rate)
+        return min(max(least, min(transit, dwell)), MAX_HEATING_TIME)
+
+    def update(self, solution, time: float, sliding_speed: float) -> dict:
+        """Channel values of a committed EHL step, and the friction channels at temperature (per contact)."""
+        u = float(solution.entrainment_speed)
+        uc = u + 0.5 * sliding_speed
+        ut = u - 0.5 * sliding_speed
+        dx = float(solution.x[1] - solution.x[0])
+        half_width = max(solution.nodes_per_half_width * dx, dx) if math.isfinite(solution.nodes_per_half_width) \
+            else dx
+        heating_time = self._heating_time(time, uc, ut, half_width)
+        initial = None if self._previous is None else self._previous[3]
+        state = thermal_contact_state(solution, self.lubricant, self.surfaces, uc, ut, self.cam, self.tappet,
+                                      heating_time=heating_time, tolerance=0.1, initial_temperature=initial)
+        self._previous = (time, uc, ut, state.partition.temperature)
+        t0 = self.lubricant.inlet_temperature
+        friction = state.friction_force * self.width
+        load = solution.load_per_length
+        return {
+            "flash_temperature": state.flash_temperature,
+            "cam_surface_temperature": t0 + state.cam_surface_temperature_rise,
+            "tappet_surface_temperature": t0 + state.tappet_surface_temperature_rise,
+            "film_temperature": t0 + state.film_temperature_rise_max,
+            "friction_force": friction,
+            "viscous_friction": state.viscous_friction * self.width,
+            "friction_coefficient": state.friction_force / load if load > 0 else 0.0,
+            "friction_power": abs(friction * sliding_speed),
+        }
