@@ -9,9 +9,10 @@ surface temperatures agree at every node, is the linear system
 
     (A_c + A_t) f = A_t q,
 
-solved densely at each call. f is not clipped: where a surface is hotter than the other could make it alone, heat
-crosses the (thin) film from one body to the other and f leaves [0, q] locally; the two shares always add up to the
-heat generated (the friction power), node by node.
+solved by Levinson's algorithm (the matrix is Toeplitz on the uniform grid with piecewise-constant cells), its
+residual checked, with a dense LU as the fallback. f is not clipped: where a surface is hotter than the other could
+make it alone, heat crosses the (thin) film from one body to the other and f leaves [0, q] locally; the two shares
+always add up to the heat generated (the friction power), node by node.
 
 Speeds. Either sign works (a negative speed carries the heat towards -x): at the entrainment reversals the surfaces
 move in opposite directions at equal speed, which is simply two mirrored kernels. The tappet passes through

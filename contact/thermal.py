@@ -23,8 +23,7 @@ g(s) = exp(s) K_0(|s|),
 (differentiate to check; K_0' = -K_1, K_1' = -K_0 - K_1/s), evaluated with the exponentially scaled Bessel functions
 and, for |s| < 0.05, by their power series, so the log singularity of K_0 at s = 0 is integrated exactly and no
 quadrature error enters. The influence coefficients depend only on the offset of two nodes (a Toeplitz matrix):
-they are built once per (grid, speed) in O(n) and applied as an FFT convolution. Round-off in a coefficient grows
-as 1e-16 times the square of the node offset (below 1e-9 for n = 2048).
+they are built once per (grid, speed) in O(n) and applied as an FFT convolution.
 
 Stationary limit. On an infinite half-plane a steady 2-D line source has no steady state (its temperature grows
 as ln t without bound), and the steady moving solution grows as ln(1 / |V|) when V -> 0. So ``speed = 0`` needs
@@ -46,7 +45,6 @@ Jaeger, J.C. (1942) Moving sources of heat and the temperature at sliding contac
 Carslaw, H.S., Jaeger, J.C. (1959) Conduction of Heat in Solids, 2nd ed. Oxford, sections 10.3 and 10.7.
 Blok, H. (1937) Theoretical study of temperature rise at surfaces of actual contact under oiliness lubricating
     conditions. Proc. General Discussion on Lubrication, IMechE 2, 222-235.
-Tian, X., Kennedy, F.E. (1994) Maximum and average flash temperatures in sliding contacts. J. Tribol. 116, 167-174.
 """
 
 from __future__ import annotations
@@ -318,7 +316,7 @@ def flash_temperature(x, heat_flux, speed, conductivity, diffusivity, *, interpo
         Temperature rise at the nodes [K]. Exact for the interpolated flux (round-off ~1e-16 n^2); for a smooth
         flux the interpolation error is O(dx^2) (linear); for a flux with a square-root edge (Hertzian) O(dx^1.5).
 
-    Cost: about 0.2 ms per 1000 nodes for the coefficients and an FFT convolution (see benchmarks/thermal.py).
+    Cost: 0.3-0.6 ms for 256-1024 nodes, coefficients and FFT convolution (benchmarks/thermal.py).
     """
     h = uniform_spacing(x)
     x = np.asarray(x, dtype=float)

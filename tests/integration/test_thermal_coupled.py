@@ -52,3 +52,13 @@ def test_nose_viscous_friction_is_below_the_isothermal_run(runs):
 def test_thermal_option_must_be_a_bool():
     with pytest.raises(ParameterError):
         vtmodel.simulate(engines.get(), engine_speed_rpm=3000.0, contact="ehl", contact_options={"thermal": "yes"})
+
+
+def test_thermal_channels_survive_the_results_file(runs, tmp_path):
+    _, _, hot = runs
+    path = tmp_path / "hot.h5"
+    hot.save(path)
+    again = vtmodel.load_results(path)
+    for name, unit in THERMAL_CHANNELS.items():
+        assert np.array_equal(again.channel(name), hot.channel(name))
+        assert again.units[name] == unit
