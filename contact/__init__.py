@@ -1,4 +1,4 @@
-"""Lubricated line contact: EHL, rheology, elasticity, asperities, friction, subsurface stress.
+"""Lubricated line contact: EHL, rheology, elasticity, asperities, friction, subsurface stress, heat.
 
 Pure numerics (numpy/scipy); this package never imports Exudyn.
 """
