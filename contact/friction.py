@@ -108,7 +108,7 @@ def film_shear_heating_rise(tau, sliding_speed: float, h, conductivity: float, *
 
 
 def shear_at_film_temperature(p, h, wall_temperature_rise, sliding_speed: float, lubricant: Lubricant, *,
-                              tolerance: float = 1e-10, max_iterations: int = 100):
+                              tolerance: float = 1e-8, max_iterations: int = 100):
     """Lubricant shear stress tau_v [Pa] with the film at its own temperature, and that temperature rise [K].
 
     Solves g(tau) = tau - tau_law(p, h, eta(p, dT), u_s) = 0 with dT = ``wall_temperature_rise`` +

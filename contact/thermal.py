@@ -53,7 +53,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal, special
+from scipy import fft, special
 
 from . import validation as check
 from .errors import ParameterError
@@ -180,6 +180,8 @@ class MovingSourceKernel:
     coefficients: np.ndarray
     first_node: np.ndarray
     last_node: np.ndarray
+    spectrum: np.ndarray | None = None  # rfft of the coefficients on fft_size points (set by moving_source_kernel)
+    fft_size: int = 0
 
     def apply(self, heat_flux) -> np.ndarray:
         """Surface temperature rise [K] at the nodes for the nodal heat flux ``heat_flux`` [W/m^2]."""
@@ -189,8 +191,8 @@ class MovingSourceKernel:
         if self.speed < 0.0:
             q = q[::-1]
         n = self.size
-        if n >= 64:
-            full = signal.fftconvolve(q, self.coefficients)
+        if self.spectrum is not None:
+            full = np.fft.irfft(np.fft.rfft(q, self.fft_size) * self.spectrum, self.fft_size)
         else:
             full = np.convolve(q, self.coefficients)
         temperature = full[n - 1:2 * n - 1]
@@ -268,9 +270,14 @@ def moving_source_kernel(size: int, spacing: float, speed: float, conductivity: 
         coefficients = left + right
         first = left                        # node 0: only [x_0, x_0 + dx], i.e. s in interval d - 1
         last = right                        # node n - 1: only [x_n-1 - dx, x_n-1]
+    spectrum, fft_size = None, 0
+    if n >= 64:  # FFT convolution of the 2n-1 coefficients with n fluxes: no wrap-around on 3n-2 points
+        fft_size = int(fft.next_fast_len(3 * n - 2, real=True))
+        spectrum = np.fft.rfft(coefficients, fft_size)
     return MovingSourceKernel(size=n, spacing=h, speed=v, conductivity=k, diffusivity=kappa,
                               interpolation=interpolation, heating_time=heating_time,
-                              coefficients=coefficients, first_node=first, last_node=last)
+                              coefficients=coefficients, first_node=first, last_node=last, spectrum=spectrum,
+                              fft_size=fft_size)
 
 
 def uniform_spacing(x) -> float:
@@ -316,7 +323,7 @@ def flash_temperature(x, heat_flux, speed, conductivity, diffusivity, *, interpo
         Temperature rise at the nodes [K]. Exact for the interpolated flux (round-off ~1e-16 n^2); for a smooth
         flux the interpolation error is O(dx^2) (linear); for a flux with a square-root edge (Hertzian) O(dx^1.5).
 
-    Cost: 0.3-0.6 ms for 256-1024 nodes, coefficients and FFT convolution (benchmarks/thermal.py).
+    Cost: 0.2-0.45 ms for 256-1024 nodes, coefficients and FFT convolution (benchmarks/thermal.py).
     """
     h = uniform_spacing(x)
     x = np.asarray(x, dtype=float)

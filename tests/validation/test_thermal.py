@@ -219,7 +219,7 @@ def test_film_shear_heating_matches_conduction_across_the_film():
 
 def test_shear_at_film_temperature_lambert_w():
     # exponential law (Barus oil), Newtonian: tau = tau_N exp(-beta c tau), c = u_s h / (12 K_f), so
-    # tau = W(beta c tau_N) / (beta c) (Lambert W), to 1e-8
+    # tau = W(beta c tau_N) / (beta c) (Lambert W), to 1e-7 (the solver stops at 1e-8 of its bracket)
     from contact.friction import shear_at_film_temperature
     from contact.rheology import Lubricant
 
@@ -233,5 +233,5 @@ def test_shear_at_film_temperature_lambert_w():
     tau_n = lub.viscosity_at(p, wall) * abs(us) / h
     c = 0.03 * abs(us) * h / (12.0 * lub.thermal_conductivity)
     expected = special.lambertw(c * tau_n).real / c
-    assert np.allclose(-tau, expected, rtol=1e-8)
-    assert np.allclose(rise, wall + expected * c / 0.03, rtol=1e-8)
+    assert np.allclose(-tau, expected, rtol=1e-7)
+    assert np.allclose(rise, wall + expected * c / 0.03, rtol=1e-7)
