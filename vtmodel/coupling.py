@@ -99,6 +99,9 @@ from .thermal_channels import ThermalChannels
 #: nodes of every EHL grid (below contact.reynolds.TWO_GRID_MIN_NODES: at this size the LU-preconditioned
 #: Newton solves are about 30 % cheaper per step than the two-grid ones at 384)
 DEFAULT_NODES = 320
+#: fewest nodes of an EHL grid accepted (3 per Hertz semi-width at the nose; flank grids that need more for the
+#: contact solvers' resolution floor get them, counted in describe()["grid_refinements"])
+MIN_NODES = 64
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
 DEFAULT_STEP_GROWTH = 2.5
 DEFAULT_REVERSAL_STEP_WINDOW = math.radians(6.0)
@@ -226,7 +229,11 @@ class EhlContact(CamContactLaw):
         if not isinstance(thermal, bool):
             raise ParameterError("thermal", thermal, "", "True or False")
         self.thermal = ThermalChannels(params.lubricant, params.surfaces, params.cam.width) if thermal else None
-        self.nodes = DEFAULT_NODES if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
+        self.nodes = DEFAULT_NODES if nodes is None else check.integer("nodes", nodes, "-", 1, 8192)
+        if self.nodes < MIN_NODES:
+            raise ParameterError("nodes", self.nodes, "-", f">= {MIN_NODES} (and <= 8192)",
+                                 "fewer nodes leave under 3 per Hertz semi-width at the nose of the EHL grid, "
+                                 "the contact solvers' resolution floor")
         self.ehl_step_angle = check.in_range("ehl_step_angle", ehl_step_angle, "rad", 1e-6, math.radians(2.0))
         self.step_growth = check.in_range("step_growth", step_growth, "-", 1.0, 10.0)
         self.reversal_step_window = check.in_range("reversal_step_window", reversal_step_window, "rad", 0.0,
@@ -366,6 +373,7 @@ class EhlContact(CamContactLaw):
                 "length_factor": self.length_factor, "grid_margin": self.grid_margin, "grid_slack": self.grid_slack,
                 "grids": len(self.grid_changes),
                 "grid_repeats": 0 if self._flooded is None else self._flooded.repeats,
+                "grid_refinements": 0 if self._flooded is None else self._flooded.refinements,
                 "ehl_solves": self.solves, "accepted_steps": self.accepted_steps,
                 "scheme": f"load-driven transient EHL ({self.scheme}), one solve per EHL step on accepted states"}
 

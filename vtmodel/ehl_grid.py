@@ -143,6 +143,7 @@ class FloodedTransient:
         self.solver = None
         self.changes = []
         self.repeats = 0  # solves repeated on a longer grid because the solved film outgrew the estimate
+        self.refinements = 0  # grids given more than ``nodes`` nodes to meet the resolution floor
 
     def required(self, load, radius, speed, film, symmetric):
         """The shortest flooded domain of a state [m, m] (:func:`flooded_lengths`)."""
@@ -156,7 +157,10 @@ class FloodedTransient:
         b = hertz_half_width(load, radius, self.reduced_modulus) if load > 0.0 else 0.0
         width = resolution_width(b, film, radius, False)
         needed = int(math.ceil(NODE_MARGIN * minimum_nodes(domain[1] - domain[0], width))) if width > 0 else 0
-        return max(self.options["nodes"], needed)
+        if needed > self.options["nodes"]:
+            self.refinements += 1
+            return needed
+        return self.options["nodes"]
 
     def initialise(self, load, radius, speed, sliding, *, symmetric, tag=None):
         """A new contact on the flooded grid of this state, started from its steady film."""
@@ -195,6 +199,7 @@ class FloodedTransient:
                 # the solved film came out thinner than the grid resolves: the step again on a finer grid
                 solver.restore(saved)
                 self.solver.regrid(domain=domain, nodes=int(math.ceil(1.5 * solver.nodes)))
+                self.refinements += 1
                 self.changes.append((tag, domain[0], domain[1]))
                 saved = solver.snapshot()
                 self.repeats += 1

@@ -8,7 +8,24 @@ from vtmodel import engines
 
 
 def test_simulate_with_too_few_ehl_nodes_raises_the_solvers_refusal():
-    # 32 nodes gave h_min = -353 nm before (35 nm converged): now the contact solver refuses the grid
+    # 32 nodes gave h_min = -353 nm before (35 nm converged): now refused, naming the minimum
     with pytest.raises(ParameterError) as info:
         vtmodel.simulate(engines.get(), engine_speed_rpm=3000.0, contact="ehl", nodes=32, revolutions=1.0)
     assert info.value.field == "nodes" and ">=" in info.value.allowed
+
+
+def test_a_coarse_accepted_grid_is_refined_where_the_flanks_need_it():
+    """64 nodes (the floor, 3 per Hertz semi-width at the nose): the long flank grids get the nodes the solvers'
+    resolution floor needs instead of a refusal mid-run, counted in the law's description; the film stays
+    positive and the minimum within 30 % of the default grid's (measured 3000 rpm: 25.6 nm against 33.3 nm,
+    407 refined grids; 128 nodes 30.7 nm, 5 refined)."""
+    from vtmodel.coupling import EhlContact
+
+    params = engines.get()
+    coarse = EhlContact(params, nodes=64)
+    results = vtmodel.simulate(params, engine_speed_rpm=3000.0, contact=coarse, revolutions=1.0)
+    reference = vtmodel.simulate(params, engine_speed_rpm=3000.0, contact="ehl", revolutions=1.0)
+    assert coarse.describe()["grid_refinements"] > 0
+    h_coarse = results.loaded().film_thickness_min.min()
+    h_default = reference.loaded().film_thickness_min.min()
+    assert h_coarse > 0.0 and h_coarse == pytest.approx(h_default, rel=0.3)
