@@ -208,6 +208,9 @@ class EhlContact(CamContactLaw):
         Relative change of the contact force that triggers an early EHL solve [-].
     thermal : bool
         Flash temperatures and the friction at temperature per EHL step (:mod:`vtmodel.thermal_channels`).
+    separated_film : bool
+        The open cam-tappet gap keeps its oil (default True: squeeze and rolling film of the normal-force law,
+        :class:`~vtmodel.contact_laws.HertzContact`, docs/separations.md); False: the dry law alone.
     """
 
     name = "ehl"
@@ -224,7 +227,8 @@ class EhlContact(CamContactLaw):
                  window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, separation_load_fraction=0.01,
                  newton_tolerance=1e-4, stress_workers=None, scheme="bdf2",
                  max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW,
-                 length_factor=1.0, grid_margin=DEFAULT_GRID_MARGIN, grid_slack=DEFAULT_GRID_SLACK, thermal=False):
+                 length_factor=1.0, grid_margin=DEFAULT_GRID_MARGIN, grid_slack=DEFAULT_GRID_SLACK, thermal=False,
+                 separated_film=True):
         self.params = params
         if not isinstance(thermal, bool):
             raise ParameterError("thermal", thermal, "", "True or False")
@@ -260,7 +264,7 @@ class EhlContact(CamContactLaw):
             raise ParameterError("grid_slack", grid_slack, "-", f"> grid_margin = {self.grid_margin}")
         self._reversals = ()
         self._force_floor = 1.0
-        self.dry = HertzContact.from_parameters(params)
+        self.dry = HertzContact.from_parameters(params, separated_film=separated_film)
         self.reduced_modulus = params.reduced_modulus
         self.width = params.cam.width
         self.local_stiffness = params.cam_contact.local_stiffness

@@ -29,3 +29,14 @@ def test_a_coarse_accepted_grid_is_refined_where_the_flanks_need_it():
     h_coarse = results.loaded().film_thickness_min.min()
     h_default = reference.loaded().film_thickness_min.min()
     assert h_coarse > 0.0 and h_coarse == pytest.approx(h_default, rel=0.3)
+
+
+def test_the_ehl_law_takes_the_separated_film_option():
+    """contact_options={"separated_film": False} reaches the EHL law's normal-force law (no oil in the open gap)."""
+    from vtmodel.coupling import EhlContact
+
+    params = engines.get()
+    assert EhlContact(params).has_film
+    assert not EhlContact(params, separated_film=False).has_film
+    with pytest.raises(ParameterError, match="separated_film"):
+        EhlContact(params, separated_film="no")
