@@ -21,6 +21,13 @@ an SAE 10W-30 engine oil, 65-75 mm^2/s at 40 C and 10.5-11.2 mm^2/s at 100 C (SA
 S0 = 1.04-1.06. Oil conductivity 0.13 W/m/K (mineral oils 0.12-0.15 W/m/K at ambient pressure, Larsson &
 Andersson 2000).
 
+Scuffing. ``scuffing_temperature`` [K] is the oil's critical contact temperature of Blok's criterion: a contact
+scuffs when its total contact temperature, the bulk temperature plus the flash temperature, reaches it (Blok 1937).
+Blok and Jaeger flash temperatures at the seizure of mineral oils without EP additives on four-ball, crossed-cylinder
+and disc machines agree with critical temperatures measured directly, which lie at about 150-200 C for such oils
+(Matveevsky 1965). The default is the lower end, 423.15 K (150 C): an additive-free oil, conservative for an engine
+oil whose antiwear additives raise it.
+
 References
 ----------
 Roelands, C.J.A. (1966) Correlational aspects of the viscosity-temperature-pressure
@@ -33,6 +40,10 @@ ASTM D341 Standard practice for viscosity-temperature equations and charts for l
 Bair, S., Winer, W.O. (1979) Shear strength measurements of lubricants at high pressure. J. Lubr. Technol. 101, 251-257.
 Hoeglund, E., Jacobson, B. (1986) Experimental investigation of the shear strength of lubricants subjected to high
     pressure and temperature. J. Tribol. 108, 571-578.
+Blok, H. (1937) Theoretical study of temperature rise at surfaces of actual contact under oiliness lubricating
+    conditions. Proc. General Discussion on Lubrication and Lubricants, IMechE London, vol. 2, 222-235.
+Matveevsky, R.M. (1965) The critical temperature of oil with point and line contact machines. J. Basic Eng.
+    87(3), 754-759.
 Larsson, R., Andersson, O. (2000) Lubricant thermal conductivity and heat capacity under high pressure.
     Proc. IMechE J 214, 337-342.
 """
@@ -53,6 +64,8 @@ ROELANDS_TEMPERATURE = 138.0
 #: Default viscosity-temperature coefficient [1/K] and oil conductivity [W/m/K] (module notes).
 DEFAULT_TEMPERATURE_VISCOSITY_COEFFICIENT = 0.024
 DEFAULT_OIL_CONDUCTIVITY = 0.13
+#: Default critical (Blok scuffing) contact temperature [K]: 150 C, module notes.
+DEFAULT_SCUFFING_TEMPERATURE = 423.15
 #: Dowson-Higginson density constants [1/Pa].
 DOWSON_HIGGINSON_A = 0.6e-9
 DOWSON_HIGGINSON_B = 1.7e-9
@@ -96,6 +109,9 @@ class Lubricant:
         beta_tau: the limiting and Eyring stresses scale with exp(-beta_tau dT) [1/K] (default 0).
     thermal_conductivity : float
         Oil conductivity K_f [W/m/K] (default 0.13), for the film's own shear heating.
+    scuffing_temperature : float
+        Critical contact temperature of Blok's scuffing criterion [K] (module notes; default 423.15 K, 150 C),
+        allowed 300-1000 K.
     """
 
     eta0: float
@@ -111,6 +127,7 @@ class Lubricant:
     temperature_viscosity_coefficient: float = DEFAULT_TEMPERATURE_VISCOSITY_COEFFICIENT
     limiting_shear_temperature_coefficient: float = 0.0
     thermal_conductivity: float = DEFAULT_OIL_CONDUCTIVITY
+    scuffing_temperature: float = DEFAULT_SCUFFING_TEMPERATURE
 
     def __post_init__(self):
         check.in_range("Lubricant.eta0", self.eta0, "Pa s", 1e-5, 10.0, low_inclusive=False)
@@ -130,6 +147,7 @@ class Lubricant:
         check.in_range("Lubricant.limiting_shear_temperature_coefficient",
                        self.limiting_shear_temperature_coefficient, "1/K", 0.0, 0.2)
         check.in_range("Lubricant.thermal_conductivity", self.thermal_conductivity, "W/m/K", 0.01, 10.0)
+        check.in_range("Lubricant.scuffing_temperature", self.scuffing_temperature, "K", 300.0, 1000.0)
 
     @property
     def roelands_index(self) -> float:

@@ -1,7 +1,9 @@
 """The paper's engine: motored single-cylinder OHV (Honda GX160 class), flat tappet, pushrod and rocker.
 
 Run ``python scenarios/gx160_ohv.py`` (no arguments needed); ``--quick`` runs a
-short version, ``--out DIR`` chooses the output folder (default ``output/gx160_ohv``).
+short version, ``--out DIR`` chooses the output folder (default ``output/gx160_ohv``); ``--thermal`` also runs
+each speed with heat and reports the thermal and isothermal runs side by side (nose viscous friction, friction
+energy per revolution, peak flash temperature, Blok's scuffing margin; off by default).
 """
 
 from __future__ import annotations

@@ -59,6 +59,8 @@ class RunSummary:
     events: tuple = ()
     jump_onset_estimate_rpm: float = math.nan
     loses_control: bool = False
+    #: Blok's scuffing indicator of a run with heat (:class:`vtmodel.thermal_summary.ScuffingMargin`), else None.
+    scuffing: object = None
 
     def event_lines(self) -> list[str]:
         """The events grouped by kind (:mod:`vtmodel.separations`): count, largest gap, valve state, angles."""
@@ -92,6 +94,7 @@ class RunSummary:
             f"cam control of the train    {verdict}; {onset}",
             f"separations                 {'none' if not self.events else 'by kind:'}",
             *self.event_lines(),
+            *(self.scuffing.lines() if self.scuffing is not None else []),
         ]
 
 
@@ -133,7 +136,16 @@ def summarise(results) -> RunSummary:
         friction_energy_per_revolution=energy, mean_friction_torque=mean_torque,
         valve_seating_velocity=float(seating) if math.isfinite(seating) else 0.0,
         separations=seps, events=tuple(results.events), jump_onset_estimate_rpm=onset,
-        loses_control=DEFAULT_THRESHOLDS.loses_control(results.events))
+        loses_control=DEFAULT_THRESHOLDS.loses_control(results.events), scuffing=_scuffing(results))
+
+
+def _scuffing(results):
+    """Blok's scuffing margin of a run with heat (:func:`vtmodel.thermal_summary.scuffing_margin`), else None."""
+    if "flash_temperature" not in results.channel_names:
+        return None
+    from .thermal_summary import scuffing_margin
+
+    return scuffing_margin(results)
 
 
 def build_parser(engine: str) -> argparse.ArgumentParser:
@@ -142,12 +154,18 @@ def build_parser(engine: str) -> argparse.ArgumentParser:
     parser.add_argument("--out", default=None, help=f"output folder (default output/{engine})")
     parser.add_argument("--nodes", type=int, default=None, help="nodes of each EHL grid (default 320)")
     parser.add_argument("--speeds", default=None, help="comma-separated engine speeds [rpm]")
+    parser.add_argument("--thermal", action="store_true",
+                        help="also run each speed with heat (flash temperatures) and report both side by side")
     return parser
 
 
 def run_scenario(engine: str, speeds_rpm, *, quick: bool = False, out_dir=None, nodes=None,
-                 progress: bool = True) -> dict:
-    """Run the coupled scenario; returns ``{"lines", "files", "results", "summaries", "out_dir"}``."""
+                 progress: bool = True, thermal: bool = False) -> dict:
+    """Run the coupled scenario; returns ``{"lines", "files", "results", "summaries", "out_dir"}``.
+
+    ``thermal=True`` also runs every speed with heat (:func:`run_thermal_cases`) and adds ``"thermal"`` (the runs)
+    and ``"comparisons"`` to the answer, their lines and files to ``"lines"`` and ``"files"``.
+    """
     from .plots import (
         film_over_cycle_figure,
         friction_coefficient_figure,
@@ -192,8 +210,39 @@ def run_scenario(engine: str, speeds_rpm, *, quick: bool = False, out_dir=None, 
     if getattr(main, "fields", None):
         files.append(str(reversal_sequence_figure(main, out_dir / "reversal_sequence.png", wind_up)))
     files.append(str(squeeze_cave_figure(main, out_dir / "squeeze_cave.png", wind_up)))
-    return {"lines": lines, "files": files, "results": all_results, "summaries": summaries,
-            "out_dir": str(out_dir)}
+    answer = {"lines": lines, "files": files, "results": all_results, "summaries": summaries,
+              "out_dir": str(out_dir)}
+    if thermal:
+        answer.update(run_thermal_cases(engine, speeds_rpm, all_results, settings, out_dir, lines, files))
+    return answer
+
+
+def run_thermal_cases(engine, speeds_rpm, isothermal, settings, out_dir, lines, files) -> dict:
+    """Each speed again with ``contact_options={"thermal": True}``: its results file, its summary and the
+    comparison with the isothermal run (:func:`vtmodel.thermal_summary.thermal_comparison`) appended to ``lines``,
+    the figures of the last speed (:mod:`vtmodel.thermal_plots`) to ``files``."""
+    from .simulation import simulate
+    from .thermal_plots import thermal_comparison_figure, thermal_cycle_figure
+    from .thermal_summary import thermal_comparison
+
+    params = engines.get(engine)
+    hot_runs, comparisons = [], []
+    lines.append("=== with heat (contact_options thermal): thermal runs, then isothermal | thermal")
+    for rpm, iso in zip(speeds_rpm, isothermal, strict=True):
+        options = {"ehl_step_angle": settings["ehl_step_angle"], "thermal": True}
+        hot = simulate(params, engine_speed_rpm=rpm, revolutions=settings["revolutions"], contact="ehl",
+                       nodes=settings["nodes"], contact_options=options)
+        path = out_dir / f"{engine}_{rpm:.0f}rpm_thermal.h5"
+        hot.save(path)
+        files.append(str(path))
+        hot_runs.append(hot)
+        lines.extend(summarise(hot).lines())
+        comparisons.append(thermal_comparison(iso, hot))
+    for comparison in comparisons:
+        lines.extend(comparison.lines())
+    files.append(str(thermal_cycle_figure(hot_runs[-1], out_dir / "thermal_cycle.png")))
+    files.append(str(thermal_comparison_figure(isothermal[-1], hot_runs[-1], out_dir / "thermal_friction.png")))
+    return {"thermal": hot_runs, "comparisons": comparisons}
 
 
 def scenario_main(engine: str, speeds_rpm, argv=None) -> int:
@@ -203,7 +252,8 @@ def scenario_main(engine: str, speeds_rpm, argv=None) -> int:
         speeds = tuple(float(v) for v in args.speeds.split(","))
     elif args.quick:
         speeds = speeds[-1:]
-    result = run_scenario(engine, speeds, quick=args.quick, out_dir=args.out, nodes=args.nodes)
+    result = run_scenario(engine, speeds, quick=args.quick, out_dir=args.out, nodes=args.nodes,
+                          thermal=args.thermal)
     print("\n".join(result["lines"]))
     print(f"figures and results in {result['out_dir']}")
     return 0

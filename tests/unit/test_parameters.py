@@ -118,6 +118,7 @@ CASES = (
     + _interval(Lubricant, "temperature_viscosity_coefficient", "1/K", 0.0, 0.2)
     + _interval(Lubricant, "limiting_shear_temperature_coefficient", "1/K", 0.0, 0.2)
     + _interval(Lubricant, "thermal_conductivity", "W/m/K", 0.01, 10.0)
+    + _interval(Lubricant, "scuffing_temperature", "K", 300.0, 1000.0)
     + _interval(Surfaces, "roughness", "m", 0.0, 1e-4, low_open=True)
     + _positive(Surfaces, "asperity_density", "1/m^2")
     + _positive(Surfaces, "asperity_radius", "m")
