@@ -62,3 +62,41 @@ def test_thermal_channels_survive_the_results_file(runs, tmp_path):
     for name, unit in THERMAL_CHANNELS.items():
         assert np.array_equal(again.channel(name), hot.channel(name))
         assert again.units[name] == unit
+
+
+def test_paper_engine_thermal_report(runs, tmp_path, capsys, monkeypatch):
+    """``scenarios/gx160_ohv.py --thermal`` end to end, with the two runs above standing in for its simulations:
+    the thermal summary states Blok's margin; the comparison puts the isothermal and thermal nose viscous friction,
+    friction energy, peak flash temperature and margin side by side; the thermal files and figures are written."""
+    import runpy
+    from pathlib import Path
+
+    import vtmodel.simulation
+
+    _, iso, hot = runs
+    calls = []
+
+    def fake_simulate(params, **kwargs):
+        calls.append(bool(kwargs["contact_options"].get("thermal", False)))
+        assert kwargs["engine_speed_rpm"] == 3000.0 and kwargs["contact"] == "ehl"
+        return hot if calls[-1] else iso
+
+    monkeypatch.setattr(vtmodel.simulation, "simulate", fake_simulate)
+    script = Path(__file__).resolve().parents[2] / "scenarios" / "gx160_ohv.py"
+    module = runpy.run_path(str(script))
+    assert module["main"](["--quick", "--thermal", "--speeds", "3000", "--out", str(tmp_path)]) == 0
+    assert calls == [False, True]
+    from vtmodel.scenario import build_parser
+
+    assert build_parser("gx160_ohv").parse_args([]).thermal is False   # off by default: the main job is unchanged
+    printed = capsys.readouterr().out
+    assert "scuffing (Blok)" in printed and "peak flash temperature" in printed
+    table = printed[printed.index("--- 3000 rpm, isothermal | thermal"):].splitlines()
+    friction = table[1].split()
+    assert friction[:3] == ["nose", "viscous", "friction"]
+    assert 0.0 < float(friction[5]) < float(friction[3])   # heat lowers the nose's viscous friction
+    assert table[3].split()[:3] == ["peak", "flash", "temperature"] and table[4].startswith("scuffing margin")
+    assert vtmodel.load_results(tmp_path / "gx160_ohv_3000rpm_thermal.h5") == hot
+    for name in ("thermal_cycle.png", "thermal_friction.png"):
+        assert (tmp_path / name).stat().st_size > 10_000
+
