@@ -627,8 +627,9 @@ class EhlContact(CamContactLaw):
                     values = np.where(np.isfinite(values), values, 0.0)
                 key = "stress_" + name
                 out[key] = values
-                units[key] = "m" if name in ("x", "depth") or name.endswith(("_x", "_depth")) else (
-                    "N/m" if name == "load" else "Pa")
+                is_length = name in ("x", "depth") or (name.endswith(("_x", "_depth"))
+                                                       and not name.endswith("_at_depth"))
+                units[key] = "m" if is_length else ("N/m" if name == "load" else "Pa")
         return out, units
 
 

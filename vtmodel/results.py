@@ -16,8 +16,10 @@ unwrapped], ``cam_lift`` [m], ``tappet_lift``, ``tappet_velocity``,
 rocker moves as its pushrod cup), ``cam_contact_force``, ``cam_friction_force``,
 ``tip_contact_force``, ``seat_force``, ``spring_force`` [N], the states
 ``cam_contact_closed``, ``tip_contact_closed``, ``valve_seated`` [0/1],
-``camshaft_torque`` [N m] and ``kinematic_valve_lift`` [m] = r (s - lash), plus any
-channels the contact law adds.
+``camshaft_torque`` [N m] = F_n s' + F_f (r_b + s), its friction part
+``camshaft_friction_torque`` [N m] = F_f (r_b + s) (docs/physics.md section 3) and
+``kinematic_valve_lift`` [m] = r (s - lash), plus any channels the contact law adds
+(the EHL law: ``lambda_min`` [-] = h_min / sigma and the film channels).
 
 ``fields`` (with ``field_units``) holds distributions the contact law stored at
 some of its steps, for the EHL: ``x`` [m] and per stored step ``time``,
@@ -211,6 +213,21 @@ class Results:
         mask = self.loaded_mask(load_fraction)
         return Results({name: values[mask] for name, values in self._channels.items()}, self.units, self.events,
                        self.metadata, self.fields, self.field_units)
+
+    # --- pandas and xarray (optional extra [interop]) ---------------------------
+
+    def to_dataframe(self):
+        """The channels as a :class:`pandas.DataFrame` indexed by ``time`` [s] (:mod:`vtmodel.interop`)."""
+        from .interop import to_dataframe
+
+        return to_dataframe(self)
+
+    def to_xarray(self):
+        """The channels as an :class:`xarray.Dataset` on ``time``, ``cam_angle`` a coordinate
+        (:func:`vtmodel.interop.to_xarray`)."""
+        from .interop import to_xarray
+
+        return to_xarray(self)
 
     # --- files --------------------------------------------------------------------
 

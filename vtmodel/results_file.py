@@ -1,11 +1,19 @@
 """The HDF5 layout of a results file: atomic writing, checksums and a reader that trusts nothing.
 
-Layout (format ``valvetrain-results``, version 2)::
+Layout (format ``valvetrain-results``, version 3)::
 
     /                 attrs: format, format_version, run_id, metadata_json, header_sha256
-    /channels/<name>  1-D numeric dataset per channel (attr unit); group attr order (JSON list)
-    /fields/<name>    EHL distributions (attr unit), gzip-compressed when 2-D or more
+    /channels/<name>  1-D numeric dataset per channel (attrs units, unit); group attr order (JSON list)
+    /fields/<name>    EHL distributions (attrs units, unit), gzip-compressed when 2-D or more
     /events           attr json: the separation events
+
+Interoperability (version 3): every dataset carries the CF attribute ``units`` (and ``unit``, the
+same text, read by older code); ``channels/time`` is an HDF5 dimension scale attached to dimension 0
+of every other channel, and every channel names ``cam_angle`` in its CF ``coordinates`` attribute, so
+``xarray.open_dataset(path, engine="h5netcdf", group="channels")`` gives one ``time`` dimension with
+``cam_angle`` as a coordinate.  In ``fields/``, ``time`` (one value per stored step), ``x``,
+``stress_x`` and ``stress_depth`` are dimension scales attached to the matching axes of the
+distributions (a stored step without a scale on an axis keeps HDF5's anonymous dimension).
 
 Integrity:
 
@@ -23,7 +31,8 @@ size fits the file (an uncompressed dataset cannot hold more bytes than the file
 compressed one not more than :data:`MAX_COMPRESSION_RATIO` times the file), so a small
 file declaring a huge dataset raises :class:`~contact.errors.ResultsFileError`, not
 ``MemoryError``.  Every failure raises that one error, naming the file and the problem.
-Version-1 files (no checksums) are still read.
+Version-1 files (no checksums) and version-2 files (no ``units``, no dimension scales) are still read;
+a version-3 file whose ``units`` differs from its ``unit`` is refused.
 """
 
 from __future__ import annotations
@@ -40,7 +49,7 @@ from contact.errors import ResultsFileError
 from .atomic import atomic_write
 
 FORMAT = "valvetrain-results"
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 MAX_COMPRESSION_RATIO = 1100.0
 """Largest decompressed/stored size ratio accepted for a compressed dataset [-] (deflate reaches ~1032 at most)."""
@@ -72,7 +81,8 @@ def write_results_file(path, *, metadata_json: str, channels: dict, units: dict,
             group.attrs["order"] = order_json
             for name, values in channels.items():
                 dataset = group.create_dataset(name, data=values, fletcher32=True)
-                dataset.attrs["unit"] = units[name]
+                _label(dataset, units[name])
+            _attach_channel_scales(group)
             if fields:
                 stored = handle.create_group("fields")
                 stored.attrs["description"] = ("EHL fields at stored EHL steps: x [m] shared; per stored step "
@@ -80,13 +90,59 @@ def write_results_file(path, *, metadata_json: str, channels: dict, units: dict,
                 for name, values in fields.items():
                     dataset = stored.create_dataset(name, data=values, fletcher32=True,
                                                     compression="gzip" if values.ndim > 1 else None)
-                    dataset.attrs["unit"] = field_units[name]
+                    _label(dataset, field_units[name])
+                _attach_field_scales(stored)
             group = handle.create_group("events")
             group.attrs["json"] = events_json
             group.attrs["description"] = ("separation events: kind, start/end cam angle [rad], start/end time [s], "
                                           "max_gap [m], ended")
             handle.attrs["header_sha256"] = header_digest(metadata_json, order_json, events_json, units,
                                                           field_units)
+
+
+def _label(dataset, unit: str) -> None:
+    dataset.attrs["units"] = unit   # CF name, read by xarray, netCDF tools and pandas routes
+    dataset.attrs["unit"] = unit    # the name of format versions 1-2
+
+
+def _attach_channel_scales(group) -> None:
+    """``time`` as the dimension scale of every channel; ``cam_angle`` as a CF auxiliary coordinate."""
+    if "time" not in group:
+        return
+    time = group["time"]
+    time.make_scale("time")
+    for name, dataset in group.items():
+        if name == "time":
+            continue
+        dataset.dims[0].attach_scale(time)
+        if name != "cam_angle" and "cam_angle" in group:
+            dataset.attrs["coordinates"] = "cam_angle"
+
+
+FIELD_SCALES = ("time", "x", "stress_x", "stress_depth")
+"""Fields that are the axes of the others: one value per stored step, EHL storage grid, stress map grid [s, m]."""
+
+
+def _attach_field_scales(group) -> None:
+    """Attach the axes of :data:`FIELD_SCALES` to each distribution's dimensions whose lengths they match."""
+    scales = {name: group[name] for name in FIELD_SCALES if name in group and group[name].ndim == 1}
+    for name, scale in scales.items():
+        scale.make_scale(name)
+    steps = scales["time"].shape[0] if "time" in scales else None
+    for name, dataset in group.items():
+        if name in scales:
+            continue
+        axes = []
+        if name.endswith("_at_depth"):
+            axes = [("stress_depth", 0)]
+        elif dataset.ndim >= 1 and dataset.shape[0] == steps:
+            axes = [("time", 0)]
+            if dataset.ndim == 2:
+                axes.append(("stress_x" if name.startswith("stress_") else "x", 1))
+        for scale_name, axis in axes:
+            scale = scales.get(scale_name)
+            if scale is not None and dataset.shape[axis] == scale.shape[0]:
+                dataset.dims[axis].attach_scale(scale)
 
 
 def read_results_file(path) -> dict:
@@ -222,6 +278,11 @@ class _Reader:
             self.fail(f"{where} {name!r} is damaged: its checksum or compressed data do not verify "
                       f"({_short(error)})")
         unit = self.text_attr(dataset, "unit", f"{where} {name!r}")
+        if self.version >= 3:
+            cf_units = self.text_attr(dataset, "units", f"{where} {name!r}")
+            if cf_units != unit:
+                self.fail(f"{where} {name!r} has units {cf_units!r} but unit {unit!r}: the file was changed "
+                          "after it was written")
         return np.asarray(values), unit
 
     def read(self) -> dict:
@@ -263,6 +324,10 @@ class _Reader:
             recorded = metadata.get("run_id")
             if run_id != (str(recorded) if recorded else ""):
                 self.fail(f"run_id attribute {run_id!r} differs from the metadata's {metadata.get('run_id')!r}")
+        if self.version <= 2:  # versions 1-2 labelled the per-depth stress maxima with the unit of their depths
+            for name in field_units:
+                if name.endswith("_at_depth") and field_units[name] == "m":
+                    field_units[name] = "Pa"
         return {"channels": channels, "units": units, "events": events, "metadata": metadata, "fields": fields,
                 "field_units": field_units, "format_version": self.version}
 

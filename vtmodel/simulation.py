@@ -523,6 +523,7 @@ class _Recorder:
             "tip_contact_closed": ((tip_force > 0.0).astype(np.int8), "1"),
             "valve_seated": ((seat_force > 0.0).astype(np.int8), "1"),
             "camshaft_torque": (normal * ds + friction * (rb + s), "N m"),
+            "camshaft_friction_torque": (friction * (rb + s), "N m"),
             "cam_approach": (approach, "m"),
             "tip_gap": (tip_gap, "m"),
             "kinematic_valve_lift": (kinematic, "m"),
