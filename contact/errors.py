@@ -72,5 +72,22 @@ class ResultsFileError(ValveTrainError, ValueError):
         return type(self), (self.path, self.problem)
 
 
+class LiftTableError(ParameterError):
+    """A lift-table file cannot be used: missing, empty, not numbers, a NaN, angles that do not increase, ...
+
+    ``path`` names the file, ``problem`` what is wrong (with the line number where there is one).  A
+    :class:`ParameterError`, so the command line treats it as bad input (exit status 2).
+    """
+
+    def __init__(self, path, problem: str):
+        self.path = str(path)
+        self.problem = str(problem)
+        self.field, self.value, self.unit, self.allowed, self.detail = "lift table", self.path, "", "", self.problem
+        ValueError.__init__(self, f"lift table {self.path}: {self.problem}")
+
+    def __reduce__(self):
+        return type(self), (self.path, self.problem)
+
+
 class SolutionFileError(ResultsFileError):
     """An Exudyn solution file is malformed, damaged or does not belong to its results file."""

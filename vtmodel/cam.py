@@ -350,6 +350,41 @@ class LiftTableCam(Cam):
         self.theta_open = float(angle[0])
         self.theta_close = float(angle[-1])
 
+    @classmethod
+    def from_csv(cls, path, *, angle="cam", angle_unit="deg", lift_unit="mm", lift="cam", rocker_ratio=None,
+                 lash=0.0, origin="peak", base_radius=None, tolerance=1e-6, columns=None, delimiter=None):
+        """A cam from a lift-table file (two columns, angle and lift): a :class:`vtmodel.lift_table.TableFitCam`.
+
+        Parameters
+        ----------
+        path : str or Path  A text table (comma, semicolon, tab or space separated; header optional).
+        angle : ``"cam"`` or ``"crank"``  Camshaft or crankshaft angles (crank angles are halved).
+        angle_unit : ``"deg"`` or ``"rad"``
+        lift_unit : ``"mm"``, ``"m"`` or ``"um"``
+        lift : ``"cam"`` or ``"valve"``
+            A valve-lift table is taken through the rocker: cam lift = valve lift / ``rocker_ratio`` + ``lash``
+            [m] on its rows with valve lift > 0; the cam below the lash is made by the blends.
+        rocker_ratio : float  Valve lift / cam lift [-] (valve tables only).
+        lash : float  Valve lash referred to the cam [m] (valve tables only; default 0).
+        origin : ``"peak"`` or ``"table"``
+            ``"peak"`` (default) puts the angle of the largest lift at 0 (the nose), ``"table"`` keeps
+            the table's angles as angles from the nose; the shift is the cam's ``angle_shift`` [rad].
+        base_radius : float, optional  rb [m]: blends and fit are checked free of undercut.
+        tolerance : float  Largest |fit - table| at any table point [m] (default 1 um).
+        columns : pair, optional  Angle and lift columns by index (from 0) or header name.
+        delimiter : str, optional  Field separator (default: detected).
+
+        The fit is a quintic smoothing spline within ``tolerance`` of every point, blended C2 into the base
+        circle at ends whose lift is not zero (:mod:`vtmodel.lift_table`); a table that cannot be followed
+        so, and every defect of the file (missing, empty, not numbers, NaN, angles that do not increase),
+        raises :class:`~contact.errors.LiftTableError` saying why.
+        """
+        from .lift_table import from_csv
+
+        return from_csv(path, angle=angle, angle_unit=angle_unit, lift_unit=lift_unit, lift=lift,
+                        rocker_ratio=rocker_ratio, lash=lash, origin=origin, base_radius=base_radius,
+                        tolerance=tolerance, columns=columns, delimiter=delimiter)
+
     def derivatives(self, theta):
         theta = np.asarray(theta, dtype=float)
         phase = np.multiply.outer(theta, self._k)
