@@ -59,15 +59,17 @@ def build_parser() -> OneLineParser:
     p = sub.add_parser("run", help="run a scenario (coupled EHL, figures and results files)")
     p.add_argument("engine", nargs="?", default=engines.DEFAULT, choices=engines.available(),
                    help=f"engine variant (default {engines.DEFAULT})")
-    p.add_argument("--quick", action="store_true", help="short, coarse run at the highest speed only")
-    p.add_argument("--out", default=None, help="output folder (default output/ENGINE)")
+    p.add_argument("--quick", action="store_true",
+                   help="one speed (the highest), coarser EHL steps: seconds instead of minutes")
+    p.add_argument("--out", default=None, metavar="DIR", help="output folder (default output/ENGINE)")
     p.set_defaults(func=_cmd_run)
     p = sub.add_parser("engines", help="list engine variants")
     p.set_defaults(func=_cmd_engines)
     p = sub.add_parser("kinematics", help="cam kinematics report")
     p.add_argument("engine", nargs="?", default=engines.DEFAULT, choices=engines.available(),
                    help=f"engine variant (default {engines.DEFAULT})")
-    p.add_argument("--rpm", type=float, default=None, help="engine speed [rpm] (default: the engine's own)")
+    p.add_argument("--rpm", type=float, default=None, metavar="RPM",
+                   help="engine (crankshaft) speed [rpm] (default: the engine's own operating point)")
     p.set_defaults(func=_cmd_kinematics)
     for name, text in _DELEGATED_HELP.items():
         sub.add_parser(name, help=f"{text} (see 'valvetrain {name} --help')", add_help=False)

@@ -128,7 +128,14 @@ class TappetParameters:
 
 @dataclass(frozen=True)
 class PushrodParameters:
-    """Pushrod: mass and axial stiffness/damping (end contacts included)."""
+    """Pushrod: mass and axial stiffness/damping (end contacts included).
+
+    Parameters
+    ----------
+    mass : float  Pushrod mass [kg].
+    stiffness : float  Axial stiffness, end contacts in series [N/m].
+    damping : float  Axial damping [N s/m].
+    """
 
     mass: float
     stiffness: float
@@ -209,7 +216,15 @@ class ValveParameters:
 
 @dataclass(frozen=True)
 class ValveSpringParameters:
-    """Valve spring (one third of its mass moves with the valve)."""
+    """Valve spring (one third of its mass moves with the valve).
+
+    Parameters
+    ----------
+    stiffness : float  Spring rate [N/m].
+    preload : float  Force with the valve on its seat [N].
+    mass : float  Spring mass [kg].
+    damping : float  Spring damping [N s/m] (default 2).
+    """
 
     stiffness: float
     preload: float
@@ -225,7 +240,13 @@ class ValveSpringParameters:
 
 @dataclass(frozen=True)
 class SeatParameters:
-    """Valve seat contact (penalty stiffness and damping, no tension)."""
+    """Valve seat contact (penalty stiffness and damping, no tension).
+
+    Parameters
+    ----------
+    stiffness : float  Contact stiffness [N/m].
+    damping : float  Contact damping [N s/m].
+    """
 
     stiffness: float
     damping: float

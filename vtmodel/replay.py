@@ -385,18 +385,27 @@ def view(results, solution_file=None):
     SolutionViewer(mbs, solution, title=f"{results.metadata.get('engine', '')} valve train")
 
 
+def build_parser():
+    """The argument parser of ``valvetrain replay``."""
+    from .cli_errors import OneLineParser
+
+    parser = OneLineParser(prog="valvetrain replay", description=__doc__.split("\n")[0],
+                           epilog="Without --frames the interactive viewer opens (it needs a display).")
+    parser.add_argument("results", metavar="RESULTS.h5",
+                        help="results file (HDF5) of a run with solution_file=; its solution file lies beside it")
+    parser.add_argument("--frames", metavar="DIR", help="render headless PNG frames into this folder (no display)")
+    parser.add_argument("--gif", metavar="FILE", help="with --frames: also write an animated GIF")
+    parser.add_argument("--mp4", metavar="FILE", help="with --frames: also write an MP4 (needs ffmpeg)")
+    parser.add_argument("-n", "--count", type=int, default=48, metavar="COUNT",
+                        help="number of frames over the run (default 48)")
+    return parser
+
+
 def main(argv=None):
     """Command line: ``python -m vtmodel.replay results.h5 [--frames DIR [--gif F] [--mp4 F] [-n N]]``."""
-    from .cli_errors import OneLineParser
     from .results import load_results
 
-    parser = OneLineParser(prog="valvetrain replay", description=__doc__.split("\n")[0])
-    parser.add_argument("results", help="results file (HDF5) of a run with solution_file=")
-    parser.add_argument("--frames", help="render headless PNG frames into this directory")
-    parser.add_argument("--gif", help="also write an animated GIF")
-    parser.add_argument("--mp4", help="also write an MP4 (ffmpeg)")
-    parser.add_argument("-n", "--count", type=int, default=48, help="number of frames")
-    args = parser.parse_args(argv)
+    args = build_parser().parse_args(argv)
     results = load_results(args.results)
     if args.frames:
         paths = render_frames(results, args.frames, frames=args.count, gif=args.gif, mp4=args.mp4)

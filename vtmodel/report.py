@@ -97,15 +97,24 @@ def _stress_maps(results, out_dir, wind_up):
     return [Path(p) for p in written]
 
 
-def main(argv=None) -> int:
-    """Run ``valvetrain report``; returns 0, 2 for bad input (a missing or unreadable file), 1 for a failure."""
-    from .cli_errors import OneLineParser, guarded
+def build_parser():
+    """The argument parser of ``valvetrain report``."""
+    from .cli_errors import OneLineParser
 
     parser = OneLineParser(prog="valvetrain report", description=__doc__.splitlines()[0])
-    parser.add_argument("results", nargs="+", help="results files (.h5) written by a run or a sweep")
-    parser.add_argument("--out", default=None, help="output folder for the figures (default: beside the first file)")
+    parser.add_argument("results", nargs="+", metavar="RESULTS.h5",
+                        help="results files (.h5) written by a run, a scenario or a sweep")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="output folder for the figures (default: 'report' beside the first file)")
     parser.add_argument("--debug", action="store_true", help="print the traceback of an error too")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Run ``valvetrain report``; returns 0, 2 for bad input (a missing or unreadable file), 1 for a failure."""
+    from .cli_errors import guarded
+
+    args = build_parser().parse_args(argv)
     return guarded("report", _report, args, debug=args.debug)
 
 

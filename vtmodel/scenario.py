@@ -102,10 +102,12 @@ def summarise(results) -> RunSummary:
 
 def build_parser(engine: str) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=f"scenarios/{engine}.py", description=f"Run the {engine} scenario.")
-    parser.add_argument("--quick", action="store_true", help="short, coarse run (used by the tests)")
-    parser.add_argument("--out", default=None, help=f"output folder (default output/{engine})")
-    parser.add_argument("--nodes", type=int, default=None, help="nodes of each EHL grid (default 320)")
-    parser.add_argument("--speeds", default=None, help="comma-separated engine speeds [rpm]")
+    parser.add_argument("--quick", action="store_true",
+                        help="one speed (the highest), coarser EHL steps (256 nodes, 0.5 deg): seconds, not minutes")
+    parser.add_argument("--out", default=None, metavar="DIR", help=f"output folder (default output/{engine})")
+    parser.add_argument("--nodes", type=int, default=None, metavar="N", help="nodes of each EHL grid (default 320)")
+    parser.add_argument("--speeds", default=None, metavar="RPM,RPM,...",
+                        help="comma-separated engine speeds [rpm] (default: the scenario's own)")
     return parser
 
 

@@ -63,6 +63,7 @@ from contact import validation as check
 from contact.errors import ParameterError
 
 from .atomic import atomic_write_bytes
+from .main_guard import check_main_guard
 from .sweep_cases import (  # noqa: F401 (re-exported: the public names of vtmodel.sweep)
     CASES_DIR,
     CONTACT_PROVIDERS,
@@ -382,6 +383,7 @@ def open_client(scheduler=None, *, n_workers: int | None = None, timeout: float 
         yield scheduler
         return
     if scheduler is None:
+        check_main_guard()  # spawned workers import the main script again: it needs the __main__ guard
         workers = n_workers if n_workers is not None else (os.cpu_count() or 1)
         workers = int(check.in_range("n_workers", workers, "-", 1, 1024))
         with LocalCluster(n_workers=workers, **LOCAL_CLUSTER_OPTIONS) as cluster, Client(cluster) as client:
@@ -446,6 +448,8 @@ def run_sweep(cases: Sequence[Case], results_dir, *, simulate: Callable | None =
     once at the end; after a kill it is rebuilt from the case records on the next run.
     """
     started = time.perf_counter()
+    if scheduler is None:
+        check_main_guard()  # before the folder and its lock are made
     results_dir = Path(results_dir)
     if results_dir.exists() and not results_dir.is_dir():
         raise ParameterError("results_dir", str(results_dir), "", "a folder (this is a file)")

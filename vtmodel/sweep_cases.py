@@ -239,6 +239,29 @@ def parameter_paths(params) -> tuple:
     return tuple(sorted(paths))
 
 
+def parameter_unit(params, path: str) -> str:
+    """The unit of a dotted parameter path, from its dataclass's docstring (``name : type ... [unit]``); "" if
+    the field states none (names, flags, cam laws)."""
+    import inspect
+    import re
+
+    owner = params
+    *parents, name = path.split(".")
+    for part in parents:
+        owner = getattr(owner, part)
+    lines = (inspect.getdoc(type(owner)) or "").splitlines()
+    for index, line in enumerate(lines):
+        if re.match(rf"^{re.escape(name)}\s*:", line):
+            text = [line]
+            for follow in lines[index + 1:]:
+                if not follow.startswith((" ", "\t")) or not follow.strip():
+                    break
+                text.append(follow)
+            found = re.search(r"\[([^\]]+)\]", " ".join(text))
+            return found.group(1) if found else ""
+    return ""
+
+
 def _unknown_path(path: str, params, detail: str = "") -> ParameterError:
     known = parameter_paths(params)
     close = difflib.get_close_matches(path, known, n=4, cutoff=0.5)

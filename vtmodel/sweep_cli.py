@@ -25,7 +25,7 @@ from pathlib import Path
 from contact import validation as check
 from contact.errors import ParameterError
 
-from . import sweep, sweep_analysis
+from . import sweep, sweep_analysis, sweep_cases
 from .cli_errors import OneLineParser, check_output_folder, guarded
 
 MAX_SPEEDS = 100_000
@@ -74,21 +74,24 @@ def build_parser() -> OneLineParser:
         prog="valvetrain sweep", description="Engine-speed x design sweeps on Dask, resumable, with progress.",
         epilog="Results: OUT/index.json and OUT/cases/<key>.{h5,json}; figures in OUT/plots.")
     parser.add_argument("scenario", help="engine variant (valvetrain engines) or module:function")
-    parser.add_argument("--speeds", help="engine speeds [rpm]: START:STOP:STEP (inclusive), A,B,C or A (required)")
+    parser.add_argument("--speeds", metavar="RPM",
+                        help="engine speeds [rpm]: START:STOP:STEP (inclusive), A,B,C or A (required)")
     parser.add_argument("--list-paths", action="store_true",
-                        help="print the dotted parameter paths that --set and --grid accept, with values, and exit")
+                        help="print the dotted parameter paths that --set and --grid accept, with values and "
+                             "SI units, and exit")
     parser.add_argument("--contact", default="hertz", choices=sweep.CONTACTS, help="cam-tappet contact model")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
                         help="design change for every case, e.g. spring.preload=60 [SI]; repeatable")
     parser.add_argument("--grid", action="append", default=[], metavar="PATH=V1,V2,...",
                         help="design axis; several --grid make a full factorial grid")
-    parser.add_argument("--revolutions", type=int, default=None, help="camshaft revolutions per case")
+    parser.add_argument("--revolutions", type=int, default=None, metavar="N",
+                        help="camshaft revolutions per case (default: the simulate function's own)")
     parser.add_argument("--setting", action="append", default=[], metavar="NAME=VALUE",
                         help="further keyword argument of simulate (JSON value); repeatable")
     parser.add_argument("--simulate", default=None, metavar="MODULE:FUNCTION",
                         help="another simulate function with vtmodel.simulate's signature (e.g. a surrogate model); "
                              "it must be importable on every worker")
-    parser.add_argument("--out", default=None, help="results folder (default output/sweep_<scenario>)")
+    parser.add_argument("--out", default=None, metavar="DIR", help="results folder (default output/sweep_<scenario>)")
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", default=None, metavar="ADDRESS",
                        help="existing Dask scheduler, e.g. tcp://host:8786 (default: a local cluster)")
@@ -103,11 +106,13 @@ def build_parser() -> OneLineParser:
     parser.add_argument("--no-plots", action="store_true", help="write no figures")
     parser.add_argument("--float-onset", action="store_true",
                         help="then bisect the valve jump / float onset between the lowest and highest speed")
-    parser.add_argument("--tolerance", type=float, default=10.0, help="float-onset bracket width [rpm]")
+    parser.add_argument("--tolerance", type=float, default=10.0, metavar="RPM",
+                        help="float-onset bracket width [rpm] (default 10)")
     parser.add_argument("--kinds", default=",".join(sweep_analysis.FLOAT_KINDS),
                         help="event kinds that count as separation, comma separated")
     parser.add_argument("--min-gap", type=float, default=sweep_analysis.FLOAT_MIN_GAP,
-                        help="smallest separation gap that counts as jump / float [m]")
+                        help=f"smallest separation gap that counts as jump / float [m] "
+                             f"(default {sweep_analysis.FLOAT_MIN_GAP:g})")
     parser.add_argument("--debug", action="store_true", help="print the traceback of an error too")
     return parser
 
@@ -155,7 +160,10 @@ def _run(args) -> int:
             value = params
             for name in path.split("."):
                 value = getattr(value, name)
-            print(f"{path} = {value!r}"[:160])
+            unit = sweep_cases.parameter_unit(params, path)
+            text = f"{value!r}"
+            text = text if len(text) <= 120 else text[:117] + "..."
+            print(f"{path} = {text}" + (f" [{unit}]" if unit else ""))
         return 0
     if args.speeds is None:
         raise ParameterError("--speeds", None, "rpm", "START:STOP:STEP, A,B,C or A")

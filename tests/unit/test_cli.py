@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from contact.errors import ContactSolverError, ParameterError, SimulationError
+from contact.errors import ContactSolverError, ParameterError, ResultsFileError, SimulationError
 from vtmodel import cli, cli_errors, report, sweep_cli
 from vtmodel.results import REQUIRED, Results
 
@@ -84,7 +84,7 @@ def test_report_of_a_missing_file_a_folder_or_a_foreign_file(capsys, tmp_path):
     text.write_text("not HDF5\n")
     assert cli.main(["report", str(text)]) == 2
     assert "notes.h5" in one_error_line(capsys, "report")
-    with pytest.raises(ParameterError, match="results file"):
+    with pytest.raises(ResultsFileError, match="notes.h5: is not an HDF5 file"):
         report.read_results(text)
 
 
