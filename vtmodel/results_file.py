@@ -55,6 +55,8 @@ MAX_COMPRESSION_RATIO = 1100.0
 """Largest decompressed/stored size ratio accepted for a compressed dataset [-] (deflate reaches ~1032 at most)."""
 NUMERIC_KINDS = "fiub"
 EVENT_KEYS = ("kind", "start_angle", "end_angle", "start_time", "end_time", "max_gap", "ended")
+OPTIONAL_EVENT_KEYS = ("valve_state",)
+"""Event keys a file may lack (written since the separation taxonomy; older files load with the default)."""
 
 
 def header_digest(metadata_json: str, order_json: str, events_json: str, units: dict, field_units: dict) -> str:
@@ -95,7 +97,7 @@ def write_results_file(path, *, metadata_json: str, channels: dict, units: dict,
             group = handle.create_group("events")
             group.attrs["json"] = events_json
             group.attrs["description"] = ("separation events: kind, start/end cam angle [rad], start/end time [s], "
-                                          "max_gap [m], ended")
+                                          "max_gap [m], ended, valve_state")
             handle.attrs["header_sha256"] = header_digest(metadata_json, order_json, events_json, units,
                                                           field_units)
 
@@ -308,8 +310,10 @@ class _Reader:
         events_group = self.group("events")
         events, events_json = self.json_attr(events_group, "json", "group 'events'", list)
         for index, item in enumerate(events):
-            if not isinstance(item, dict) or sorted(item) != sorted(EVENT_KEYS):
-                self.fail(f"event {index} is not an object with the keys {', '.join(EVENT_KEYS)}")
+            if (not isinstance(item, dict) or not set(EVENT_KEYS) <= set(item)
+                    or not set(item) <= set(EVENT_KEYS + OPTIONAL_EVENT_KEYS)):
+                self.fail(f"event {index} is not an object with the keys {', '.join(EVENT_KEYS)} "
+                          f"(and optionally {', '.join(OPTIONAL_EVENT_KEYS)})")
         fields, field_units = {}, {}
         fields_group = self.group("fields", required=False)
         if fields_group is not None:

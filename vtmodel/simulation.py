@@ -50,12 +50,21 @@ import numpy as np
 
 from contact import validation as check
 from contact.errors import ParameterError, SimulationError
+from contact.threads import limits_blas_threads
 
 from . import simulate_checks as checks
 from .cam import derived
 from .chain import CamDrive, add_chain_to_exudyn, build_chain_model, cam_table
 from .contact_laws import ContactContext, make_contact_law
-from .results import Results, detect_events
+from .results import Results
+from .separations import (
+    DEFAULT_THRESHOLDS,
+    SeparationThresholds,
+    detect_events,
+    kinematic_valve_lift,
+    quasi_static_jump_onset,
+    rest_film_gap,
+)
 from .solution_file import SolutionTarget, new_run_id
 
 INTEGRATORS = ("dopri5", "rk44", "generalized_alpha")
@@ -64,18 +73,19 @@ DEFAULT_STEP_ANGLE = math.radians(1.0)
 DEFAULT_OUTPUT_ANGLE = math.radians(0.1)
 STABILITY_FRACTION = 0.15
 STABILITY_FRACTION_ADAPTIVE = 2.0
-SEPARATION_THRESHOLD = 1.0e-6
-FLOAT_THRESHOLD = 0.15e-3
+SEPARATION_THRESHOLD = DEFAULT_THRESHOLDS.gap
+FLOAT_THRESHOLD = DEFAULT_THRESHOLDS.float_lead
 CAM_DRIVE_TOLERANCE = 1.0e-8
 """Largest allowed deviation of the driven cam coordinate from the cam lift [m] (10 nm; 10x that for the
 second-order fixed-step integrators)."""
 
 
+@limits_blas_threads
 def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=None, contact_options=None,
              integrator="dopri5", step_angle=None, output_angle=None, start_angle=-math.pi, tolerance=1e-7,
              solution_file=None, separation_threshold=SEPARATION_THRESHOLD, float_threshold=FLOAT_THRESHOLD,
              initial_coordinates=None,
-             initial_velocities=None, gravity=9.81, exudyn_settings=None, max_steps=None,
+             initial_velocities=None, gravity=9.81, bore_damping=None, exudyn_settings=None, max_steps=None,
              symbolic_cam=None, step_fraction=None, verbose=False) -> Results:
     """Simulate the valve train over whole or partial camshaft revolutions.
 
@@ -114,16 +124,20 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
         Write Exudyn's solution file there (for :mod:`vtmodel.replay`), atomically once the run has
         succeeded, with the run id in its header (:mod:`vtmodel.solution_file`).
     separation_threshold : float
-        Gap that counts as a separation in the event detection [m] (default 1 um).
+        Gap that counts as a separation in the event detection [m] (default 1 um; kinds and
+        definitions: :mod:`vtmodel.separations`).
     float_threshold : float
-        Lead of the valve over its cam-given path r (s - lash) that counts as valve float [m]
-        (default 0.15 mm, 2.5 % of the default lift; smaller leads are impact rebounds of the
-        chain, reported as ``tip_bounce``).
+        Lead of the valve over its kinematic lift that counts as valve float [m] (default 0.15 mm,
+        2.5 % of the default lift; :class:`vtmodel.separations.SeparationThresholds`, whose other
+        fields keep their defaults).
     initial_coordinates, initial_velocities : array_like, optional
         Referred chain coordinates [m] / velocities [m/s] at t = 0 (default: at rest).
     gravity : float
         Gravitational acceleration [m/s^2] on the chain masses (orientation: see
         :func:`vtmodel.chain.build_chain_model`); 0 neglects the weights.
+    bore_damping : float, optional
+        Viscous coefficient of the oil in the tappet bore [N s/m] (default: Petroff's estimate,
+        :func:`vtmodel.chain.build_chain_model`); 0 removes it.
     exudyn_settings : dict, optional
         Overrides of Exudyn's ``SimulationSettings.timeIntegration`` by dotted name, e.g.
         ``{"minimumStepSize": 1e-8, "discontinuous.iterationTolerance": 1.0}`` (to reproduce
@@ -180,7 +194,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                                  f"the chain starts at rest; the lift there is {start_lift:.3g} m "
                                  "(or give initial_coordinates)")
     omega = params.operating_point.cam_speed
-    model = build_chain_model(params, check.non_negative("gravity", gravity, "m/s^2"))
+    model = build_chain_model(params, check.non_negative("gravity", gravity, "m/s^2"), bore_damping)
     initial_coordinates = checks.check_chain_vector("initial_coordinates", initial_coordinates, model.size, "m")
     initial_velocities = checks.check_chain_vector("initial_velocities", initial_velocities, model.size, "m/s")
     table = cam_table(params.cam.law)
@@ -285,6 +299,7 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
             "statistics": statistics,
             "separation_threshold": separation_threshold,
             "float_threshold": float_threshold,
+            "quasi_static_jump_onset_rpm": quasi_static_jump_onset(params, gravity),
             "parameters": params.to_dict(),
             "chain": {**_chain_description(model),
                       "cam_coordinate": model.size if chain.cam_node is not None else None,
@@ -513,8 +528,8 @@ class _Recorder:
         rb = model.base_radius
         approach = s - model.cam_clearance - q[:, model.tappet]
         tip_gap = -model.contact_closure(tip, q.T) * tip.scale
-        lash = params.valve.lash
-        kinematic = model.ratio * (s - lash)
+        kinematic = kinematic_valve_lift(s, model.ratio, params.valve.lash, params.lash_location)
+        rest_gap = rest_film_gap(self.law, model, self.drive.cam_speed, s, d2s, kinematic)
         more = {
             "cam_contact_force": (normal, "N"), "cam_friction_force": (friction, "N"),
             "tip_contact_force": (tip_force, "N"), "seat_force": (seat_force, "N"),
@@ -527,6 +542,7 @@ class _Recorder:
             "cam_approach": (approach, "m"),
             "tip_gap": (tip_gap, "m"),
             "kinematic_valve_lift": (kinematic, "m"),
+            "cam_rest_gap": (rest_gap, "m"),
             "contact_offset": (ds, "m"),
         }
         for name, (values, unit) in more.items():
@@ -540,15 +556,20 @@ class _Recorder:
                     raise ParameterError("contact law result channel", name, "", "a name not used by the chain")
                 channels[name] = extra[:, column]
                 units[name] = unit
-        events = detect_events(time, theta, -approach, tip_gap, channels["valve_lift"], kinematic, threshold,
-                               float_threshold,
-                               cam_engaged=s > model.cam_clearance if model.cam_clearance > 0 else None)
+        thresholds = SeparationThresholds(gap=threshold, float_lead=float_threshold)
+        events = detect_events(time, theta, -approach - rest_gap, tip_gap, channels["valve_lift"], kinematic,
+                               thresholds, cam_engaged=s > model.cam_clearance if model.cam_clearance > 0 else None,
+                               lash_at_cam=model.cam_clearance > 0)
         metadata = dict(metadata)
-        metadata["events_note"] = (f"separations with gaps > {threshold:g} m; cam_tappet_jump: tappet above the "
-                                   f"cam; valve_float: valve ahead of r (s - lash) by > {float_threshold:g} m; "
-                                   "tip_bounce: valve off its driver while off the seat and not floating; "
-                                   "seat_bounce: "
-                                   "valve off the seat while the cam does not lift it")
+        metadata["separation_thresholds"] = {"gap": thresholds.gap, "float_lead": thresholds.float_lead,
+                                             "takeup_angle": thresholds.takeup_angle}
+        metadata["events_note"] = (
+            f"separations with gaps > {threshold:g} m (docs/separations.md, vtmodel.separations): follower_jump "
+            "(cam and tappet apart beyond the rest film, valve off its seat), valve_float (valve ahead of its "
+            f"kinematic lift by > {float_threshold:g} m), valve_bounce (off the seat again while the cam does not "
+            f"lift it), lash_takeup_bounce (a separation starting within {math.degrees(thresholds.takeup_angle):g} "
+            "deg after the lash closes), base_circle_hop (cam and tappet apart, valve seated), tip_separation "
+            "(valve off its driver while off the seat otherwise); seating velocities are negative (closing)")
         return Results(channels, units, events, metadata)
 
 
