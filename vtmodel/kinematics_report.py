@@ -64,7 +64,7 @@ def kinematics_summary(params: EngineParameters, samples: int = 7201) -> Kinemat
 
 
 def plot_kinematics(params: EngineParameters, out_dir, speeds_rpm=None) -> list[Path]:
-    """Write cam lift (Fig. 6) and entrainment speed (Fig. 7) figures; returns the paths."""
+    """Write cam lift with s' and s'' (Fig. 6) and entrainment speed (Fig. 7) figures; returns the paths."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -76,11 +76,17 @@ def plot_kinematics(params: EngineParameters, out_dir, speeds_rpm=None) -> list[
     rb = params.cam.base_radius
     speeds_rpm = speeds_rpm or [params.operating_point.engine_speed_rpm]
     paths = []
-    kin = flat_follower_kinematics(params.cam.law, theta, rb, 1.0)
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot(np.degrees(theta), kin.lift * 1e3)
-    ax.set(xlabel="cam angle from nose [deg]", ylabel="cam lift [mm]", title=f"{params.name}: cam lift")
-    ax.grid(True, alpha=0.3)
+    s, ds, d2s = params.cam.law.derivatives(theta)  # the law itself: s [m], s' [m/rad], s'' [m/rad^2]
+    per_deg = math.pi / 180.0
+    fig, axes = plt.subplots(3, 1, figsize=(6, 7.0), sharex=True)
+    for ax, values, label in zip(axes, (s * 1e3, ds * 1e3 * per_deg, d2s * 1e3 * per_deg**2),
+                                 ("cam lift s [mm]", "s' [mm/deg]", "s'' [mm/deg$^2$]"), strict=True):
+        ax.plot(np.degrees(theta), values)
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(f"{params.name}: cam lift and its derivatives (base radius {rb * 1e3:.1f} mm)")
+    axes[-1].set_xlabel("cam angle from nose [deg]")
     fig.tight_layout()
     paths.append(out_dir / "cam_lift.png")
     fig.savefig(paths[-1], dpi=120)

@@ -109,24 +109,20 @@ def friction_coefficient_figure(results, path, window_deg=75.0) -> Path:
     return _save(fig, path)
 
 
-def film_over_cycle_figure(results, path, window_deg=75.0) -> Path:
-    """Minimum and central film thickness and peak pressure over the cam event."""
-    plt = _pyplot()
-    cycle = _Cycle(results)
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.2), sharex=True)
-    active = cycle.active()
-    central = np.where(active, cycle("film_thickness_central"), np.nan)  # gaps where the EHL did not run
-    minimum = np.where(active, cycle("film_thickness_min"), np.nan)
-    ax1.plot(cycle.deg, central * 1e6, label="central")
-    ax1.plot(cycle.deg, minimum * 1e6, label="minimum")
-    ax1.set(ylabel="film [um]", title=f"Film and pressure, {_engine_rpm(results):.0f} rpm")
-    ax1.legend()
-    ax1.grid(True, alpha=0.3)
-    ax2.plot(cycle.deg, cycle("pressure_max") / 1e9)
-    ax2.set(xlabel="cam angle from nose [deg]", ylabel="peak pressure [GPa]")
-    ax2.grid(True, alpha=0.3)
-    ax2.set_xlim(-window_deg, window_deg)
-    return _save(fig, path)
+def film_over_cycle_figure(results, path, window_deg=80.0) -> Path:
+    """Minimum and central film [nm, log scale], lambda with its regime bands and the peak pressure over the cam
+    event, on the loaded EHL samples only (:func:`vtmodel.standard_figures.film_and_lambda_figure`)."""
+    from .standard_figures import film_and_lambda_figure
+
+    return _save_figure(film_and_lambda_figure(results, window_deg), path)
+
+
+def _save_figure(fig, path) -> Path:
+    """Save a Figure built without pyplot (``vtmodel.standard_figures``)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    return path
 
 
 def reversal_sequence_figure(results, path, reversal_angle, span_deg=6.0, count=6) -> Path:
@@ -149,19 +145,22 @@ def reversal_sequence_figure(results, path, reversal_angle, span_deg=6.0, count=
     for i in picks:
         label = f"{_deg_in_cycle(angles[i]):+.2f} deg"
         axes[0].plot(x, np.asarray(fields["pressure"][i]) / 1e9, label=label)
-        axes[1].plot(x, np.asarray(fields["film"][i]) * 1e6, label=label)
+        axes[1].plot(x, np.asarray(fields["film"][i]) * 1e9, label=label)
         axes[2].plot(x, (np.asarray(fields["tau_viscous"][i]) + np.asarray(fields["tau_boundary"][i])) / 1e6,
                      label=label)
-    loaded = np.flatnonzero(np.max(np.asarray(fields["pressure"])[picks], axis=0) > 0.01 * max(
-        float(np.max(np.asarray(fields["pressure"])[picks])), 1e-30))
-    if loaded.size:
+    pressure = np.asarray(fields["pressure"])[picks]
+    loaded = np.flatnonzero(np.max(pressure, axis=0) > 0.05 * max(float(np.max(pressure)), 1e-30))
+    if loaded.size:  # zoom on the conjunction: x over the loaded zone, the film over its values there
         centre, half = 0.5 * (x[loaded[0]] + x[loaded[-1]]), 0.75 * (x[loaded[-1]] - x[loaded[0]]) + 1e-6
         axes[2].set_xlim(centre - half, centre + half)
-        zone = (x >= centre - half) & (x <= centre + half)
-        film_top = max(float(np.max(np.asarray(fields["film"])[picks][:, zone])), 1e-12) * 1e6
-        axes[1].set_ylim(min(0.0, float(np.min(np.asarray(fields["film"])[picks][:, zone])) * 1e6), film_top)
-    axes[0].set(ylabel="pressure [GPa]", title="Through the inlet reversal")
-    axes[1].set(ylabel="film [um]")
+        films = np.asarray(fields["film"])[picks] * 1e9
+        core = pressure >= 0.5 * pressure.max(axis=1, keepdims=True)  # each step's conjunction (p >= p_max / 2)
+        high = float(np.max(np.where(core, films, -np.inf)))
+        low = float(np.min(np.where(core, films, np.inf)))
+        axes[1].set_ylim(min(0.0, 1.3 * low), 2.5 * high)
+    axes[0].set(ylabel="pressure [GPa]", title=f"Through the inlet reversal at {math.degrees(reversal_angle):+.1f} "
+                                                f"deg cam, {_engine_rpm(results):.0f} rpm")
+    axes[1].set(ylabel="film [nm]\n(zoom: the conjunctions)")
     axes[2].set(ylabel="total shear [MPa]", xlabel="x [mm]")
     for ax in axes:
         ax.grid(True, alpha=0.3)
@@ -170,40 +169,59 @@ def reversal_sequence_figure(results, path, reversal_angle, span_deg=6.0, count=
 
 
 def squeeze_cave_figure(results, path, reversal_angle, span_deg=10.0) -> Path:
-    """Squeeze-cave depth, squeeze velocity dh/dt and cave position through a reversal (paper Fig. 11)."""
+    """Squeeze-cave depth, squeeze velocity dh/dt and cave position through a reversal (paper Fig. 11).
+
+    Drawn at the EHL steps (the channels hold their value in between), on the loaded EHL samples; the cave
+    depth and position only where a cave exists (depth > 0).
+    """
+    from .standard_figures import held_steps
+
     plt = _pyplot()
     cycle = _Cycle(results)
-    near = np.abs(cycle.deg - math.degrees(reversal_angle)) <= span_deg
+    loaded = np.asarray(results.loaded_mask())[cycle._mask][cycle._order] if hasattr(results, "loaded_mask") \
+        else cycle.active()
+    near = (np.abs(cycle.deg - math.degrees(reversal_angle)) <= span_deg) & loaded
     d = cycle.deg[near]
+    depth = cycle("cave_depth")[near]
+    cave = depth > 0.0
+    steps = cycle("film_thickness_min")[near]  # changes at every EHL step
     fig, axes = plt.subplots(3, 1, figsize=(6.5, 7.0), sharex=True)
-    axes[0].plot(d, cycle("cave_depth")[near] * 1e9)
-    axes[0].set(ylabel="cave depth [nm]", title="Squeeze cave through the inlet reversal")
-    axes[1].plot(d, cycle("squeeze_velocity_central")[near] * 1e3)
+    axes[0].plot(*held_steps(d, np.where(cave, depth * 1e9, np.nan), steps), ".-", ms=3)
+    axes[0].set(ylabel="cave depth [nm]", title=f"Squeeze cave through the inlet reversal, "
+                                                 f"{_engine_rpm(results):.0f} rpm" + ("" if cave.any() else
+                                                                                     " (no cave)"))
+    axes[1].plot(*held_steps(d, cycle("squeeze_velocity_central")[near] * 1e3, steps), ".-", ms=3)
     axes[1].axhline(0.0, color="k", lw=0.6)
     axes[1].set(ylabel="dh/dt at centre [mm/s]")
-    axes[2].plot(d, cycle("cave_position")[near] * 1e3)
-    axes[2].set(ylabel="cave position [mm]", xlabel="cam angle from nose [deg]")
+    axes[2].plot(*held_steps(d, np.where(cave, cycle("cave_position")[near] * 1e6, np.nan), steps), ".-", ms=4)
+    axes[2].set(ylabel="cave position [um]", xlabel="cam angle from nose [deg]")
     for ax in axes:
         ax.axvline(math.degrees(reversal_angle), color="k", lw=0.6, ls="--")
         ax.grid(True, alpha=0.3)
+    axes[-1].set_xlim(math.degrees(reversal_angle) - span_deg, math.degrees(reversal_angle) + span_deg)
     return _save(fig, path)
 
 
 def valve_motion_figure(results, path) -> Path:
-    """Cam lift, tappet and valve lift and the contact forces over the last revolution."""
+    """Cam and tappet lift, valve and kinematic valve lift (r s - lash), and the contact forces."""
     plt = _pyplot()
     cycle = _Cycle(results)
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True)
-    ax1.plot(cycle.deg, cycle("cam_lift") * 1e3, label="cam lift")
+    fig, (ax1, ax2, ax3) = plt.subplots(3, 1, figsize=(6.5, 7.5), sharex=True)
+    ax1.plot(cycle.deg, cycle("cam_lift") * 1e3, label="cam lift s")
     ax1.plot(cycle.deg, cycle("tappet_lift") * 1e3, "--", label="tappet")
-    ax1.plot(cycle.deg, cycle("valve_lift") * 1e3, label="valve")
-    ax1.set(ylabel="lift [mm]", title=f"Valve train, {_engine_rpm(results):.0f} rpm")
+    ax1.set(ylabel="lift at the cam [mm]", title=f"Valve train, {_engine_rpm(results):.0f} rpm")
     ax1.legend()
-    ax1.grid(True, alpha=0.3)
-    ax2.plot(cycle.deg, cycle("cam_contact_force"), label="cam-tappet")
-    ax2.plot(cycle.deg, cycle("seat_force"), label="valve seat")
-    ax2.set(xlabel="cam angle from nose [deg]", ylabel="force [N]")
+    ax2.plot(cycle.deg, cycle("valve_lift") * 1e3, label="valve")
+    if "kinematic_valve_lift" in getattr(results, "channel_names", ()):
+        ax2.plot(cycle.deg, np.maximum(cycle("kinematic_valve_lift"), 0.0) * 1e3, "--", color="k", lw=0.9,
+                 label="kinematic valve lift")
+    ax2.set(ylabel="lift at the valve [mm]")
     ax2.legend()
-    ax2.grid(True, alpha=0.3)
-    ax2.set_xlim(-100, 100)
+    ax3.plot(cycle.deg, cycle("cam_contact_force"), label="cam-tappet")
+    ax3.plot(cycle.deg, cycle("seat_force"), label="valve seat")
+    ax3.set(xlabel="cam angle from nose [deg]", ylabel="force [N]")
+    ax3.legend()
+    for ax in (ax1, ax2, ax3):
+        ax.grid(True, alpha=0.3)
+    ax3.set_xlim(-100, 100)
     return _save(fig, path)

@@ -81,20 +81,10 @@ def make_report(paths, out_dir) -> list[Path]:
         fields = getattr(main, "fields", None)
         if fields:
             files.append(plots.reversal_sequence_figure(main, out_dir / "reversal_sequence.png", wind_up))
-            files.extend(_stress_maps(main, out_dir, wind_up))
+    from .standard_figures import write_standard_figures
+
+    files.extend(write_standard_figures(main, out_dir))  # Fig. 10 stress maps (MPa, um) among them
     return files
-
-
-def _stress_maps(results, out_dir, wind_up):
-    """Fig. 10 style maps at the stored fields nearest to the wind-up reversal and the nose."""
-    from .stress_plots import write_stress_maps
-
-    fields = results.fields
-    angles = wrapped_angle(fields["cam_angle"])
-    picks = sorted({int(np.argmin(np.abs(angles - target))) for target in (wind_up + math.radians(1.0), 0.0)})
-    tau = np.asarray(fields["tau_viscous"]) + np.asarray(fields["tau_boundary"])
-    written = write_stress_maps(np.asarray(fields["x"]), np.asarray(fields["pressure"]), tau, angles, picks, out_dir)
-    return [Path(p) for p in written]
 
 
 def build_parser():

@@ -194,6 +194,10 @@ def run_scenario(engine: str, speeds_rpm, *, quick: bool = False, out_dir=None, 
     if getattr(main, "fields", None):
         files.append(str(reversal_sequence_figure(main, out_dir / "reversal_sequence.png", wind_up)))
     files.append(str(squeeze_cave_figure(main, out_dir / "squeeze_cave.png", wind_up)))
+    from .standard_figures import write_standard_figures
+
+    reversals = [float(a) for a in reversal_angles(params.cam.law, params.cam.base_radius)]
+    files.extend(str(f) for f in write_standard_figures(main, out_dir, reversals=reversals))
     return {"lines": lines, "files": files, "results": all_results, "summaries": summaries,
             "out_dir": str(out_dir)}
 

@@ -45,7 +45,7 @@ def _equivalent_half_width(x, p):
 
 
 def stress_map_figure(x, p, tau, x_map=None, depths=None, *, half_width=None, poisson_ratio=0.3,
-                      title=None, tolerance=1e-3):
+                      title=None, tolerance=1e-3, physical=False):
     """tau1 and tau_xy maps under one EHL field, without and with the surface shear.
 
     Parameters
@@ -64,6 +64,9 @@ def stress_map_figure(x, p, tau, x_map=None, depths=None, *, half_width=None, po
         Figure title.
     tolerance : float, optional
         Accuracy of the harmonic method (fraction of p_max) [-].
+    physical : bool, optional
+        False (default): x and depth over b, stresses over p_max (the paper's Fig. 10); True: x and depth
+        in um, stresses in MPa.
 
     Returns
     -------
@@ -81,33 +84,42 @@ def stress_map_figure(x, p, tau, x_map=None, depths=None, *, half_width=None, po
     fig = Figure(figsize=(10.0, 8.5), layout="constrained")
     FigureCanvasAgg(fig)
     grid = fig.add_gridspec(3, 2, height_ratios=[0.55, 1.0, 1.0])
-    xs = np.asarray(x, dtype=float) / b
+    if physical:  # lengths in um, stresses in MPa
+        length, stress, x_label, y_label, suffix, load_label = 1e-6, 1e6, "x [um]", "depth y [um]", " [MPa]", \
+            "surface load [MPa]"
+    else:
+        length, stress, x_label, y_label, suffix, load_label = b, p_max, "x / b [-]", "depth y / b [-]", \
+            " / p_max", "surface load [-]"
+    xs = np.asarray(x, dtype=float) / length
     for col, label in enumerate(("pressure only", "pressure + shear")):
         ax = fig.add_subplot(grid[0, col])
-        ax.plot(xs, np.asarray(p) / p_max, color="k", label="p / p_max")
+        ax.plot(xs, np.asarray(p) / stress, color="k", label="p" + ("" if physical else " / p_max"))
         if col == 1 and tau is not None:
-            ax.plot(xs, np.asarray(tau) / p_max, color="tab:red", label="tau / p_max")
-        ax.set_xlim(x_map[0] / b, x_map[-1] / b)
+            ax.plot(xs, np.asarray(tau) / stress, color="tab:red", label="tau" + ("" if physical else " / p_max"))
+        ax.set_xlim(x_map[0] / length, x_map[-1] / length)
         ax.set_title(label)
-        ax.set_ylabel("surface load [-]")
+        ax.set_ylabel(load_label)
         ax.legend(loc="upper left", fontsize="small")
-    extent = (x_map[0] / b, x_map[-1] / b, depths[-1] / b, depths[0] / b)
-    rows = (("tau1", "tau1 / p_max", "viridis", False), ("tau_xy", "tau_xy / p_max", "RdBu_r", True))
+    extent = (x_map[0] / length, x_map[-1] / length, depths[-1] / length, depths[0] / length)
+    rows = (("tau1", "tau1", "viridis", False), ("tau_xy", "tau_xy", "RdBu_r", True))
     for row, (name, label, cmap, symmetric) in enumerate(rows, start=1):
-        values = [getattr(m, name) / p_max for m in (dry, wet)]
+        values = [getattr(m, name) / stress for m in (dry, wet)]
         vmax = max(float(np.abs(v).max()) for v in values)
         vmin = -vmax if symmetric else 0.0
         for col, (v, maps) in enumerate(zip(values, (dry, wet), strict=True)):
             ax = fig.add_subplot(grid[row, col])
             image = ax.imshow(v, extent=extent, aspect="auto", cmap=cmap, vmin=vmin, vmax=vmax,
                               interpolation="bilinear")
-            ax.contour(maps.x / b, maps.depth / b, v, levels=8, colors="k", linewidths=0.4)
+            ax.contour(maps.x / length, maps.depth / length, v, levels=8, colors="k", linewidths=0.4)
             j, i = np.unravel_index(int(np.argmax(np.abs(v))), v.shape)
-            ax.plot(maps.x[i] / b, maps.depth[j] / b, marker="x", color="w", markersize=8)
-            ax.set_xlabel("x / b [-]")
-            ax.set_ylabel("depth y / b [-]")
-            ax.set_title(f"{label}: max |.| = {np.abs(v).max():.3f}", fontsize="small")
-            fig.colorbar(image, ax=ax, shrink=0.9)
+            ax.plot(maps.x[i] / length, maps.depth[j] / length, marker="x", color="w", markersize=8)
+            ax.set_xlabel(x_label)
+            ax.set_ylabel(y_label)
+            peak = f"{np.abs(v).max():.0f} MPa" if physical else f"{np.abs(v).max():.3f}"
+            where = f" at depth {maps.depth[j] * 1e6:.1f} um" if physical else ""
+            ax.set_title(f"{label}{suffix}: max |.| = {peak}{where}", fontsize="small")
+            colorbar = fig.colorbar(image, ax=ax, shrink=0.9)
+            colorbar.set_label(label + suffix)
     fig.suptitle(title or f"Subsurface stress (b = {b * 1e6:.1f} um, p_max = {p_max / 1e6:.0f} MPa)")
     return fig
 
