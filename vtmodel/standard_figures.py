@@ -335,11 +335,12 @@ def valve_timing_figure(results, thresholds=TIMING_THRESHOLDS):
     peak = timing[-1]
     ax.plot([peak["peak"]], [peak["lift"] * 1e3], "v", color="k", ms=6)
     lines.append(f"peak {peak['lift'] * 1e3:.2f} mm at {peak['peak']:+.1f} crank deg")
+    if any(abs(t - 0.15e-3) < 1e-9 for t in thresholds):
+        lines.append("(0.15 mm valve lift: lash + 0.15 mm at the follower, SAE J604)")
     ax.text(0.01, 0.98, "\n".join(lines), transform=ax.transAxes, va="top", fontsize=8,
             bbox={"facecolor": "white", "alpha": 0.85, "lw": 0})
     ax.set(xlabel="crank angle from peak cam lift [deg]  (crank deg = 2 x cam deg)", ylabel="valve lift [mm]",
-           xlim=(-220.0, 220.0), title=f"Valve timing, {rpm_of(results):.0f} rpm (valve lift 1 mm; 0.15 mm: "
-                                       "SAE J604, lash + 0.15 mm at the tip)")
+           xlim=(-220.0, 220.0), title=f"Valve timing, {rpm_of(results):.0f} rpm")
     ax.legend(fontsize=8, loc="upper right")
     return fig
 

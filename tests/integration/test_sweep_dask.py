@@ -265,7 +265,7 @@ def test_cli_sweep_with_design_grid_and_float_onset(tmp_path, capsys):
     assert sweep_cli.main(["gx160_ohv", "--speeds", "1000:2000", "--synchronous"]) == 2
     assert "speeds" in capsys.readouterr().err
     assert sweep_cli.main(["gx160_ohv", "--list-paths"]) == 0
-    assert "spring.preload = 55.0" in capsys.readouterr().out.splitlines()
+    assert "spring.preload = 55.0 [N]" in capsys.readouterr().out.splitlines()  # value and SI unit
     assert cli.main(["sweep", "gx160_ohv", "--speeds", "2000:1000:100", "--synchronous"]) == 2  # console wiring
     assert "stop >= start" in capsys.readouterr().err
     assert sweep_cli.main(["gx160_ohv", "--speeds", "3000", "--set", "spring.prelaod=3", "--synchronous"]) == 2
