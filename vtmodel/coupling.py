@@ -94,10 +94,14 @@ from . import ehl_grid
 from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
 from .stress_stream import StressStream, stream_mode
+from .thermal_channels import ThermalChannels
 
 #: nodes of every EHL grid (below contact.reynolds.TWO_GRID_MIN_NODES: at this size the LU-preconditioned
 #: Newton solves are about 30 % cheaper per step than the two-grid ones at 384)
 DEFAULT_NODES = 320
+#: fewest nodes of an EHL grid accepted (3 per Hertz semi-width at the nose; flank grids that need more for the
+#: contact solvers' resolution floor get them, counted in describe()["grid_refinements"])
+MIN_NODES = 64
 DEFAULT_EHL_STEP_ANGLE = math.radians(0.2)
 DEFAULT_STEP_GROWTH = 2.5
 DEFAULT_REVERSAL_STEP_WINDOW = math.radians(6.0)
@@ -202,6 +206,11 @@ class EhlContact(CamContactLaw):
         Time discretisation of the EHL: ``"bdf2"`` (default) or ``"euler"``.
     max_force_change : float
         Relative change of the contact force that triggers an early EHL solve [-].
+    thermal : bool
+        Flash temperatures and the friction at temperature per EHL step (:mod:`vtmodel.thermal_channels`).
+    separated_film : bool
+        The open cam-tappet gap keeps its oil (default True: squeeze and rolling film of the normal-force law,
+        :class:`~vtmodel.contact_laws.HertzContact`, docs/separations.md); False: the dry law alone.
     """
 
     name = "ehl"
@@ -218,9 +227,17 @@ class EhlContact(CamContactLaw):
                  window_load_fraction=0.05, domain_factor=3.0, separation_gap=5e-6, separation_load_fraction=0.01,
                  newton_tolerance=1e-4, stress_workers=None, scheme="bdf2",
                  max_force_change=0.2, field_reversal_window=DEFAULT_FIELD_REVERSAL_WINDOW,
-                 length_factor=1.0, grid_margin=DEFAULT_GRID_MARGIN, grid_slack=DEFAULT_GRID_SLACK):
+                 length_factor=1.0, grid_margin=DEFAULT_GRID_MARGIN, grid_slack=DEFAULT_GRID_SLACK, thermal=False,
+                 separated_film=True):
         self.params = params
-        self.nodes = DEFAULT_NODES if nodes is None else int(check.in_range("nodes", nodes, "-", 32, 8192))
+        if not isinstance(thermal, bool):
+            raise ParameterError("thermal", thermal, "", "True or False")
+        self.thermal = ThermalChannels(params.lubricant, params.surfaces, params.cam.width) if thermal else None
+        self.nodes = DEFAULT_NODES if nodes is None else check.integer("nodes", nodes, "-", 1, 8192)
+        if self.nodes < MIN_NODES:
+            raise ParameterError("nodes", self.nodes, "-", f">= {MIN_NODES} (and <= 8192)",
+                                 "fewer nodes leave under 3 per Hertz semi-width at the nose of the EHL grid, "
+                                 "the contact solvers' resolution floor")
         self.ehl_step_angle = check.in_range("ehl_step_angle", ehl_step_angle, "rad", 1e-6, math.radians(2.0))
         self.step_growth = check.in_range("step_growth", step_growth, "-", 1.0, 10.0)
         self.reversal_step_window = check.in_range("reversal_step_window", reversal_step_window, "rad", 0.0,
@@ -247,7 +264,7 @@ class EhlContact(CamContactLaw):
             raise ParameterError("grid_slack", grid_slack, "-", f"> grid_margin = {self.grid_margin}")
         self._reversals = ()
         self._force_floor = 1.0
-        self.dry = HertzContact.from_parameters(params)
+        self.dry = HertzContact.from_parameters(params, separated_film=separated_film)
         self.reduced_modulus = params.reduced_modulus
         self.width = params.cam.width
         self.local_stiffness = params.cam_contact.local_stiffness
@@ -269,6 +286,8 @@ class EhlContact(CamContactLaw):
         self.friction_coefficient = 0.0
         self._last_solve = 0.0
         self._last_force = 0.0
+        if self.thermal is not None:
+            self.thermal.reset()
         # before the first accepted step (the first output sample) nothing is known of the load: the film
         # channels hold separation_gap, as for cam and tappet apart (never 0)
         gap = self.separation_gap
@@ -350,6 +369,7 @@ class EhlContact(CamContactLaw):
                 "window_load_fraction": self.window_load_fraction, "domain_factor": self.domain_factor,
                 "separation_gap": self.separation_gap, "separation_load_fraction": self.separation_load_fraction,
                 "newton_tolerance": self.newton_tolerance, "stress_workers": self.stress_workers,
+                "thermal": self.thermal is not None,
                 "stress_maps": None if getattr(self, "_stress", None) is None else self._stress.mode,
                 "dry_law": self.dry.describe(),
                 "window": list(getattr(self, "_window", (None, None))),
@@ -357,6 +377,7 @@ class EhlContact(CamContactLaw):
                 "length_factor": self.length_factor, "grid_margin": self.grid_margin, "grid_slack": self.grid_slack,
                 "grids": len(self.grid_changes),
                 "grid_repeats": 0 if self._flooded is None else self._flooded.repeats,
+                "grid_refinements": 0 if self._flooded is None else self._flooded.refinements,
                 "ehl_solves": self.solves, "accepted_steps": self.accepted_steps,
                 "scheme": f"load-driven transient EHL ({self.scheme}), one solve per EHL step on accepted states"}
 
@@ -538,6 +559,9 @@ class EhlContact(CamContactLaw):
             "ehl_load": self._last_force,
             "rigid_separation": solution.h0,
         }
+        if self.thermal is not None:  # flash temperatures, and the friction at temperature fed back to the chain
+            self._last_sample.update(self.thermal.update(solution, time, us))
+            self.friction_coefficient = self._last_sample["friction_coefficient"]
         near_reversal = any(abs(wrap_angle(float(theta - r))) <= self.field_reversal_window for r in self._reversals)
         if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal):
             pressure, film, p_asperity, tau_viscous, tau_boundary = ehl_grid.onto_storage_grid(self.field_x, solution)
@@ -555,7 +579,8 @@ class EhlContact(CamContactLaw):
 
     # ---------------------------------------------------------------- outside the window
     def _quiet_sample(self, h_min, h_central, radius, u, us, force, active=0.0):
-        return {"ehl_active": active, "film_thickness_min": h_min, "film_thickness_central": h_central,
+        thermal = {} if self.thermal is None else self.thermal.quiet()
+        return {**thermal, "ehl_active": active, "film_thickness_min": h_min, "film_thickness_central": h_central,
                 "film_min_position": 0.0, "pressure_max": 0.0, "lambda_min": h_min / self.surfaces.roughness,
                 "asperity_load_share": 0.0, "friction_force": 0.0, "viscous_friction": 0.0,
                 "boundary_friction": 0.0, "friction_coefficient": 0.0, "friction_power": 0.0,
@@ -575,12 +600,12 @@ class EhlContact(CamContactLaw):
 
     # ---------------------------------------------------------------- outputs
     def result_channels(self) -> dict:
-        return dict(CHANNELS)
+        return dict(CHANNELS) if self.thermal is None else {**CHANNELS, **self.thermal.channels()}
 
     def sample(self) -> tuple:
         last = self._last_sample
         if last is not self._sampled[0]:   # the tuple is rebuilt only when a new sample dict is made
-            self._sampled = (last, tuple(float(last[name]) for name in CHANNELS))
+            self._sampled = (last, tuple(float(last[name]) for name in self.result_channels()))
         return self._sampled[1]
 
     def _cycle_stress(self, out):

@@ -55,8 +55,9 @@ MAX_COMPRESSION_RATIO = 1100.0
 """Largest decompressed/stored size ratio accepted for a compressed dataset [-] (deflate reaches ~1032 at most)."""
 NUMERIC_KINDS = "fiub"
 EVENT_KEYS = ("kind", "start_angle", "end_angle", "start_time", "end_time", "max_gap", "ended")
+"""Keys every stored separation event has."""
 OPTIONAL_EVENT_KEYS = ("valve_state",)
-"""Event keys a file may lack (written since the separation taxonomy; older files load with the default)."""
+"""Keys a stored event may have as well (files written before them lack them)."""
 
 
 def header_digest(metadata_json: str, order_json: str, events_json: str, units: dict, field_units: dict) -> str:
