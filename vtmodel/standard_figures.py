@@ -374,7 +374,7 @@ def stress_map_figures(results, reversals) -> dict:
     for name, step in stress_map_steps(results, reversals).items():
         angle = _wrap_deg(fields["cam_angle"][step])
         where = name.replace("_", " ")
-        out[name] = stress_map_figure(np.asarray(fields["x"]), p[step], tau[step], physical=True,
+        out[name] = stress_map_figure(np.asarray(fields["x"]), p[step], tau[step], physical=True, map_size=(120, 60),
                                       title=f"Subsurface stress in the tappet, {where} ({angle:+.1f} deg cam), "
                                             f"{rpm_of(results):.0f} rpm")
     return out

@@ -45,7 +45,7 @@ def _equivalent_half_width(x, p):
 
 
 def stress_map_figure(x, p, tau, x_map=None, depths=None, *, half_width=None, poisson_ratio=0.3,
-                      title=None, tolerance=1e-3, physical=False):
+                      title=None, tolerance=1e-3, physical=False, map_size=(200, 100)):
     """tau1 and tau_xy maps under one EHL field, without and with the surface shear.
 
     Parameters
@@ -67,6 +67,8 @@ def stress_map_figure(x, p, tau, x_map=None, depths=None, *, half_width=None, po
     physical : bool, optional
         False (default): x and depth over b, stresses over p_max (the paper's Fig. 10); True: x and depth
         in um, stresses in MPa.
+    map_size : (int, int), optional
+        Points of the default map along x and in depth (default 200 x 100).
 
     Returns
     -------
@@ -75,7 +77,7 @@ def stress_map_figure(x, p, tau, x_map=None, depths=None, *, half_width=None, po
     b_eq, p_max = _equivalent_half_width(x, p)
     b = b_eq if half_width is None else float(half_width)
     if x_map is None or depths is None:
-        default_x, default_depths = default_map_region([x], [p], (200, 100))
+        default_x, default_depths = default_map_region([x], [p], map_size)
         x_map = default_x if x_map is None else x_map
         depths = default_depths if depths is None else depths
     dry = stress_maps(x, p, None, x_map, depths, poisson_ratio=poisson_ratio, tolerance=tolerance)
