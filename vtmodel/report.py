@@ -81,31 +81,30 @@ def make_report(paths, out_dir) -> list[Path]:
         fields = getattr(main, "fields", None)
         if fields:
             files.append(plots.reversal_sequence_figure(main, out_dir / "reversal_sequence.png", wind_up))
-            files.extend(_stress_maps(main, out_dir, wind_up))
+    from .standard_figures import write_standard_figures
+
+    files.extend(write_standard_figures(main, out_dir))  # Fig. 10 stress maps (MPa, um) among them
     return files
 
 
-def _stress_maps(results, out_dir, wind_up):
-    """Fig. 10 style maps at the stored fields nearest to the wind-up reversal and the nose."""
-    from .stress_plots import write_stress_maps
+def build_parser():
+    """The argument parser of ``valvetrain report``."""
+    from .cli_errors import OneLineParser
 
-    fields = results.fields
-    angles = wrapped_angle(fields["cam_angle"])
-    picks = sorted({int(np.argmin(np.abs(angles - target))) for target in (wind_up + math.radians(1.0), 0.0)})
-    tau = np.asarray(fields["tau_viscous"]) + np.asarray(fields["tau_boundary"])
-    written = write_stress_maps(np.asarray(fields["x"]), np.asarray(fields["pressure"]), tau, angles, picks, out_dir)
-    return [Path(p) for p in written]
+    parser = OneLineParser(prog="valvetrain report", description=__doc__.splitlines()[0])
+    parser.add_argument("results", nargs="+", metavar="RESULTS.h5",
+                        help="results files (.h5) written by a run, a scenario or a sweep")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="output folder for the figures (default: 'report' beside the first file)")
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an error too")
+    return parser
 
 
 def main(argv=None) -> int:
     """Run ``valvetrain report``; returns 0, 2 for bad input (a missing or unreadable file), 1 for a failure."""
-    from .cli_errors import OneLineParser, guarded
+    from .cli_errors import guarded
 
-    parser = OneLineParser(prog="valvetrain report", description=__doc__.splitlines()[0])
-    parser.add_argument("results", nargs="+", help="results files (.h5) written by a run or a sweep")
-    parser.add_argument("--out", default=None, help="output folder for the figures (default: beside the first file)")
-    parser.add_argument("--debug", action="store_true", help="print the traceback of an error too")
-    args = parser.parse_args(argv)
+    args = build_parser().parse_args(argv)
     return guarded("report", _report, args, debug=args.debug)
 
 

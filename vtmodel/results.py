@@ -16,10 +16,12 @@ unwrapped], ``cam_lift`` [m], ``tappet_lift``, ``tappet_velocity``,
 rocker moves as its pushrod cup), ``cam_contact_force``, ``cam_friction_force``,
 ``tip_contact_force``, ``seat_force``, ``spring_force`` [N], the states
 ``cam_contact_closed``, ``tip_contact_closed``, ``valve_seated`` [0/1],
-``camshaft_torque`` [N m], ``kinematic_valve_lift`` [m] (r s - lash with the lash at the valve tip,
+``camshaft_torque`` [N m] = F_n s' + F_f (r_b + s), its friction part
+``camshaft_friction_torque`` [N m] = F_f (r_b + s) (docs/physics.md section 3),
+``kinematic_valve_lift`` [m] (r s - lash with the lash at the valve tip,
 r (s - lash) at the cam: :func:`vtmodel.separations.kinematic_valve_lift`), ``cam_rest_gap`` [m] (the
 gap of the oil film the follower rides on at rest, the zero of the cam-tappet separations), plus any
-channels the contact law adds.
+channels the contact law adds (the EHL law: ``lambda_min`` [-] = h_min / sigma and the film channels).
 
 ``fields`` (with ``field_units``) holds distributions the contact law stored at
 some of its steps, for the EHL: ``x`` [m] and per stored step ``time``,
@@ -174,6 +176,21 @@ class Results:
         mask = self.loaded_mask(load_fraction)
         return Results({name: values[mask] for name, values in self._channels.items()}, self.units, self.events,
                        self.metadata, self.fields, self.field_units)
+
+    # --- pandas and xarray (optional extra [interop]) ---------------------------
+
+    def to_dataframe(self):
+        """The channels as a :class:`pandas.DataFrame` indexed by ``time`` [s] (:mod:`vtmodel.interop`)."""
+        from .interop import to_dataframe
+
+        return to_dataframe(self)
+
+    def to_xarray(self):
+        """The channels as an :class:`xarray.Dataset` on ``time``, ``cam_angle`` a coordinate
+        (:func:`vtmodel.interop.to_xarray`)."""
+        from .interop import to_xarray
+
+        return to_xarray(self)
 
     # --- files --------------------------------------------------------------------
 

@@ -150,10 +150,12 @@ def _scuffing(results):
 
 def build_parser(engine: str) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog=f"scenarios/{engine}.py", description=f"Run the {engine} scenario.")
-    parser.add_argument("--quick", action="store_true", help="short, coarse run (used by the tests)")
-    parser.add_argument("--out", default=None, help=f"output folder (default output/{engine})")
-    parser.add_argument("--nodes", type=int, default=None, help="nodes of each EHL grid (default 320)")
-    parser.add_argument("--speeds", default=None, help="comma-separated engine speeds [rpm]")
+    parser.add_argument("--quick", action="store_true",
+                        help="one speed (the highest), coarser EHL steps (256 nodes, 0.5 deg): seconds, not minutes")
+    parser.add_argument("--out", default=None, metavar="DIR", help=f"output folder (default output/{engine})")
+    parser.add_argument("--nodes", type=int, default=None, metavar="N", help="nodes of each EHL grid (default 320)")
+    parser.add_argument("--speeds", default=None, metavar="RPM,RPM,...",
+                        help="comma-separated engine speeds [rpm] (default: the scenario's own)")
     parser.add_argument("--thermal", action="store_true",
                         help="also run each speed with heat (flash temperatures) and report both side by side")
     return parser
@@ -210,6 +212,10 @@ def run_scenario(engine: str, speeds_rpm, *, quick: bool = False, out_dir=None, 
     if getattr(main, "fields", None):
         files.append(str(reversal_sequence_figure(main, out_dir / "reversal_sequence.png", wind_up)))
     files.append(str(squeeze_cave_figure(main, out_dir / "squeeze_cave.png", wind_up)))
+    from .standard_figures import write_standard_figures
+
+    reversals = [float(a) for a in reversal_angles(params.cam.law, params.cam.base_radius)]
+    files.extend(str(f) for f in write_standard_figures(main, out_dir, reversals=reversals))
     answer = {"lines": lines, "files": files, "results": all_results, "summaries": summaries,
               "out_dir": str(out_dir)}
     if thermal:
