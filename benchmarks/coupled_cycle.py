@@ -2,6 +2,8 @@
 
 Prints, for the default EHL law (flooded grids re-gridded through the event, :mod:`vtmodel.ehl_grid`):
 
+* the time of one coupled revolution as a user runs it, ``simulate(..., contact="ehl")`` (target 3 s, issue 14) and
+  with the heat, ``contact_options={"thermal": True}`` (target 4 s, issue 21), the cheapest of ``--repeat``;
 * cost: wall and process CPU time of the revolution, chain steps, EHL solves and grid changes, and the same for
   one fixed grid of +-3 Hertz semi-widths of the largest load with 256 nodes for the whole event (starved on the
   flanks) run in the same process, as a ratio (on a shared machine ratios are what can be compared);
@@ -107,6 +109,30 @@ def _cost(case):
             f"EHL solves {case['solves']}, grids {case['grids']}, in the EHL law {case['ehl_time']:.2f} s")
 
 
+def plain_revolution(rpm=3000.0, thermal=False):
+    """Wall and process CPU time [s] of ``vtmodel.simulate(engines.get(), contact="ehl", revolutions=1.0)`` as a
+    user calls it (no timing subclass), isothermal or with ``contact_options={"thermal": True}``."""
+    params = engines.get()
+    options = {"contact_options": {"thermal": True}} if thermal else {}
+    start, cpu = time.perf_counter(), time.process_time()
+    vtmodel.simulate(params, engine_speed_rpm=rpm, contact="ehl", revolutions=1.0, **options)
+    return time.perf_counter() - start, time.process_time() - cpu
+
+
+def _print_revolutions(rpm, repeat):
+    best = {False: (math.inf, math.inf), True: (math.inf, math.inf)}
+    for _ in range(repeat):  # alternating, the cheapest CPU time of each kept
+        for thermal in (False, True):
+            wall, cpu = plain_revolution(rpm, thermal)
+            if cpu < best[thermal][1]:
+                best[thermal] = (wall, cpu)
+    for thermal, target in ((False, 3.0), (True, 4.0)):
+        wall, cpu = best[thermal]
+        label = 'contact="ehl", contact_options={"thermal": True}' if thermal else 'contact="ehl"'
+        print(f"coupled revolution, {label}: wall {wall:.2f} s, CPU {cpu:.2f} s "
+              f"(target under {target:.0f} s on 2 cores; cheapest of {repeat})")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the default and the fixed grid only")
@@ -117,6 +143,7 @@ def main(argv=None):
     print(f"machine load average (1 min): {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; "
           f"{args.rpm:.0f} rpm, one revolution")
     extra = {} if args.nodes is None else {"nodes": args.nodes}
+    _print_revolutions(args.rpm, args.repeat)
     base = fixed = None
     for _ in range(args.repeat):  # alternating, the cheapest of each kept (the figures do not change)
         runs = run(args.rpm, **extra), run(args.rpm, _FixedGridEhl, nodes=256)

@@ -71,7 +71,8 @@ class LineContactSolution:
         Hertz semi-width of the current load over the node spacing [-].
     extra : dict
         ``"viscosity"`` [Pa s] and ``"shear_film"`` [m] at the nodes: the viscosity and the film thickness the
-        viscous shear was computed with (for post-processing such as :mod:`contact.thermal_contact`).
+        viscous shear was computed with (for post-processing such as :mod:`contact.thermal_contact`);
+        ``"area_fraction"``: (surfaces, film array, A_a/A at the nodes), the asperity area fraction of that film.
     """
 
     x: np.ndarray
@@ -154,4 +155,5 @@ def build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, spee
         residual=float(result.residual), radius=float(radius), entrainment_speed=float(speed),
         sliding_speed=float(sliding), time=float(time), substeps=int(substeps),
         boundary_pressure_ratio=float(edge), nodes_per_half_width=float(b_now / dx),
-        deflection_datum=float(sc.length), extra={"viscosity": eta, "shear_film": h_shear})
+        deflection_datum=float(sc.length),
+        extra={"viscosity": eta, "shear_film": h_shear, "area_fraction": (surfaces, h, area)})

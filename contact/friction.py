@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .rheology import Lubricant
+from .rheology import Lubricant, viscosity_at_temperature_law
 
 
 def lubricant_shear_stress(p, h, eta, sliding_speed: float, lubricant: Lubricant, temperature_rise=None):
@@ -123,9 +123,11 @@ def shear_at_film_temperature(p, h, wall_temperature_rise, sliding_speed: float,
     speed = abs(float(sliding_speed))
     heating = speed * h / (12.0 * lubricant.thermal_conductivity)
 
+    eta_at = viscosity_at_temperature_law(p, lubricant)  # the pressure part once for all the iterations
+
     def law(magnitude):
         rise = wall + magnitude * heating
-        eta = lubricant.viscosity_at(p, rise)
+        eta = eta_at(rise)
         return np.abs(lubricant_shear_stress(p, h, eta, speed, lubricant, rise)), rise
 
     top, _ = law(np.zeros_like(p))
@@ -163,5 +165,5 @@ def shear_at_film_temperature(p, h, wall_temperature_rise, sliding_speed: float,
 
             raise ContactSolverError(f"shear at film temperature: not converged in {max_iterations} iterations",
                                      inputs=dict(sliding_speed=sliding_speed))
-    _, rise = law(magnitude)
+    rise = wall + magnitude * heating  # the film temperature of the root (as law(magnitude) forms it)
     return np.sign(sliding_speed) * magnitude, rise

@@ -132,22 +132,28 @@ def _kernel(n, h, speed, body, heating_time):
     return kernel, used
 
 
-def _solve_postulate(cam_kernel, tappet_kernel, q):
-    """Solve (A_c + A_t) f = A_t q: Levinson (Toeplitz, O(n^2)), checked, dense LU if its residual is large."""
+def _solve_postulate(cam_kernel, tappet_kernel, q, coefficients=None):
+    """Solve (A_c + A_t) f = A_t q: Levinson (Toeplitz, O(n^2)), checked, dense LU if its residual is large.
+
+    Returns f and, when the Levinson solve passed its check, A_c f (the cam's temperature, computed for the
+    check; else None). ``coefficients``: the offset coefficients of A_c + A_t if already summed.
+    """
     n = q.size
     rhs = tappet_kernel.apply(q)
-    coefficients = cam_kernel.offset_coefficients() + tappet_kernel.offset_coefficients()
+    if coefficients is None:
+        coefficients = cam_kernel.offset_coefficients() + tappet_kernel.offset_coefficients()
     column = coefficients[n - 1:]
     row = coefficients[n - 1::-1]
     try:
         f = linalg.solve_toeplitz((column, row), rhs, check_finite=False)
-        residual = cam_kernel.apply(f) + tappet_kernel.apply(f) - rhs
+        cam_temperature = cam_kernel.apply(f)
+        residual = cam_temperature + tappet_kernel.apply(f) - rhs
         if np.all(np.isfinite(f)) and np.max(np.abs(residual)) <= 1e-9 * np.max(np.abs(rhs)):
-            return f
+            return f, cam_temperature
     except (linalg.LinAlgError, ValueError):
         pass
     try:
-        return linalg.solve(cam_kernel.matrix() + tappet_kernel.matrix(), rhs, check_finite=False)
+        return linalg.solve(cam_kernel.matrix() + tappet_kernel.matrix(), rhs, check_finite=False), None
     except linalg.LinAlgError as error:
         raise ContactSolverError(f"heat partition: singular system ({error})", inputs=dict(nodes=n)) from None
 
@@ -169,6 +175,7 @@ class HeatPartitioner:
         n = self.x.size
         self.cam_kernel, self.cam_speed = _kernel(n, self.spacing, uc, cam, heating_time)
         self.tappet_kernel, self.tappet_speed = _kernel(n, self.spacing, ut, tappet, heating_time)
+        self._coefficients = None  # offset coefficients of A_c + A_t (summed on the first solve, then reused)
 
     def __call__(self, heat_flux) -> HeatPartition:
         x, h, n = self.x, self.spacing, self.x.size
@@ -185,13 +192,17 @@ class HeatPartitioner:
                                  cam_temperature=zero.copy(), tappet_temperature=zero.copy(),
                                  cam_speed=self.cam_speed, tappet_speed=self.tappet_speed, friction_power=0.0,
                                  cam_heat=0.0, tappet_heat=0.0)
-        f = _solve_postulate(self.cam_kernel, self.tappet_kernel, q)
+        if self._coefficients is None:
+            self._coefficients = self.cam_kernel.offset_coefficients() + self.tappet_kernel.offset_coefficients()
+        f, cam_temperature = _solve_postulate(self.cam_kernel, self.tappet_kernel, q, self._coefficients)
+        if cam_temperature is None:
+            cam_temperature = self.cam_kernel.apply(f)
         if not np.all(np.isfinite(f)):
             raise ContactSolverError("heat partition: non-finite heat flux",
                                      inputs=dict(cam_speed=self.cam_speed, tappet_speed=self.tappet_speed))
         g = q - f
         return HeatPartition(x=x.copy(), heat_flux=q.copy(), cam_heat_flux=f, tappet_heat_flux=g,
-                             cam_temperature=self.cam_kernel.apply(f), tappet_temperature=self.tappet_kernel.apply(g),
+                             cam_temperature=cam_temperature, tappet_temperature=self.tappet_kernel.apply(g),
                              cam_speed=self.cam_speed, tappet_speed=self.tappet_speed, friction_power=total,
                              cam_heat=float(f.sum() * h), tappet_heat=float(g.sum() * h))
 

@@ -95,10 +95,12 @@ class _NewtonMatrix:
 
     def dense(self, J: np.ndarray | None = None) -> np.ndarray:
         n = self.n
-        if J is None:
-            J = self.system.dense_jacobian(self.ev)
         A = np.empty((self.size, self.size))
-        A[:n, :n] = J * self.scale_c[:, None]
+        if J is None:  # built in place in A and scaled there (no n x n temporaries)
+            J = self.system.dense_jacobian(self.ev, out=A[:n, :n])
+            J *= self.scale_c[:, None]
+        else:
+            A[:n, :n] = J * self.scale_c[:, None]
         A[self.rows, :n] = 0.0
         A[self.rows, self.rows] = 1.0
         if self.load_mode:

@@ -214,6 +214,7 @@ class ReynoldsSystem:
         self._couette_bands = {1: self._upwind_bands(+1), -1: self._upwind_bands(-1)}
         # Work buffer and its (5, N) sliding view for band products: window[k, i] = v[i + k - 2].
         self._pad = np.zeros(self.nodes + 4)
+        self._dense_buffer = None  # scratch of dense_jacobian (n x n), made on first use
         self._transfer = None
         # Smooth surfaces: the film must stay positive (h <= 0 is a failure).  Rough surfaces:
         # the asperities carry the load where the film collapses and h (the mean-plane
@@ -400,17 +401,26 @@ class ReynoldsSystem:
         ev.jac_p, ev.jac_h = jac_p, jac_h
         return ev
 
-    def dense_jacobian(self, ev: Evaluation) -> np.ndarray:
-        """dR/dP as a dense matrix: local bands plus the H bands times the influence matrix."""
+    def dense_jacobian(self, ev: Evaluation, out: np.ndarray | None = None) -> np.ndarray:
+        """dR/dP as a dense matrix: local bands plus the H bands times the influence matrix.
+
+        ``out``: an (n, n) array (or view) to fill instead of a new one.
+        """
         n = self.nodes
-        J = np.zeros((n, n))
+        if out is None:
+            J = np.zeros((n, n))
+        else:
+            J = out
+            J.fill(0.0)
         idx = np.arange(n)
         for o in range(-2, 3):
             lo, hi = max(0, -o), min(n, n - o)
             J[idx[lo:hi], idx[lo:hi] + o] += ev.jac_p[o + 2, lo:hi]
         if self.kernel is not None:
             K = self.kernel.dense
-            buffer = np.empty((n, n))
+            buffer = self._dense_buffer  # scratch, reused: no fresh pages per refresh
+            if buffer is None or buffer.shape != (n, n):
+                buffer = self._dense_buffer = np.empty((n, n))
             for o in range(-2, 3):
                 lo, hi = max(0, -o), min(n, n - o)
                 product = np.multiply(ev.jac_h[o + 2, lo:hi, None], K[lo + o:hi + o], out=buffer[lo:hi])

@@ -234,6 +234,38 @@ def viscosity_at_temperature(p, temperature_rise, lubricant: Lubricant):
                                                * temperature_factor - 1.0))
 
 
+def viscosity_at_temperature_law(p, lubricant: Lubricant):
+    """:func:`viscosity_at_temperature` at fixed pressures ``p`` [Pa] as a function of the temperature rise [K].
+
+    The pressure part of the law is evaluated once: for iterations on the film temperature at one pressure field
+    (:func:`contact.friction.shear_at_film_temperature`). The returned function gives the same values as
+    :func:`viscosity_at_temperature` bit for bit (the same operations in the same order).
+    """
+    p = np.asarray(p, dtype=float)
+    t0 = lubricant.inlet_temperature
+    if lubricant.viscosity != "roelands":
+        base = viscosity(p, lubricant)
+        beta = lubricant.temperature_viscosity_coefficient
+    else:
+        ln_ratio = np.log(lubricant.eta0) - ROELANDS_LN_ETA_INFINITY
+        z = lubricant.alpha / (ROELANDS_PRESSURE_COEFFICIENT * ln_ratio)
+        s0 = roelands_temperature_index(lubricant)
+        pressure_part = (1.0 + ROELANDS_PRESSURE_COEFFICIENT * p) ** z
+
+    def at(temperature_rise):
+        rise = np.asarray(temperature_rise, dtype=float)
+        if np.any(rise <= ROELANDS_TEMPERATURE - t0):
+            from .errors import ParameterError
+
+            raise ParameterError("temperature_rise", float(np.min(rise)), "K", f"> {ROELANDS_TEMPERATURE - t0:g}")
+        if lubricant.viscosity != "roelands":
+            return base * np.exp(-beta * rise)
+        temperature_factor = ((t0 + rise - ROELANDS_TEMPERATURE) / (t0 - ROELANDS_TEMPERATURE)) ** (-s0)
+        return lubricant.eta0 * np.exp(ln_ratio * (pressure_part * temperature_factor - 1.0))
+
+    return at
+
+
 def viscosity_derivative(p, lubricant: Lubricant):
     """d(eta)/dp [Pa s/Pa] by ``lubricant.viscosity``."""
     if lubricant.viscosity == "roelands":

@@ -81,6 +81,8 @@ def rigid_squeeze_load(film, approach_speed, radius, viscosity, cavitation_tensi
     float or ndarray
         Exact for the rigid isoviscous film (with the clipped pressure when opening).
     """
+    if isinstance(film, float) and isinstance(approach_speed, float) and isinstance(radius, float):
+        return _rigid_squeeze_scalar(film, approach_speed, radius, float(viscosity), float(cavitation_tension))
     h = np.asarray(film, dtype=float)
     v = np.asarray(approach_speed, dtype=float)
     r = np.asarray(radius, dtype=float)
@@ -98,8 +100,23 @@ def rigid_squeeze_load(film, approach_speed, radius, viscosity, cavitation_tensi
     return out if out.ndim else float(out)
 
 
+def _rigid_squeeze_scalar(h, v, r, viscosity, cavitation_tension):
+    """:func:`rigid_squeeze_load` for Python floats (the coupled law calls it once per chain step): the same
+    operations in the same order with :mod:`math`, about 20x cheaper than numpy on scalars."""
+    if not math.isfinite(cavitation_tension) or not v < 0.0:
+        return float(SQUEEZE_COEFFICIENT * viscosity * v * r**1.5 * h**-1.5)
+    p_c = cavitation_tension
+    peak = 6.0 * viscosity * abs(v) * r  # |p| h^2
+    x_c = math.sqrt(max(math.sqrt(peak / p_c) / h - 1.0, 0.0))
+    return (-p_c * 2.0 * x_c * math.sqrt(2.0 * r * h)
+            - 2.0 * peak * math.sqrt(2.0 * r) * h**-1.5
+            * (0.25 * math.pi - 0.5 * math.atan(x_c) - 0.5 * x_c / (1.0 + x_c * x_c)))
+
+
 def martin_rolling_load(film, entrainment_speed, radius, viscosity):
     """Martin's rolling load per unit length 4.895 eta |u| R / h0 [N/m] (module docstring)."""
+    if isinstance(film, float) and isinstance(entrainment_speed, float) and isinstance(radius, float):
+        return float(MARTIN_COEFFICIENT * viscosity * abs(entrainment_speed) * radius / film)
     out = MARTIN_COEFFICIENT * viscosity * np.abs(np.asarray(entrainment_speed, dtype=float)) * \
         np.asarray(radius, dtype=float) / np.asarray(film, dtype=float)
     return out if out.ndim else float(out)

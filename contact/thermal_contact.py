@@ -113,8 +113,13 @@ def thermal_contact_state(solution, lubricant, surfaces, cam_speed: float, tappe
     sliding = float(solution.sliding_speed)
     p = solution.p
     h_shear = solution.extra.get("shear_film", np.maximum(solution.h, 0.0))
-    area = (np.zeros_like(p) if surfaces is None
-            else np.minimum(asperity_area_fraction(solution.h, surfaces), 1.0))
+    if surfaces is None:
+        area = np.zeros_like(p)
+    else:
+        # the solver's A_a/A of this film, when it was formed with these surfaces (build_solution keeps it)
+        solved_with, film, area = solution.extra.get("area_fraction", (None, None, None))
+        if area is None or film is not solution.h or solved_with != surfaces:
+            area = np.minimum(asperity_area_fraction(solution.h, surfaces), 1.0)
     tau_b = solution.tau_boundary
     partitioner = HeatPartitioner(x, cam_speed, tappet_speed, cam, tappet, heating_time=heating_time)
 
