@@ -192,7 +192,7 @@ class MovingSourceKernel:
             q = q[::-1]
         n = self.size
         if self.spectrum is not None:
-            full = np.fft.irfft(np.fft.rfft(q, self.fft_size) * self.spectrum, self.fft_size)
+            full = fft.irfft(fft.rfft(q, self.fft_size) * self.spectrum, self.fft_size)  # scipy.fft: plans cached
         else:
             full = np.convolve(q, self.coefficients)
         temperature = full[n - 1:2 * n - 1]
@@ -273,7 +273,7 @@ def moving_source_kernel(size: int, spacing: float, speed: float, conductivity: 
     spectrum, fft_size = None, 0
     if n >= 64:  # FFT convolution of the 2n-1 coefficients with n fluxes: no wrap-around on 3n-2 points
         fft_size = int(fft.next_fast_len(3 * n - 2, real=True))
-        spectrum = np.fft.rfft(coefficients, fft_size)
+        spectrum = fft.rfft(coefficients, fft_size)
     return MovingSourceKernel(size=n, spacing=h, speed=v, conductivity=k, diffusivity=kappa,
                               interpolation=interpolation, heating_time=heating_time,
                               coefficients=coefficients, first_node=first, last_node=last, spectrum=spectrum,
