@@ -1,25 +1,21 @@
 """Coupled tribo-dynamics: the transient mixed-EHL cam-tappet contact as a chain contact law.
 
 ``simulate(params, engine_speed_rpm=..., contact="ehl")`` uses :class:`EhlContact`
-(importing :mod:`vtmodel` registers it).  The chain's cam-tappet user function
+(the contact-law registry loads it on first use).  The chain's cam-tappet user function
 calls :meth:`EhlContact.evaluate` at every integrator stage and
 :meth:`EhlContact.accept_step` once per accepted step (see
 :mod:`vtmodel.contact_laws`).
 
-Scheme: load-driven transient EHL, one solve per EHL step, committed on accepted steps
--------------------------------------------------------------------------------------
+Scheme: load-driven transient EHL, one solve per EHL step, committed on accepted steps.
 The chain resolves its stiffest mode with steps of about 1e-5 s; the film
 varies on the scale of the contact transit and of the cam kinematics, 10-100x
 slower.  So the transient EHL (:class:`contact.ehl.TransientLineContact`) is
-advanced with its own step: ``ehl_step_angle`` of cam angle (default 0.2 deg)
-within ``reversal_step_window`` (6 deg) of the entrainment reversals, where the
-squeeze film changes fastest and the minimum films occur, and ``step_growth``
-(2.5) times that elsewhere (measured at 3000 rpm, N = 256: minimum, nose and
-wind-up films within 0.2 % of the uniform 0.2 deg step at 55 % of the solves),
-and earlier whenever the contact force has changed by more than
-``max_force_change`` since the last solve (lash take-up, impacts).  It is
-called only from ``accept_step``: trial evaluations at integrator stages never
-touch the film history, and every EHL step costs one transient solve.
+advanced with its own step: ``ehl_step_angle`` of cam angle (default 0.2 deg) within ``reversal_step_window``
+(6 deg) of the entrainment reversals, where the squeeze film changes fastest and the minimum films occur, and
+``step_growth`` (2.5) times that elsewhere (3000 rpm: minimum, nose and wind-up films within 0.2 % of the uniform
+0.2 deg step at 55 % of the solves), and earlier whenever the contact force has changed by more than
+``max_force_change`` since the last solve (lash take-up, impacts).  It is called only from ``accept_step``:
+trial evaluations at integrator stages never touch the film history.
 
 The EHL is driven by the load: at each EHL step it receives the contact force
 of the accepted chain state, F = B (W_film + W_asperity), and returns h0, the
@@ -32,24 +28,13 @@ carries exactly the force the tappet feels.  The friction force fed back to
 the chain (tappet bore, camshaft torque) is the EHL's coefficient of friction
 at its last solve times the current normal force.
 
-Why not drive the EHL by the gap.  Driving the solver with h0 taken from the
-chain's approach and linearising the film force between solves (with the
-solver's dW/dh0) was tried first: the film stiffness of the implicit step
-contains the squeeze term ~ 1/dt and changes from one solve to the next, which
-pumped the tappet-on-film mode (about 15 kHz) parametrically at EHL steps of
-2e-5 s, and the lash take-up at the start of the event drove h0 through
-regimes where the h0-driven Newton failed.  The load-driven scheme is robust
-through both; what it leaves out is the film's own compliance and squeeze
-damping in the chain (the film changes the approach by well under 1 um
-against tappet deflections of tens of um), which the dry law's damping stands
-in for.
+The load-driven scheme leaves out the film's own compliance and squeeze damping in the chain (the film
+changes the approach by well under 1 um against tappet deflections of tens of um); the dry law's damping stands
+in for them.  Why not a gap-driven scheme: docs/decisions.md.
 
-EHL window.  On the base circle the cam-tappet load is only the weight of the
-tappet side of the chain (a fraction of a newton) and the film is tens of
-micrometres thick: the lubrication is not of interest there (paper, Fig. 7
-discussion) and no fixed grid can hold both that film and the nose contact.  The
-EHL therefore runs over the loaded part of the cam event, where a quasi-static
-estimate of the load (spring and inertia forces along the chain) exceeds
+EHL window.  On the base circle the cam-tappet load is a fraction of a newton and the film tens of
+micrometres thick (the open gap's oil: :mod:`vtmodel.contact_laws`), so the EHL runs over the loaded part of the
+cam event, where a quasi-static estimate of the load (spring and inertia forces along the chain) exceeds
 ``window_load_fraction`` of its maximum.  Outside the window the film channels
 report Moes' central film for the current load and kinematics (``ehl_active``
 = 0 flags those samples) and no friction.  If the chain separates cam and
@@ -68,12 +53,9 @@ level over and conserves the film volume to 1e-4).  Within ``reversal_step_windo
 both sides get the inlet length, so the grid does not change when the inlet swaps ends.  After every step the
 criterion is checked with the solved film; a step that violated it is solved again, from the same history, on a
 longer grid.
-Measured at 1400-3600 rpm (docs/decisions): 35-47 grids a revolution; on the flanks the coupled central film
-follows a transient solve on a long fine grid with 0.05 deg steps to 3 %, and the steady flooded film to
-0.94-1.01 on the closing flank; on the opening flank, where the curvature jumps from 12 to 43 mm within
-5 deg of the end of the opening ramp and the chain's load still rings after the lash take-up, the film is
-0.8-1.2 of the steady film at the same instantaneous state (the inlet fills over about L_in / u, a few degrees
-of cam) - physics, not grid.  Stored fields are interpolated onto one storage grid, +-``domain_factor``
+On the flanks the coupled central film follows a transient solve on a long fine grid to 3 % and the steady
+flooded film to 0.94-1.01 on the closing flank (the opening flank: docs/decisions.md, tests of
+tests/integration/test_coupled_ehl.py).  Stored fields are interpolated onto one storage grid, +-``domain_factor``
 Hertz semi-widths of the largest estimated load, ``FIELD_NODES`` points (outside the solved grid: the rigid
 gap, no pressure).
 """
@@ -149,12 +131,11 @@ class EhlContact(CamContactLaw):
     params : EngineParameters
         Lubricant, surfaces, materials, cam width and the dry contact data.
     nodes : int, optional
-        Nodes of every EHL grid (default ``DEFAULT_NODES`` = 320).  For the default engine at 1400 / 3000 /
-        3600 rpm: 25 / 18 / 16 nodes per Hertz semi-width at the nose, a median of 17 / 12 / 11 in the reversal
-        windows (down to 5-8 at their flank-side edges, where the film is thick and sqrt(2 R h_c) > b), and
-        at least 11 per rigid length sqrt(2 R h_c) on the flanks.  At 3000 rpm the minimum, nose and +-50 deg
-        films and the friction energy are within 0.6 % of 640 nodes, 0.8 % of doubled domain lengths and 1.9 %
-        of a halved EHL step (``benchmarks/coupled_cycle.py``).
+        Nodes of every EHL grid (default ``DEFAULT_NODES`` = 320, at least ``MIN_NODES``; a long flank grid
+        gets more where the solvers' resolution floor needs them).  Default engine, 1400 / 3000 / 3600 rpm: 25 /
+        18 / 16 nodes per Hertz semi-width at the nose.  At 3000 rpm the minimum, nose and +-50 deg films and the
+        friction energy are within 0.6 % of 640 nodes, 0.8 % of doubled domain lengths and 1.9 % of a halved EHL
+        step (``benchmarks/coupled_cycle.py``).
     ehl_step_angle : float
         Cam angle between EHL solves within ``reversal_step_window`` of an entrainment
         reversal [rad] (default 0.2 deg).
@@ -191,8 +172,7 @@ class EhlContact(CamContactLaw):
     separation_load_fraction : float
         Below this fraction of the estimated peak load the contact counts as separated (film
         dropped, ``separation_gap`` reported, restarted from the steady film on contact) [-]
-        (default 0.01).  With 0.001 a single solve at the unloading edge of a cam-tappet jump
-        (33 N/m) took 270 Newton iterations and 16 substeps.
+        (default 0.01; docs/decisions.md).
     newton_tolerance : float
         Newton tolerance of the transient EHL solves [-] (default 1e-4; against 1e-6 the minimum,
         nose and reversal films change by < 0.05 % at 40 % fewer iterations).
@@ -216,11 +196,8 @@ class EhlContact(CamContactLaw):
     name = "ehl"
     needs_step_hook = True
     default_step_angle = math.radians(0.1)
-    """Chain step bound for this law [rad]: half the EHL step, so EHL solves fall every second chain step.
-
-    Measured at 3000 rpm, N = 256, against 0.02 deg: h_min +0.2 %, nose film 0.0 %, wind-up reversal
-    film -0.03 %, maximum coefficient of friction -2.4 %, at 4400 instead of 18200 chain steps (the
-    stability bound alone, 0.12 deg, lets EHL steps stretch to 0.24 deg: h_min +0.9 %)."""
+    """Chain step bound for this law [rad]: half the EHL step, so EHL solves fall every second chain step
+    (against a 0.02 deg bound at 3000 rpm: h_min +0.2 %, nose film 0.0 %, maximum coefficient of friction -2.4 %)."""
 
     def __init__(self, params, *, nodes=None, ehl_step_angle=DEFAULT_EHL_STEP_ANGLE, step_growth=DEFAULT_STEP_GROWTH,
                  reversal_step_window=DEFAULT_REVERSAL_STEP_WINDOW, field_every=5,

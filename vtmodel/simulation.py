@@ -16,21 +16,17 @@ Integrators (``integrator=``)
     switches, so nothing can stall at a seat impact.  Exudyn's explicit solvers
     ignore constraints, which is why the lift enters through the cam contact (a
     driven cam coordinate, :mod:`vtmodel.symbolic_drive`, or the Python user function).
-    Measured against a run at 0.005 deg and tolerance 1e-10 over one revolution at
-    3600 rpm: peak valve velocity 7e-5, peak cam force 1.5e-3 and valve lift 1.4e-6
-    (rms, of the peak) off with the default 0.14 deg bound; 6e-6, 2e-5 and 2e-7 with
-    0.02 deg at 4.7x the cost.  Against an independent DOP853 solution
-    (tests/validation) the default agrees to better than 1e-4 of the peak velocities.
+    Accuracy over one revolution at 3600 rpm against a 0.005 deg, tolerance 1e-10 run: peak valve velocity
+    7e-5, peak cam force 1.5e-3 and valve lift 1.4e-6 of the peak (rms); against an independent DOP853
+    solution (tests/validation) better than 1e-4 of the peak velocities.
 ``"rk44"``
-    Exudyn's explicit classical Runge-Kutta with a fixed step
-    h = min(step_angle / omega, 0.15 / omega_max); with the unramped cam it was
-    1 % off the reference in the peak valve velocity at seat bounces, at twice the
-    cost of "dopri5" (a fixed step cannot refine at the kinks of the contact laws).
+    Exudyn's explicit classical Runge-Kutta with a fixed step h = min(step_angle / omega, 0.15 / omega_max);
+    a fixed step cannot refine at the kinks of the contact laws (benchmarks/chain_cycle.py compares the cost
+    and accuracy of the integrators).
 ``"generalized_alpha"``
     Exudyn's implicit Generalized-alpha (spectral radius 0.9), fixed step as rk44,
     with ``minimumStepSize = 1e-12`` and ``discontinuous.iterationTolerance = 100``
-    (Exudyn's defaults, 1e-8 and 1, abort at the first seat impact), full Newton
-    (the modified Newton left the cam force 1.6e-2 of its peak off, rms) and a numerical
+    (Exudyn's defaults, 1e-8 and 1, abort at the first seat impact), full Newton and a numerical
     Jacobian of the user-function connectors.
 
 The cam angle is theta(t) = start_angle + omega t with start_angle = -pi (the base
