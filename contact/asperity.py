@@ -1,4 +1,4 @@
-"""Greenwood-Tripp asperity contact of two rough surfaces (SPEC section 5).
+"""Greenwood-Tripp asperity contact of two rough surfaces (physics.md section 5).
 
 The statistical functions
 

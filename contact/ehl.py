@@ -1,4 +1,4 @@
-"""Steady and transient elastohydrodynamic line contact of the cam-tappet pair (SPEC sections 4-5).
+"""Steady and transient elastohydrodynamic line contact of the cam-tappet pair (physics.md sections 4-5).
 
 Public entry points
 

@@ -1,4 +1,4 @@
-"""Closed-form line-contact results used for initial guesses and validation (SPEC section 8).
+"""Closed-form line-contact results used for initial guesses and validation (physics.md section 8).
 
 References
 ----------

@@ -28,7 +28,7 @@ class LineContactSolution:
     p_asperity : ndarray
         Greenwood-Tripp asperity pressure on the nominal area [Pa].
     tau_viscous, tau_boundary : ndarray
-        Viscous and boundary shear stress on the nominal area [Pa] (SPEC section 5,
+        Viscous and boundary shear stress on the nominal area [Pa] (physics.md section 5,
         :func:`contact.friction.shear_stresses`); the viscous shear is integrated
         over the whole domain, the cavitated outlet included (a full film is
         assumed there: no film-rupture fraction).

@@ -1,4 +1,4 @@
-"""Plane-strain elastic deflection of a line contact (SPEC section 4).
+"""Plane-strain elastic deflection of a line contact (physics.md section 4).
 
 The combined normal surface displacement of the two bodies under a pressure
 p(x) per unit length of contact is, for an infinite line contact,
@@ -21,7 +21,7 @@ so the influence matrix is symmetric Toeplitz; products with it are evaluated
 by FFT (circulant embedding with zero padding) when that is cheaper than the
 dense product.
 
-A coated tappet (:class:`Coating`, SPEC section 9) changes the kernel: the
+A coated tappet (:class:`Coating`, physics.md section 9) changes the kernel: the
 per-wavenumber response of the layered half-plane (:mod:`contact.layered`)
 replaces the tappet's share of the compliance, and the influence coefficients of
 the same piecewise-constant elements are built from it
@@ -183,7 +183,7 @@ class InfluenceMatrix:
 
 @dataclass(frozen=True)
 class Coating:
-    """A coating layer perfectly bonded to the substrate of the tappet (plane strain, SPEC section 9).
+    """A coating layer perfectly bonded to the substrate of the tappet (plane strain, physics.md section 9).
 
     The other body (the cam) stays homogeneous and is implied by the reduced
     modulus E' of the uncoated pair (the :func:`reduced_modulus` of the cam and

@@ -1,4 +1,4 @@
-"""Shear stresses and friction in the mixed-lubricated conjunction (SPEC section 5).
+"""Shear stresses and friction in the mixed-lubricated conjunction (physics.md section 5).
 
 Per element of nominal area dA the friction is
 

@@ -1,9 +1,9 @@
-"""Frictional heat of the conjunction divided between the two surfaces (Blok's postulate, SPEC section 9).
+"""Frictional heat of the conjunction divided between the two surfaces (Blok's postulate, physics.md section 9).
 
 The heat generated per unit area, q(x) = |(tau_viscous + tau_boundary) u_s| [W/m^2] (the shear on the nominal area
 times the sliding speed), enters the two bodies as f(x) (the cam) and q(x) - f(x) (the tappet). Each body is a
 half-space moving past the conjunction at its own surface speed (cam u_c = omega (rb + s + s''), tappet
-u_t = omega s'', SPEC section 3); its surface temperature rise is Jaeger's moving line source
+u_t = omega s'', physics.md section 3); its surface temperature rise is Jaeger's moving line source
 (:func:`contact.thermal.flash_temperature`): T_c = A_c f, T_t = A_t (q - f). Blok's postulate, that the two
 surface temperatures agree at every node, is the linear system
 
@@ -237,7 +237,7 @@ def partition_heat(x, heat_flux, cam_speed, tappet_speed, cam: ThermalBody = STE
 def frictional_heat_flux(tau_viscous, tau_boundary, sliding_speed: float) -> np.ndarray:
     """Heat generated per unit area q = |(tau_viscous + tau_boundary) u_s| [W/m^2].
 
-    ``tau_viscous`` and ``tau_boundary`` are the shear stresses on the nominal area [Pa] (SPEC section 5, both
+    ``tau_viscous`` and ``tau_boundary`` are the shear stresses on the nominal area [Pa] (physics.md section 5, both
     signed with u_s), ``sliding_speed`` u_s [m/s]: all the friction work becomes heat at the surfaces.
     """
     us = check.finite("sliding_speed", sliding_speed, "m/s")

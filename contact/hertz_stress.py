@@ -1,4 +1,4 @@
-"""Closed-form stresses in an elastic half-plane (plane strain, SPEC section 6).
+"""Closed-form stresses in an elastic half-plane (plane strain, physics.md section 6).
 
 Coordinates: x along the surface, y >= 0 the depth into the solid (the tappet).
 Loads act ON the solid: a pressure p pushes into it (+y), a shear traction q

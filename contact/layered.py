@@ -1,4 +1,4 @@
-"""Layered elastic half-plane in plane strain, one surface harmonic at a time (SPEC section 9).
+"""Layered elastic half-plane in plane strain, one surface harmonic at a time (physics.md section 9).
 
 A layer (the coating: thickness t, shear modulus G_c, Poisson ratio nu_c) is
 perfectly bonded at depth y = t to a substrate half-plane (G_s, nu_s); y >= 0

@@ -29,7 +29,7 @@ volumes for
   method with a backtracking line search, followed by the projection P >= 0;
 * film H = H0 + X^2 R_ref/(2 R) + K P with the exact piecewise-constant influence
   coefficients of :mod:`contact.elasticity` (coefficient -1/pi in these scales);
-  the asperity pressure shares the load but does not deflect the bodies (SPEC
+  the asperity pressure shares the load but does not deflect the bodies (physics.md
   section 4 writes delta from the film pressure);
 * rough surfaces: the flow and mass terms use a regularised positive film
   (:meth:`ReynoldsSystem.flow_film`), equal to H for H > 0.5 sigma.
@@ -437,7 +437,7 @@ class ReynoldsSystem:
         """Film used in the flow and mass terms of the Reynolds equation, and d/dH.
 
         Smooth surfaces: max(H, 0) (the film stays positive anyway).  Rough
-        surfaces: the Reynolds equation of SPEC section 4 uses the mean-plane
+        surfaces: the Reynolds equation of physics.md section 4 uses the mean-plane
         separation h, which may become negative where the asperities carry the
         load; there the flow film is regularised smoothly as
         h_f = sigma ln(1 + exp(k h/sigma)) / k with k = FLOW_FILM_SHARPNESS = 10:

@@ -1,4 +1,4 @@
-"""Lubricant rheology: pressure-viscosity, viscosity-temperature and pressure-density laws (SPEC section 4).
+"""Lubricant rheology: pressure-viscosity, viscosity-temperature and pressure-density laws (physics.md section 4).
 
 Every function takes pressure in Pa and returns SI values; each law also has its
 pressure derivative, which the Newton solvers of :mod:`contact.ehl` need.
@@ -97,7 +97,7 @@ class Lubricant:
         gamma in tau_lim = tau_E + gamma p [-] (paper's form, about 0.08).
     shear_law : str
         ``"limiting"`` (Newtonian up to tau_E + gamma p, then that limit,
-        SPEC section 5), ``"eyring"`` (tau = tau_E asinh(eta gamma_dot / tau_E))
+        physics.md section 5), ``"eyring"`` (tau = tau_E asinh(eta gamma_dot / tau_E))
         or ``"newtonian"``.
     name : str
         Free text, for reports.
@@ -178,7 +178,7 @@ class Lubricant:
 
 
 def roelands_index(eta0: float, alpha: float) -> float:
-    """Roelands index Z = alpha / (5.1e-9 (ln eta0 + 9.67)) [-] (SPEC section 4)."""
+    """Roelands index Z = alpha / (5.1e-9 (ln eta0 + 9.67)) [-] (physics.md section 4)."""
     return alpha / (ROELANDS_PRESSURE_COEFFICIENT * (np.log(eta0) - ROELANDS_LN_ETA_INFINITY))
 
 

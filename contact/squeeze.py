@@ -5,7 +5,7 @@ isoviscous oil of viscosity eta [Pa s], the gap closing at V = -dh0/dt [m/s] (V 
 entrained at the mean surface speed u [m/s].  All loads are per unit length of the line contact
 [N/m], positive pushing the bodies apart.
 
-Pure squeeze, full film (SPEC section 8; Hamrock 1994, ch. 15): the Reynolds equation
+Pure squeeze, full film (physics.md section 8; Hamrock 1994, ch. 15): the Reynolds equation
 d/dx(h^3 dp/dx) = -12 eta V gives p(x) = 6 eta V R / h(x)^2 and
 
     w_squeeze = 3 sqrt(2) pi eta V R^1.5 h0^-1.5.
@@ -22,7 +22,7 @@ X_c = sqrt(h_c / h0 - 1) the clipped load is, in closed form,
 which joins the full-film load continuously at X_c = 0.  (A clipped-pressure model, not a
 mass-conserving one: it bounds the tension, it does not track the film rupture's history.)
 
-Rolling (Martin 1916; SPEC section 8): with the Reynolds outlet condition (p = dp/dx = 0,
+Rolling (Martin 1916; physics.md section 8): with the Reynolds outlet condition (p = dp/dx = 0,
 no negative pressure) a rigid isoviscous line contact carries w_rolling = 4.895 eta |u| R / h0.
 The two are superposed (exact for the full film, where the rigid isoviscous Reynolds equation is
 linear in u and V; an approximation where the squeeze part cavitates).

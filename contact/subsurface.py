@@ -1,4 +1,4 @@
-"""Subsurface stress in the tappet by harmonic decomposition of the surface loads (SPEC section 6).
+"""Subsurface stress in the tappet by harmonic decomposition of the surface loads (physics.md section 6).
 
 The tappet is an elastic half-plane in plane strain, x along the surface, y >= 0
 the depth into it.  The sampled pressure p(x) (pushing into the tappet) and
@@ -530,7 +530,7 @@ def harmonic_plan(x, p, tau, X, Y, *, half_period=None, harmonics=None, toleranc
 def stress_field(x, p, tau, X, Y, *, half_period=None, harmonics=None, tolerance=1e-3, coating=None):
     """Plane-strain stresses in the tappet from sampled surface pressure and shear.
 
-    Harmonic method of SPEC section 6 (Teodorescu et al. 2007 eqs 18-20): the
+    Harmonic method of physics.md section 6 (Teodorescu et al. 2007 eqs 18-20): the
     piecewise-linear interpolants of p and tau (zero outside ``[x[0], x[-1]]``)
     are expanded over [x_c - L, x_c + L], x_c the middle of the samples; each
     harmonic's exp(-alpha y) half-plane solution is summed and the mean is

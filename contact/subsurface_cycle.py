@@ -1,6 +1,6 @@
 """Durability quantities from subsurface stress maps, per EHL step and over the cam cycle.
 
-Derived stresses (plane strain, SPEC section 6):
+Derived stresses (plane strain, physics.md section 6):
 
     principal shear   tau1  = sqrt(((sigma_x - sigma_y)/2)^2 + tau_xy^2)     (in-plane, (sigma_1 - sigma_2)/2)
     von Mises         sigma_vm = sqrt(((sx - sy)^2 + (sy - sz)^2 + (sz - sx)^2)/2 + 3 tau_xy^2),

@@ -1,4 +1,4 @@
-"""Subsurface stress in a coated tappet by the harmonic method (SPEC sections 6 and 9).
+"""Subsurface stress in a coated tappet by the harmonic method (physics.md sections 6 and 9).
 
 The loads are expanded exactly as in :mod:`contact.subsurface` (same interval
 2L, same Fourier coefficients of the piecewise-linear interpolants).  Each

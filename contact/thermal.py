@@ -1,4 +1,4 @@
-"""Surface temperature of a half-space moving past a heat source (SPEC section 9, Jaeger's moving line source).
+"""Surface temperature of a half-space moving past a heat source (physics.md section 9, Jaeger's moving line source).
 
 A half-space of conductivity K [W/m/K] and diffusivity kappa [m^2/s] whose surface moves at V [m/s] along +x
 past a steady heat flux q(x') [W/m^2] on its surface y = 0 has the steady surface temperature rise (Jaeger 1942;

@@ -1,10 +1,10 @@
-"""Cam lift laws and flat-faced follower kinematics (SPEC section 3).
+"""Cam lift laws and flat-faced follower kinematics (physics.md section 3).
 
 Angles are camshaft angles in rad measured from the cam nose (theta = 0 at peak
 lift for symmetric cams), increasing with time.  Every cam object is periodic in
 2 pi and has ``derivatives(theta) -> (s, ds, d2s)`` [m, m/rad, m/rad^2].
 
-Flat-faced follower (SPEC section 3), omega = camshaft speed:
+Flat-faced follower (physics.md section 3), omega = camshaft speed:
 
     e   = s'                          contact offset along the tappet face
     Rc  = rb + s + s''                cam radius of curvature at the contact
@@ -465,7 +465,7 @@ class FlatFollowerKinematics:
 
 
 def flat_follower_kinematics(cam: Cam, theta, base_radius, cam_speed, *, check_undercut=True):
-    """Kinematics of a flat-faced follower on ``cam`` (SPEC section 3).
+    """Kinematics of a flat-faced follower on ``cam`` (physics.md section 3).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""The valve-train chain as 1-D mass points with spring-dampers and unilateral contacts (SPEC section 2).
+"""The valve-train chain as 1-D mass points with spring-dampers and unilateral contacts (physics.md section 2).
 
 The chain is first described as plain data (:class:`ChainModel`, built by
 :func:`build_chain_model` from an :class:`~vtmodel.parameters.EngineParameters`),

@@ -142,7 +142,7 @@ def _film_law(esym, law, approach, rate, film, drive, t):
 def film_kinematics(cam, base_radius: float, cam_speed: float):
     """Pieces of s + s'' and s + 2 s'' over the cam angle, and the largest |u| [m/s] of the revolution.
 
-    Rc = rb + (s + s''), u = omega (rb + s + 2 s'') / 2 (SPEC section 3).  The fits depend on the cam only
+    Rc = rb + (s + s''), u = omega (rb + s + 2 s'') / 2 (physics.md section 3).  The fits depend on the cam only
     and are kept per cam object.
     """
     import numpy as np

@@ -8,7 +8,7 @@ Exudyn's post-step user function.  A law sees only scalars, in SI units:
 (cam lift minus cam-side clearance minus tappet lift; > 0 means the bodies
 overlap), ``approach_rate`` [m/s], ``radius_of_curvature`` Rc [m],
 ``entrainment_speed`` u [m/s, signed], ``sliding_speed`` us [m/s] and ``width``
-B [m] (SPEC section 3).  It returns ``(normal_force, friction_force)`` [N, N];
+B [m] (physics.md section 3).  It returns ``(normal_force, friction_force)`` [N, N];
 the normal force must be >= 0 unless the law sets ``allows_tension`` (the chain
 checks it), the friction force acts
 on the tappet face along the entrainment direction and enters the tappet-bore

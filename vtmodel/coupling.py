@@ -43,7 +43,7 @@ dropped and started again from the steady film when they touch
 (``ehl_active`` = 1, film channels then hold ``separation_gap``).
 
 Grids: flooded through the whole event.  The inlet of a line contact needs about 10 sqrt(2 R h_c) where the
-film is thick and 4.5 b at heavy load (SPEC section 9); on the flanks of the default engine that is 1-4 mm
+film is thick and 4.5 b at heavy load (physics.md section 9); on the flanks of the default engine that is 1-4 mm
 (films of about a micrometre on radii of 20-43 mm), at the nose 0.26 mm.  The transient EHL therefore moves its
 state to a new grid of ``nodes`` uniform nodes whenever the flooded inlet or outlet length of the current
 conjunction exceeds the grid, or either side of the grid exceeds ``grid_slack`` (1.6) times it; a new grid spans

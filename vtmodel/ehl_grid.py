@@ -1,7 +1,7 @@
 """Flooded grids of the coupled EHL: inlet and outlet lengths from the conjunction, re-gridded as it changes.
 
 A line contact is fully flooded when the oil reaches further into the inlet than where the pressure builds
-(SPEC section 9).  Through a cam event the pressure-building length changes by more than an order of
+(physics.md section 9).  Through a cam event the pressure-building length changes by more than an order of
 magnitude: on the flanks of the default engine the film is about a micrometre on radii of 20-43 mm and the
 inlet needs millimetres (the rigid length a = sqrt(2 R h_c) is 0.1-0.4 mm), while at the nose b ~ 23 um and
 a ~ 25 um.  No single uniform grid holds both, so the coupled EHL moves its history to a new grid
@@ -10,7 +10,7 @@ left most of it unused.
 
 Criterion (:func:`flooded_lengths`), with a = sqrt(2 R h_c) and b the Hertz semi-width of the load:
 
-* inlet  >= max(INLET_HERTZ b, INLET_RIGID a) = max(4.5 b, 10 a)  (SPEC section 9),
+* inlet  >= max(INLET_HERTZ b, INLET_RIGID a) = max(4.5 b, 10 a)  (physics.md section 9),
 * outlet >= max(OUTLET_HERTZ b, OUTLET_RIGID a) = max(1.5 b, 3 a)  (as :func:`contact.ehl.solve_steady`),
 * within a window around each entrainment reversal, where the inlet swaps ends, both sides get the inlet
   length, so the grid does not change at the instant u changes sign.

@@ -135,7 +135,7 @@ def gx160_ohv() -> EngineParameters:
 
 
 def lumped_two_mass(engine: EngineParameters, name: str | None = None) -> EngineParameters:
-    """The paper's two-mass chain lumped from a pushrod engine (SPEC section 2).
+    """The paper's two-mass chain lumped from a pushrod engine (physics.md section 2).
 
     m1 = tappet + pushrod + rocker share on the pushrod side; m2 = valve + rocker
     share on the valve side (the spring third is added by the chain builder as for

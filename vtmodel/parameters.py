@@ -7,7 +7,7 @@ fields take real numbers only (``numbers.Real`` or a 0-d numpy array, never a
 bool, a string or a ``Decimal``) and raise ParameterError naming the field, the
 value, the unit and the allowed range otherwise.
 
-Layouts of the chain (SPEC section 2):
+Layouts of the chain (physics.md section 2):
 
 ``"pushrod"``
     OHV: cam -> tappet -> pushrod -> rocker -> (lash) -> valve -> spring/seat.
@@ -62,7 +62,7 @@ class Material:
 
 
 def reduced_modulus(first: Material, second: Material) -> float:
-    """E' = 2 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2) [Pa] (SPEC section 4: E' = 2 E*) of two materials."""
+    """E' = 2 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2) [Pa] (physics.md section 4: E' = 2 E*) of two materials."""
     return elasticity.reduced_modulus(first.youngs_modulus, first.poisson_ratio,
                                       second.youngs_modulus, second.poisson_ratio)
 

@@ -1,4 +1,4 @@
-"""Figures of the paper (SPEC section 7) from results objects or files; never from a live Exudyn system.
+"""Figures of the paper (physics.md section 7) from results objects or files; never from a live Exudyn system.
 
 Every function takes :class:`vtmodel.results.Results` objects (or anything with
 the same attributes), writes one PNG and returns its path.  Angles are shown in

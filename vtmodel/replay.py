@@ -56,7 +56,7 @@ def cam_outline(profile_angle, profile_lift, profile_slope, base_radius, cam_ang
     """Outline of a flat-follower cam rotated to ``cam_angle`` (2-D vertices [m]).
 
     For the flat-faced follower the contact point at cam angle theta sits at
-    (e, rb + s) = (s', rb + s) in the fixed frame (SPEC section 3).  Seen from the
+    (e, rb + s) = (s', rb + s) in the fixed frame (physics.md section 3).  Seen from the
     cam it is that point rotated back by theta, so the outline drawn at the current
     angle phi is R(phi - theta) (s'(theta), rb + s(theta)) over theta; at theta = phi
     it touches the follower face at its contact offset.

@@ -3,7 +3,7 @@
 A scenario is an engine variant and a set of engine speeds.  Running it
 simulates the valve train coupled with the transient mixed-EHL cam-tappet
 contact at each speed, writes one results file per speed and the paper's
-figures (SPEC section 7) into an output folder, and prints a short summary.
+figures (physics.md section 7) into an output folder, and prints a short summary.
 """
 
 from __future__ import annotations

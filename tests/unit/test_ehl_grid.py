@@ -17,7 +17,7 @@ FLANK = {"load": 11637.3, "radius": 31.31e-3, "speed": 3.87}
 
 
 def test_flooded_lengths_follow_the_criterion_and_the_inlet_side():
-    """Inlet max(4.5 b, 10 sqrt(2 R h)), outlet max(1.5 b, 3 sqrt(2 R h)) (SPEC section 9), on the side the
+    """Inlet max(4.5 b, 10 sqrt(2 R h)), outlet max(1.5 b, 3 sqrt(2 R h)) (physics.md section 9), on the side the
     entrainment comes from; both sides the inlet length in the symmetric (reversal) form; factor scales both."""
     w, r = 12000.0, 3.4e-3
     b = hertz_half_width(w, r, E_RED)

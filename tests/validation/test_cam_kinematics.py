@@ -1,4 +1,4 @@
-"""Cam laws and flat-faced follower kinematics against closed forms (SPEC section 3).
+"""Cam laws and flat-faced follower kinematics against closed forms (physics.md section 3).
 
 Sources
 -------
@@ -6,7 +6,7 @@ Norton, R.L. (2009) Cam Design and Manufacturing Handbook, 2nd ed., Industrial P
     (3-4-5 polynomial s = L (10 z^3 - 15 z^4 + 6 z^5), 4-5-6-7 polynomial
     s = L (35 z^4 - 84 z^5 + 70 z^6 - 20 z^7), z the normalised angle) and ch. 7 (flat-faced followers).
 Teodorescu, M., Kushwaha, M., Rahnejat, H., Rothberg, S.J. (2007) Proc. IMechE K 221, eq. (10),
-    as corrected in SPEC section 3: e = s', Rc = rb + s + s'', u = omega (rb + s + 2 s'')/2, us = omega (rb + s).
+    as corrected in physics.md section 3: e = s', Rc = rb + s + s'', u = omega (rb + s + 2 s'')/2, us = omega (rb + s).
 
 Every expected value in this file is computed here from those formulas, never by the code under test.
 """
@@ -128,12 +128,12 @@ def test_no_ramp_cam_is_c2_at_event_ends_and_peaks_at_the_nose():
         assert nose[0][0] == pytest.approx(LIFT, rel=1e-12) and abs(nose[1][0]) < 1e-12
 
 
-# --- flat-faced follower (SPEC section 3, Teodorescu et al. 2007 eq. 10) -------------------------------------
+# --- flat-faced follower (physics.md section 3, Teodorescu et al. 2007 eq. 10) -------------------------------------
 
 
 @pytest.mark.parametrize("cam_speed", [188.49555921538757, -60.0])
 def test_flat_follower_kinematics_match_spec_formulas(cam_speed):
-    """SPEC section 3 formulas applied to the default cam's s, s', s''; tolerance 1e-12 relative (round-off).
+    """physics.md section 3 formulas applied to the default cam's s, s', s''; tolerance 1e-12 relative (round-off).
 
     A negative camshaft speed (reversed rotation) must flip every speed: u and us are signed.
     """
@@ -158,14 +158,14 @@ def test_flat_follower_kinematics_match_spec_formulas(cam_speed):
         got = getattr(kin, name)
         assert got.shape == theta.shape, name
         np.testing.assert_allclose(got, value, rtol=1e-12, atol=1e-15 * abs(w), err_msg=name)
-    # The identities of SPEC section 3: u = (uc + ut)/2 = omega (Rc + s'')/2 and us = uc - ut.
+    # The identities of physics.md section 3: u = (uc + ut)/2 = omega (Rc + s'')/2 and us = uc - ut.
     np.testing.assert_allclose(kin.entrainment_speed, w * (kin.radius_of_curvature + d2s) / 2, rtol=1e-12)
     np.testing.assert_allclose(kin.sliding_speed, kin.cam_surface_speed - kin.follower_surface_speed,
                                rtol=1e-12, atol=1e-15)
 
 
 def test_base_circle_kinematics():
-    """On the base circle s = s' = s'' = 0: Rc = rb, e = 0, u = omega rb / 2, us = omega rb (SPEC section 3)."""
+    """On the base circle s = s' = s'' = 0: Rc = rb, e = 0, u = omega rb / 2, us = omega rb (physics.md section 3)."""
     engine = engines.get()
     cam, rb = engine.cam.law, engine.cam.base_radius
     w = engine.operating_point.cam_speed
@@ -179,7 +179,7 @@ def test_base_circle_kinematics():
 
 
 def test_entrainment_speed_is_negative_only_between_the_reversals():
-    """SPEC section 3: u changes sign at the roots of rb + s + 2 s''; with omega > 0 it is < 0 around the nose."""
+    """physics.md section 3: u changes sign at the roots of rb + s + 2 s''; with omega > 0 it is < 0 around the nose."""
     engine = engines.get()
     cam, rb = engine.cam.law, engine.cam.base_radius
     low, high = reversal_angles(cam, rb)
@@ -251,7 +251,7 @@ def _closed_form_default_cam(theta):
 
 
 def test_default_engine_reversal_angles_against_independent_root_finder():
-    """Roots of rb + s + 2 s'' (SPEC section 3) of the documented default cam; tolerance 1e-9 rad."""
+    """Roots of rb + s + 2 s'' (physics.md section 3) of the documented default cam; tolerance 1e-9 rad."""
     engine = engines.get()
     rb = engine.cam.base_radius
     beta = math.radians(45.0)  # the closed form holds within +-45 deg, where the reversals lie
@@ -376,7 +376,7 @@ def test_lift_table_noise_in_second_derivative_matches_estimate(seed):
 
 
 def test_lift_table_of_default_cam_reproduces_its_reversal_angles():
-    """The default cam tabulated at 1440 points and fitted with 60 harmonics keeps its reversals (SPEC section 3)
+    """The default cam tabulated at 1440 points and fitted with 60 harmonics keeps its reversals (physics.md section 3)
     to 0.2 deg: the polynomial is only C2 at the event ends, so the s'' error of the fit falls like 1/K
     (measured 0.09 deg at K = 60), and the root moves by delta s'' / d(rb + s + 2 s'')/dtheta."""
     engine = engines.get()

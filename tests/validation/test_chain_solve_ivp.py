@@ -1,4 +1,4 @@
-"""The Exudyn chain against an independent scipy integration of the same equations (SPEC section 2).
+"""The Exudyn chain against an independent scipy integration of the same equations (physics.md section 2).
 
 The reference is written here, in physical coordinates with the rocker ratio as a lever
 (the package refers the valve side to the pushrod side instead), with the Hertz line-contact

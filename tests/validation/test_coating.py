@@ -1,4 +1,4 @@
-"""Validation of the coated tappet: layered half-plane deflection and subsurface stress (SPEC section 9).
+"""Validation of the coated tappet: layered half-plane deflection and subsurface stress (physics.md section 9).
 
 Sources and references used here:
 

@@ -1,6 +1,6 @@
 """Entrainment reversal at constant load: the film survives and recovers its mirror image.
 
-Source: SPEC section 4 (u passes through zero twice per cam event) and the
+Source: physics.md section 4 (u passes through zero twice per cam event) and the
 mirror symmetry of the Reynolds equation: the steady film at -U is the steady
 film at +U reflected in x = 0.
 

@@ -1,8 +1,8 @@
-"""Oil in the open cam-tappet gap against the rigid cylinder-plane Reynolds solutions (SPEC section 8).
+"""Oil in the open cam-tappet gap against the rigid cylinder-plane Reynolds solutions (physics.md section 8).
 
 Sources: pure squeeze of a rigid cylinder approaching a plane, w = 3 sqrt(2) pi eta V R^1.5 h0^-1.5
-(Hamrock 1994, ch. 15; SPEC section 8); Martin's rigid isoviscous rolling load with the Reynolds outlet
-condition, w = 4.895 eta u R / h0 (Martin 1916; SPEC section 8).  The references here integrate the
+(Hamrock 1994, ch. 15; physics.md section 8); Martin's rigid isoviscous rolling load with the Reynolds outlet
+condition, w = 4.895 eta u R / h0 (Martin 1916; physics.md section 8).  The references here integrate the
 Reynolds equation numerically (quadrature and a shooting solution), independently of the closed forms
 in contact.squeeze.  Tolerances are stated per test.
 """
@@ -40,7 +40,7 @@ def reynolds_squeeze_load(h0, speed, radius, eta, tension=math.inf):
 @pytest.mark.validation
 @pytest.mark.parametrize("h0, speed", [(20e-6, 0.05), (3e-6, 0.4), (100e-6, 2.0)])
 def test_full_film_squeeze_load_matches_a_numerical_reynolds_solution(h0, speed):
-    """Tolerance 1e-5 relative (trapezoid on 4e5 stretched cells); the closed form is the SPEC section 8 one."""
+    """Tolerance 1e-5 relative (trapezoid on 4e5 stretched cells); the closed form is the physics.md section 8 one."""
     expected = reynolds_squeeze_load(h0, speed, R, ETA)
     assert rigid_squeeze_load(h0, speed, R, ETA) == pytest.approx(expected, rel=1e-5)
     assert rigid_squeeze_load(h0, speed, R, ETA) == pytest.approx(

@@ -52,7 +52,7 @@ def test_mcewen_orthogonal_shear_maximum():
 
 
 def test_friction_moves_the_principal_shear_maximum_up():
-    """Johnson 1985 section 7.1 / SPEC 6: traction raises tau1 max and lifts it towards the surface."""
+    """Johnson 1985 section 7.1 / physics.md section 6: traction raises tau1 max and lifts it towards the surface."""
     X, Y = np.meshgrid(np.linspace(-2, 2, 201) * B, np.linspace(0, 2, 201) * B)
     depths = []
     for mu in (0.0, 0.1, 0.2):
@@ -75,7 +75,7 @@ def test_harmonic_method_reproduces_the_hertz_maxima():
     summary = summarize_maps(maps)
     assert summary.tau1_max / P_H == pytest.approx(0.300, abs=1e-3)
     assert summary.tau1_depth / B == pytest.approx(0.786, abs=5e-3)
-    # SPEC section 6 / Teodorescu et al. (2007): 0.024 mm below a b = 0.03 mm contact
+    # physics.md section 6 / Teodorescu et al. (2007): 0.024 mm below a b = 0.03 mm contact
     assert summary.tau1_depth == pytest.approx(0.024e-3, abs=1e-6)   # 2 significant figures
     assert summary.tau1_x / B == pytest.approx(0.0, abs=5e-3)
     assert summary.tau_xy_max / P_H == pytest.approx(0.25, abs=1e-3)
