@@ -1,6 +1,7 @@
-"""House rules that keep the layers apart (STYLE.md, rule 1)."""
+"""House rules: the layers apart, module size, the physics reference in the repository (STYLE.md)."""
 
 import ast
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -34,7 +35,28 @@ def test_importing_contact_does_not_load_exudyn():
     assert out.stdout.strip() == "False"
 
 
-def test_no_module_exceeds_800_lines():
-    long = [f"{p.relative_to(ROOT)}: {n}" for p in ROOT.glob("*/**/*.py")
-            if ".venv" not in p.parts and (n := len(p.read_text().splitlines())) > 800]
+PACKAGES = ("contact", "vtmodel")
+
+
+def _package_modules():
+    return [p for package in PACKAGES for p in sorted((ROOT / package).rglob("*.py"))]
+
+
+def test_no_package_module_exceeds_650_lines():
+    """STYLE.md rule 2: modules of a few hundred lines, split before 650."""
+    long = [f"{p.relative_to(ROOT)}: {n}" for p in _package_modules() if (n := len(p.read_text().splitlines())) > 650]
     assert long == []
+
+
+def test_the_physics_reference_cited_is_in_the_repository():
+    """Docstrings cite docs/physics.md by section; every cited section exists there."""
+    physics = (ROOT / "docs" / "physics.md").read_text()
+    sections = {int(m) for m in re.findall(r"^## (\d+)\.", physics, flags=re.M)}
+    assert sections == set(range(1, 10))
+    cited, stale = set(), []
+    for path in _package_modules() + sorted((ROOT / "tests").rglob("*.py")):
+        text = path.read_text()
+        if re.search(r"\bSPEC\b", text):
+            stale.append(str(path.relative_to(ROOT)))
+        cited |= {int(n) for n in re.findall(r"physics\.md sections? (\d)", text)}
+    assert stale == [] and cited <= sections
