@@ -13,13 +13,17 @@ from pathlib import Path
 import numpy as np
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib.pyplot on the non-interactive Agg backend (figures are written to files, never shown)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     return plt
+
+
+_pyplot = pyplot
 
 
 def _deg_in_cycle(cam_angle):
@@ -51,13 +55,17 @@ class _Cycle:
         return _ehl_active(self._results)[self._mask][self._order]
 
 
-def _save(fig, path) -> Path:
+def save_pyplot_figure(fig, path, dpi=120) -> Path:
+    """Lay out, save [PNG at ``dpi``] and close a pyplot Figure; the folder is created; returns the path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=dpi)
     _pyplot().close(fig)
     return path
+
+
+_save = save_pyplot_figure
 
 
 def _engine_rpm(results) -> float:

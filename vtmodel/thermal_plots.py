@@ -15,6 +15,8 @@ import numpy as np
 
 from contact.errors import ParameterError
 
+from .plots import pyplot, save_pyplot_figure
+
 TEMPERATURE_UNITS = ("degC", "K")
 #: (channel, label) of the absolute temperatures in the upper panel.
 SURFACE_CHANNELS = (
@@ -24,15 +26,6 @@ SURFACE_CHANNELS = (
 )
 
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _degrees(cam_angle):
     return (np.degrees(np.asarray(cam_angle, dtype=float)) + 180.0) % 360.0 - 180.0
 
@@ -40,15 +33,6 @@ def _degrees(cam_angle):
 def _loaded(results, name, mask):
     """The channel on the loaded samples, NaN elsewhere (so a line breaks outside the loaded window)."""
     return np.where(mask, np.asarray(results.channel(name), dtype=float), np.nan)
-
-
-def _save(fig, path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    _pyplot().close(fig)
-    return path
 
 
 def _title(results, what):
@@ -108,7 +92,7 @@ def thermal_cycle_figure(results, path, *, unit: str = "degC", load_fraction: fl
     offset = 273.15 if unit == "degC" else 0.0
     label_unit = "C" if unit == "degC" else "K"
     deg = _degrees(results.cam_angle)
-    plt = _pyplot()
+    plt = pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.0, 6.5), sharex=True, height_ratios=(3, 2))
     # Blok's postulate makes the two surface temperatures equal: the cam's line is drawn wide beneath the tappet's
     for (name, label), width in zip(SURFACE_CHANNELS, (4.0, 1.5, 1.5), strict=True):
@@ -141,13 +125,13 @@ def thermal_cycle_figure(results, path, *, unit: str = "degC", load_fraction: fl
     limits = _window(deg, mask)
     if limits is not None:
         bottom.set_xlim(*limits)
-    return _save(fig, path)
+    return save_pyplot_figure(fig, path)
 
 
 def thermal_comparison_figure(isothermal, thermal, path, *, load_fraction: float = 0.05) -> Path:
     """Friction force and its viscous part [N] against cam angle, isothermal and thermal, on the loaded samples
     of each run; writes a PNG. Lines' ``gid``: ``"<channel>:isothermal"`` and ``"<channel>:thermal"``."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8.0, 4.5))
     limits = []
     for results, which, colour in ((isothermal, "isothermal", "tab:blue"), (thermal, "thermal", "tab:red")):
@@ -167,7 +151,7 @@ def thermal_comparison_figure(isothermal, thermal, path, *, load_fraction: float
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(_title(thermal, "cam-tappet friction, isothermal and with heat (loaded samples)"), fontsize=10)
-    return _save(fig, path)
+    return save_pyplot_figure(fig, path)
 
 
 __all__ = ["SURFACE_CHANNELS", "TEMPERATURE_UNITS", "thermal_comparison_figure", "thermal_cycle_figure"]

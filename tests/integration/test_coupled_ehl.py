@@ -150,7 +150,7 @@ def test_quick_scenario_regression(rated):
     assert summary.valve_seating_velocity == pytest.approx(REFERENCE["seating_velocity"], rel=0.10)
 
 
-REFERENCE = {  # session 2 (C++ chain, 0.1 deg chain step, EHL step growth 2.5, Newton 1e-4); session 1 in brackets
+REFERENCE = {  # C++ chain, 0.1 deg chain step, EHL step growth 2.5, Newton 1e-4; earlier model in brackets
     "film_min": 39.5e-9,  # (39.8)
     "film_wind_up": 39.9e-9,  # (39.8)
     "film_unwind": 39.5e-9,  # (40.1)
