@@ -459,7 +459,9 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
         Threads computing the maps (default: the CPU count, at most 4; 1: serial): groups of
         steps on a shared sample grid, single steps otherwise.  The result does not depend on it.
     coating : contact.elasticity.Coating, optional
-        A coated tappet: every step by :func:`stress_maps` with ``coating`` (step by step).
+        A coated tappet: every step by :func:`stress_maps` with ``coating`` (step by step); the result is
+        a :class:`contact.subsurface_coated_cycle.CoatedCycleStress` (maxima in the coating, the substrate
+        and along the interface per step).
 
     Returns
     -------
@@ -505,7 +507,7 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
             maps = stress_maps(x_steps[k], p_steps[k], tau_steps[k], x_map, depths,
                                poisson_ratio=poisson_ratio, half_period=half_period,
                                harmonics=harmonics, tolerance=tolerance, coating=coating)
-            return _record(maps)
+            return _record(maps, (x_steps[k], p_steps[k], tau_steps[k]), coating, tolerance)
 
         if workers > 1:
             # the maps are matrix products and exponentials over 1e4 points: numpy releases the GIL there
@@ -518,15 +520,21 @@ def cycle_stress(x, p, tau, cam_angles, *, x_map=None, depths=None, poisson_rati
     return _assemble(angles, p_max, load, steps, x_map, depths)
 
 
-def _record(maps: StressMaps) -> tuple:
+def _record(maps: StressMaps, loads=None, coating=None, tolerance=1e-3) -> tuple:
     """What the cycle keeps of one step's maps: summary, per-depth tau1 max, tau_xy max and min, and whether a
-    maximum sits on the map's sides or bottom (the surface row is a real boundary, the others are not)."""
+    maximum sits on the map's sides or bottom (the surface row is a real boundary, the others are not); with a
+    coating also its :func:`contact.subsurface_coated_cycle.coated_extras` of the step's ``loads`` (x, p, tau)."""
     edge = False
     for values in (maps.tau1, maps.von_mises, maps.tau_xy, -maps.tau_xy):
         j, i = np.unravel_index(int(np.argmax(values)), values.shape)
         if values[j, i] > 0.0 and (i == 0 or i == values.shape[1] - 1 or j == values.shape[0] - 1):
             edge = True
-    return (summarize_maps(maps), maps.tau1.max(axis=1), maps.tau_xy.max(axis=1), maps.tau_xy.min(axis=1), edge)
+    record = (summarize_maps(maps), maps.tau1.max(axis=1), maps.tau_xy.max(axis=1), maps.tau_xy.min(axis=1), edge)
+    if coating is None:
+        return record
+    from .subsurface_coated_cycle import coated_extras
+
+    return record + (coated_extras(maps, *loads, coating, tolerance=tolerance),)
 
 
 def _block_records(x, p, tau, x_map, depths, poisson_ratio, options) -> list:
@@ -545,16 +553,22 @@ def _assemble(angles, p_max, load, steps, x_map, depths) -> CycleStress:
     tau1_depth = np.zeros(depths.size)
     txy_hi = np.full(depths.size, -np.inf)
     txy_lo = np.full(depths.size, np.inf)
-    for k, (summary, tau1_row, hi_row, lo_row, _) in enumerate(steps):
+    for k, record in enumerate(steps):
+        summary, tau1_row, hi_row, lo_row = record[:4]
         for name in per_step:
             per_step[name][k] = getattr(summary, name)
         tau1_depth = np.maximum(tau1_depth, tau1_row)
         txy_hi = np.maximum(txy_hi, hi_row)
         txy_lo = np.minimum(txy_lo, lo_row)
-    return CycleStress(cam_angle=np.asarray(angles, dtype=float), p_max=np.asarray(p_max, dtype=float),
-                       load=np.asarray(load, dtype=float), **per_step, x=x_map, depth=depths,
-                       tau1_max_at_depth=tau1_depth, tau_xy_max_at_depth=txy_hi,
-                       tau_xy_min_at_depth=txy_lo, tau_xy_range_at_depth=txy_hi - txy_lo)
+    cycle = CycleStress(cam_angle=np.asarray(angles, dtype=float), p_max=np.asarray(p_max, dtype=float),
+                        load=np.asarray(load, dtype=float), **per_step, x=x_map, depth=depths,
+                        tau1_max_at_depth=tau1_depth, tau_xy_max_at_depth=txy_hi,
+                        tau_xy_min_at_depth=txy_lo, tau_xy_range_at_depth=txy_hi - txy_lo)
+    if n and len(steps[0]) > 5:  # a coated tappet's steps carry their maxima by material
+        from .subsurface_coated_cycle import with_coated_extras
+
+        return with_coated_extras(cycle, [record[5] for record in steps])
+    return cycle
 
 
 class CycleStressBuilder:
@@ -566,20 +580,22 @@ class CycleStressBuilder:
         Sample positions shared by every step [m].
     x_map, depths : array_like
         The map grid [m] (depths >= 0), fixed before the first step arrives.
-    poisson_ratio, tolerance :
-        As in :func:`cycle_stress`.
+    poisson_ratio, tolerance, coating :
+        As in :func:`cycle_stress` (with a coating each step is mapped on its own and the result is a
+        :class:`contact.subsurface_coated_cycle.CoatedCycleStress`).
 
     Blocks added with :meth:`add` are evaluated at once (one thread; the caller may run it on a thread
     of its own).  :attr:`covers` tells whether the fixed map held every step's maxima inside it;
     :meth:`result` gives the :class:`CycleStress` of all steps added, in order.
     """
 
-    def __init__(self, x, x_map, depths, *, poisson_ratio=0.3, tolerance=1e-3):
+    def __init__(self, x, x_map, depths, *, poisson_ratio=0.3, tolerance=1e-3, coating=None):
         self.x = finite_array("x", x, "m", ndim=1, min_size=2)
         self.x_map = _axis("x_map", x_map, "m")
         self.depths = _axis("depths", depths, "m", non_negative=True)
         self.poisson_ratio = in_range("poisson_ratio", poisson_ratio, "-", 0.0, 0.5, high_inclusive=False)
         self.tolerance = tolerance
+        self.coating = coating
         self._angles, self._p_max, self._load, self._steps = [], [], [], []
 
     def add(self, p, tau, cam_angles):
@@ -588,8 +604,15 @@ class CycleStressBuilder:
         angles = finite_array("cam_angles", cam_angles, "rad", ndim=1)
         if angles.size != p.shape[0]:
             raise ParameterError("cam_angles", f"{angles.size} angles", "rad", f"one per step ({p.shape[0]})")
-        self._steps += _block_records(self.x, p, tau, self.x_map, self.depths, self.poisson_ratio,
-                                      dict(tolerance=self.tolerance))
+        if self.coating is None:
+            self._steps += _block_records(self.x, p, tau, self.x_map, self.depths, self.poisson_ratio,
+                                          dict(tolerance=self.tolerance))
+        else:
+            for i in range(p.shape[0]):
+                row = None if tau is None else tau[i]
+                maps = stress_maps(self.x, p[i], row, self.x_map, self.depths, tolerance=self.tolerance,
+                                   coating=self.coating)
+                self._steps.append(_record(maps, (self.x, p[i], row), self.coating, self.tolerance))
         self._angles += list(angles)
         self._p_max += list(p.max(axis=1))
         self._load += list(np.trapezoid(p, self.x, axis=1))

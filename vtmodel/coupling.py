@@ -93,7 +93,7 @@ from contact.film_diagnostics import squeeze_cave
 from . import ehl_grid
 from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
-from .stress_stream import StressStream, stream_mode
+from .stress_stream import StressStream, planned_map, stream_mode
 from .thermal_channels import ThermalChannels
 
 #: nodes of every EHL grid (below contact.reynolds.TWO_GRID_MIN_NODES: at this size the LU-preconditioned
@@ -261,7 +261,8 @@ class EhlContact(CamContactLaw):
         self._reversals = ()
         self._force_floor = 1.0
         self.dry = HertzContact.from_parameters(params)
-        self.reduced_modulus = params.reduced_modulus
+        self.reduced_modulus = params.reduced_modulus  # of the uncoated pair, also with a coated tappet
+        self.coating = params.tappet.coating
         self.width = params.cam.width
         self.local_stiffness = params.cam_contact.local_stiffness
         self.damping = params.cam_contact.damping
@@ -305,7 +306,7 @@ class EhlContact(CamContactLaw):
         self._flooded = ehl_grid.FloodedTransient(
             self.reduced_modulus, self.lubricant, nodes=self.nodes, surfaces=self.surfaces, scheme=self.scheme,
             tolerance=self.newton_tolerance, length_factor=self.length_factor, margin=self.grid_margin,
-            slack=self.grid_slack)
+            slack=self.grid_slack, coating=self.coating)
 
     def finish(self):
         # the last stored fields go to the stress worker, which maps them while the results are assembled
@@ -319,18 +320,10 @@ class EhlContact(CamContactLaw):
 
     # ---------------------------------------------------------------- subsurface stress during the run
     def _stress_map(self):
-        """Map grid [m] fixed before the run: the EHL domain widened by the largest estimated Hertz semi-width b on
-        each side, depths 0 to 3 b (``STRESS_MAP_SIZE`` points).  If a stored step's stress maximum falls on the
-        map's sides or bottom, :meth:`stored_fields` maps all steps again on a grid fitted to the stored fields."""
-        half = self._domain[1]
-        b = half / self.domain_factor
-        nx, ny = STRESS_MAP_SIZE
-        x_map = np.linspace(-half - b, half + b, nx)
-        spacing = x_map[1] - x_map[0]
-        if np.min(np.abs(np.abs(x_map) - half)) < 1e-6 * spacing:
-            # no surface point on the ends of the EHL grid, where the shear jumps (log-singular sigma_x)
-            x_map = x_map + 0.5 * spacing
-        return x_map, np.linspace(0.0, 3.0 * b, ny)
+        """Map grid [m] fixed before the run (:func:`vtmodel.stress_stream.planned_map`).  If a stored step's
+        stress maximum falls on the map's sides or bottom, :meth:`stored_fields` maps all steps again on a grid
+        fitted to the stored fields."""
+        return planned_map(self._domain[1], self.domain_factor, STRESS_MAP_SIZE, self.coating)
 
     def _send_stress(self, final=False):
         """Hand the stored fields not yet sent to the stress stream, in blocks of ``STRESS_BLOCK``."""
@@ -346,12 +339,11 @@ class EhlContact(CamContactLaw):
     def _start_stress(self):
         x_map, depths = self._stress_map()
         mode = stream_mode(self.stress_workers)
+        options = dict(poisson_ratio=self.params.tappet.material.poisson_ratio, coating=self.coating)
         try:
-            self._stress = StressStream(self.field_x, x_map, depths,
-                                        poisson_ratio=self.params.tappet.material.poisson_ratio, mode=mode)
+            self._stress = StressStream(self.field_x, x_map, depths, mode=mode, **options)
         except OSError:  # no process could be started: map after the run instead
-            self._stress = StressStream(self.field_x, x_map, depths,
-                                        poisson_ratio=self.params.tappet.material.poisson_ratio, mode="serial")
+            self._stress = StressStream(self.field_x, x_map, depths, mode="serial", **options)
 
     def abort(self):
         """End the stress worker of a run that failed (no stored_fields will follow)."""
@@ -365,7 +357,7 @@ class EhlContact(CamContactLaw):
                 "window_load_fraction": self.window_load_fraction, "domain_factor": self.domain_factor,
                 "separation_gap": self.separation_gap, "separation_load_fraction": self.separation_load_fraction,
                 "newton_tolerance": self.newton_tolerance, "stress_workers": self.stress_workers,
-                "thermal": self.thermal is not None,
+                "thermal": self.thermal is not None, "coating": None if self.coating is None else repr(self.coating),
                 "stress_maps": None if getattr(self, "_stress", None) is None else self._stress.mode,
                 "dry_law": self.dry.describe(),
                 "window": list(getattr(self, "_window", (None, None))),
@@ -621,12 +613,17 @@ class EhlContact(CamContactLaw):
         if builder is not None and builder.steps == out["time"].size and builder.covers:
             self._stress_result = builder.result()
             return self._stress_result
-        from contact.subsurface import cycle_stress
+        from contact.subsurface_coated_cycle import coated_map_depths
+        from contact.subsurface_cycle import cycle_stress, default_map_region
 
-        self._stress_result = cycle_stress(out["x"], out["pressure"] + out["p_asperity"],
-                                           out["tau_viscous"] + out["tau_boundary"], out["cam_angle"],
+        p = out["pressure"] + out["p_asperity"]
+        region = {"map_size": STRESS_MAP_SIZE}
+        if self.coating is not None:  # rows over the coating and at its interface
+            x_map, depths = default_map_region([out["x"]] * len(p), p, STRESS_MAP_SIZE)
+            region = {"x_map": x_map, "depths": coated_map_depths(depths, self.coating.thickness)}
+        self._stress_result = cycle_stress(out["x"], p, out["tau_viscous"] + out["tau_boundary"], out["cam_angle"],
                                            poisson_ratio=self.params.tappet.material.poisson_ratio,
-                                           map_size=STRESS_MAP_SIZE, workers=self.stress_workers)
+                                           workers=self.stress_workers, coating=self.coating, **region)
         return self._stress_result
 
     def stored_fields(self, *, stress=True) -> tuple:

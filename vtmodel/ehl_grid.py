@@ -35,7 +35,7 @@ import numpy as np
 
 from contact.ehl import TransientLineContact, moes_central_film
 from contact.ehl_grid import minimum_nodes, resolution_width
-from contact.elasticity import hertz_half_width
+from contact.elasticity import hertz_half_width, sizing_modulus
 from contact.errors import ContactSolverError, ParameterError
 
 #: Flooded inlet and outlet lengths in Hertz semi-widths b and in rigid lengths a = sqrt(2 R h_c).
@@ -132,13 +132,20 @@ class FloodedTransient:
     of ``margin`` x the lengths (:meth:`~contact.ehl.TransientLineContact.regrid`).  After the step the lengths
     of the solved film are checked; if the grid falls short of them the step is solved again from the same
     history on a grid made for them.  ``changes`` lists (tag, x_start, x_end) of every grid.
+
+    With a ``coating`` (:class:`contact.elasticity.Coating`, on the tappet) every contact is solved with it;
+    the Hertz semi-width b of the lengths and of the node count takes the sizing modulus
+    (:func:`contact.elasticity.sizing_modulus`, the wider of the uncoated and the coating half-space contacts).
     """
 
     def __init__(self, reduced_modulus, lubricant, *, nodes, surfaces, scheme, tolerance, length_factor=1.0,
-                 margin=1.2, slack=1.6):
+                 margin=1.2, slack=1.6, coating=None):
         self.reduced_modulus, self.lubricant = reduced_modulus, lubricant
+        self.sizing_modulus = sizing_modulus(reduced_modulus, coating)
         self.options = dict(nodes=nodes, surfaces=surfaces, scheme=scheme, tolerance=tolerance,
                             load_stiffness=False)  # the load-driven coupling never uses the load stiffness
+        if coating is not None:
+            self.options["coating"] = coating
         self.length_factor, self.margin, self.slack = length_factor, margin, slack
         self.solver = None
         self.changes = []
@@ -147,14 +154,14 @@ class FloodedTransient:
 
     def required(self, load, radius, speed, film, symmetric):
         """The shortest flooded domain of a state [m, m] (:func:`flooded_lengths`)."""
-        return flooded_lengths(load, radius, self.reduced_modulus, film, speed, symmetric=symmetric,
+        return flooded_lengths(load, radius, self.sizing_modulus, film, speed, symmetric=symmetric,
                                factor=self.length_factor)
 
     def nodes_for(self, domain, load, radius, film) -> int:
         """Nodes of a grid over ``domain`` [m, m]: the chosen count, or more where the domain is long against
         the contact's resolution width max(b, sqrt(2 R h)) (:func:`contact.ehl_grid.minimum_nodes` times
         NODE_MARGIN), so that the solvers' resolution floor is met on every grid of the event."""
-        b = hertz_half_width(load, radius, self.reduced_modulus) if load > 0.0 else 0.0
+        b = hertz_half_width(load, radius, self.sizing_modulus) if load > 0.0 else 0.0
         width = resolution_width(b, film, radius, False)
         needed = int(math.ceil(NODE_MARGIN * minimum_nodes(domain[1] - domain[0], width))) if width > 0 else 0
         if needed > self.options["nodes"]:

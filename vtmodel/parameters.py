@@ -110,12 +110,19 @@ class TappetParameters:
         the cam friction force produces [-] (0 = frictionless bore).
     bore_length : float
         Guided length of the tappet in its bore [m] (for reports).
+    coating : contact.elasticity.Coating, optional
+        A layer bonded to the face (default None: uncoated).  Its substrate is the face's ``material``
+        (``substrate_modulus`` and ``substrate_poisson`` must equal its Young's modulus and Poisson ratio,
+        :func:`face_coating` builds one so); thickness 10 nm ... 2 mm, Young's modulus 0.1 GPa ... 1200 GPa
+        (that of :class:`Material`).  The EHL film deflection and the subsurface stress maps of the coupled
+        run use it; E' of the pair (:attr:`EngineParameters.reduced_modulus`) stays the uncoated one.
     """
 
     mass: float
     material: Material
     bore_friction_coefficient: float = 0.0
     bore_length: float = 0.02
+    coating: elasticity.Coating | None = None
 
     def __post_init__(self):
         check.in_range("TappetParameters.mass", self.mass, "kg", 1e-4, 2.0)
@@ -124,6 +131,43 @@ class TappetParameters:
         check.in_range("TappetParameters.bore_friction_coefficient", self.bore_friction_coefficient,
                        "-", 0.0, 1.0)
         check.positive("TappetParameters.bore_length", self.bore_length, "m")
+        check_face_coating(self.coating, self.material)
+
+
+#: Coating thickness [m] and Young's modulus [Pa] accepted on a tappet face.
+COATING_THICKNESS_RANGE = (1e-8, 2e-3)
+COATING_MODULUS_RANGE = (1e8, 1.2e12)
+
+
+def check_face_coating(coating, material: Material):
+    """``coating`` if None or a :class:`contact.elasticity.Coating` on ``material``, in the accepted ranges.
+
+    Raises
+    ------
+    ParameterError
+        Named ``TappetParameters.coating[.field]``: not a Coating, thickness outside
+        ``COATING_THICKNESS_RANGE``, modulus outside ``COATING_MODULUS_RANGE``, or a substrate modulus or
+        Poisson ratio that differs from the face material's (relative 1e-9).
+    """
+    if coating is None:
+        return None
+    if not isinstance(coating, elasticity.Coating):
+        raise ParameterError("TappetParameters.coating", coating, "", "a contact.elasticity.Coating or None")
+    check.in_range("TappetParameters.coating.thickness", coating.thickness, "m", *COATING_THICKNESS_RANGE)
+    check.in_range("TappetParameters.coating.youngs_modulus", coating.youngs_modulus, "Pa", *COATING_MODULUS_RANGE)
+    for name, own, face, unit in (("substrate_modulus", coating.substrate_modulus, material.youngs_modulus, "Pa"),
+                                  ("substrate_poisson", coating.substrate_poisson, material.poisson_ratio, "-")):
+        if abs(own - face) > 1e-9 * max(abs(face), 1e-12):
+            raise ParameterError(f"TappetParameters.coating.{name}", own, unit,
+                                 f"{face!r}, that of the tappet's material (the coating's substrate)")
+    return coating
+
+
+def face_coating(material: Material, thickness: float, youngs_modulus: float,
+                 poisson_ratio: float) -> elasticity.Coating:
+    """A :class:`contact.elasticity.Coating` of thickness [m], E_c [Pa] and nu_c [-] on the face ``material``."""
+    return elasticity.Coating(thickness, youngs_modulus, poisson_ratio, substrate_modulus=material.youngs_modulus,
+                              substrate_poisson=material.poisson_ratio)
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,32 @@ import weakref
 
 from contact.subsurface_cycle import CycleStressBuilder
 
-__all__ = ["StressStream", "stream_mode"]
+__all__ = ["StressStream", "planned_map", "stream_mode"]
+
+
+def planned_map(half, domain_factor, size, coating=None):
+    """The stress map of the stored steps, fixed before the run: abscissae, depths [m].
+
+    ``half`` is the half-length of the storage grid [m] (``domain_factor`` largest estimated Hertz
+    semi-widths b): the map spans it widened by b on each side, depths 0 to 3 b, ``size`` = (nx, ny) points;
+    with a coating the depths get rows over the coating and its interface
+    (:func:`contact.subsurface_coated_cycle.coated_map_depths`).  No surface point falls on the ends of
+    the storage grid, where the shear jumps (log-singular sigma_x).
+    """
+    import numpy as np
+
+    b = half / domain_factor
+    nx, ny = size
+    x_map = np.linspace(-half - b, half + b, nx)
+    spacing = x_map[1] - x_map[0]
+    if np.min(np.abs(np.abs(x_map) - half)) < 1e-6 * spacing:
+        x_map = x_map + 0.5 * spacing
+    depths = np.linspace(0.0, 3.0 * b, ny)
+    if coating is not None:
+        from contact.subsurface_coated_cycle import coated_map_depths
+
+        depths = coated_map_depths(depths, coating.thickness)
+    return x_map, depths
 
 
 def stream_mode(workers) -> str:
@@ -79,17 +104,17 @@ class StressStream:
 
     Parameters
     ----------
-    x, x_map, depths, poisson_ratio :
+    x, x_map, depths, poisson_ratio, coating :
         As in :class:`~contact.subsurface_cycle.CycleStressBuilder` (the map is fixed here).
     mode : str
         ``"process"``, ``"thread"`` or ``"serial"`` (see :func:`stream_mode`).
     """
 
-    def __init__(self, x, x_map, depths, *, poisson_ratio, mode):
+    def __init__(self, x, x_map, depths, *, poisson_ratio, mode, coating=None):
         if mode not in ("process", "thread", "serial"):
             raise ValueError(f"mode {mode!r}: one of 'process', 'thread', 'serial'")
         self.mode = mode
-        self._builder = CycleStressBuilder(x, x_map, depths, poisson_ratio=poisson_ratio)
+        self._builder = CycleStressBuilder(x, x_map, depths, poisson_ratio=poisson_ratio, coating=coating)
         self._error = None
         self._broken = None
         self._closed = False
