@@ -6,9 +6,13 @@ Prints, never asserts a timing:
   256 to 2048 nodes and t / dx from 0.01 to 100, against the homogeneous log column; products with the
   matrix cost the same in both cases (same FFT size);
 * a steady EHL solve (512 nodes) uncoated and with a soft and a hard coating;
-* a 120 x 60 subsurface stress map from a 512-node field, homogeneous and coated.
+* a 120 x 60 subsurface stress map from a 512-node field, homogeneous and coated;
+* a coupled revolution of the default engine (transient EHL + the stress maps of the stored steps,
+  :func:`vtmodel.simulation.simulate`) uncoated and with a soft and a hard tappet coating: wall time with
+  the stress maps (on their own process when two CPUs are free, as by default) and of the EHL run alone
+  (no stored steps), and the coated / uncoated ratios (issue 18 asks for at most 1.5).
 
-    python benchmarks/coating.py [--repeat N] [--threads N]
+    python benchmarks/coating.py [--repeat N] [--threads N] [--coupled-only] [--coupled-quick] [--rpm RPM]
 """
 
 from __future__ import annotations
@@ -31,10 +35,46 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--threads", type=int, default=1, help="BLAS threads (set before numpy loads)")
+    parser.add_argument("--coupled-only", action="store_true", help="only the coupled revolutions")
+    parser.add_argument("--coupled-quick", action="store_true", help="coupled runs at 128 nodes, 1 deg EHL step")
+    parser.add_argument("--rpm", type=float, default=3600.0, help="engine speed of the coupled runs")
     args = parser.parse_args(argv)
     for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(name, str(args.threads))
 
+    if not args.coupled_only:
+        _kernels_and_maps(args)
+    _coupled(args)
+
+
+def _coupled(args):
+    import math
+
+    from vtmodel import engines
+    from vtmodel.coating_study import coated_engine
+    from vtmodel.simulation import simulate
+
+    params = engines.get("gx160_ohv")
+    nodes, step = (128, math.radians(1.0)) if args.coupled_quick else (None, math.radians(0.2))
+    print(f"coupled revolution, {params.name} at {args.rpm:.0f} rpm, nodes {nodes or 'default'}, EHL step "
+          f"{math.degrees(step):.1f} deg (wall time, best of {args.repeat}):")
+    cases = [("uncoated", params), ("soft 5 um, 40 GPa", coated_engine(params, "soft", 5e-6)),
+             ("hard 5 um, 250 GPa", coated_engine(params, "hard", 5e-6))]
+    base = {}
+    for label, engine in cases:
+        row = []
+        for tag, extra in (("with stress maps", {}), ("EHL alone", {"field_every": 0, "field_reversal_window": 0.0})):
+            def run(engine=engine, extra=extra):
+                return simulate(engine, engine_speed_rpm=args.rpm, revolutions=1.0, contact="ehl", nodes=nodes,
+                                contact_options={"ehl_step_angle": step, **extra})
+
+            seconds = _best(run, args.repeat)
+            base.setdefault(tag, seconds)
+            row.append(f"{tag} {seconds:6.1f} s ({seconds / base[tag]:.2f} x)")
+        print(f"  {label:20s} " + ", ".join(row))
+
+
+def _kernels_and_maps(args):
     import numpy as np
 
     from contact import elasticity

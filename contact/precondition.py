@@ -248,6 +248,10 @@ class Workspace:
 def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iterations: int):
     """Right-preconditioned GMRES from x = 0 (classical Gram-Schmidt twice, Givens rotations).
 
+    A Krylov vector that overflows (a diverging preconditioned iteration, as with a stale factor of a much
+    changed Newton matrix) ends the iteration unconverged, without a floating-point warning; the callers
+    check ``converged`` and the finiteness of x and solve directly instead.
+
     Returns
     -------
     x : ndarray
@@ -256,6 +260,11 @@ def gmres(matvec, precondition, rhs: np.ndarray, tolerance: float, max_iteration
         ||rhs - A x|| <= tolerance ||rhs|| (estimated by the rotated residual).
     iterations : int
     """
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _gmres(matvec, precondition, rhs, tolerance, max_iterations)
+
+
+def _gmres(matvec, precondition, rhs, tolerance, max_iterations):
     n = rhs.size
     size = float(np.abs(rhs).max()) if n else 0.0
     if size == 0.0:
