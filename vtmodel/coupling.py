@@ -147,7 +147,7 @@ class EhlContact(CamContactLaw):
     Parameters
     ----------
     params : EngineParameters
-        Lubricant, surfaces, materials, cam width and the dry contact data.
+        Lubricant, surfaces, materials, tappet coating, cam width and the dry contact data.
     nodes : int, optional
         Nodes of every EHL grid (default ``DEFAULT_NODES`` = 320).  For the default engine at 1400 / 3000 /
         3600 rpm: 25 / 18 / 16 nodes per Hertz semi-width at the nose, a median of 17 / 12 / 11 in the reversal
@@ -638,7 +638,9 @@ class EhlContact(CamContactLaw):
         semi-width b, depths to 3 b, 120 x 60); if any step's maximum sits on its sides or bottom, all
         steps are mapped again on a map fitted to the stored fields
         (:func:`contact.subsurface_cycle.cycle_stress` with ``default_map_region``).  Positions of a step
-        without load are stored as 0.
+        without load are stored as 0.  A coated tappet (``params.tappet.coating``, also solved in the film)
+        adds the maxima by material, ``stress_coating_*``, ``stress_substrate_*``, ``stress_interface_*``
+        (:class:`contact.subsurface_coated_cycle.CoatedCycleStress`).
         """
         if self.field_x is None or not self.fields["time"]:
             return {}, {}
