@@ -7,9 +7,11 @@ import numpy as np
 import pytest
 
 import vtmodel
+from contact.subsurface_coated_cycle import COATED_FIELDS
 from vtmodel import engines
 from vtmodel.coating_study import run_coating_study
 from vtmodel.parameters import face_coating
+from vtmodel.results import load_results
 
 PARAMS = engines.get("gx160_ohv")
 STEEL = PARAMS.tappet.material
@@ -21,7 +23,7 @@ WINDOW_RUN = dict(engine_speed_rpm=3000.0, start_angle=math.radians(-82.0), revo
 
 
 @pytest.mark.slow
-def test_a_coating_of_the_substrate_material_gives_the_uncoated_run_to_round_off():
+def test_a_coating_of_the_substrate_material_gives_the_uncoated_run_to_round_off(tmp_path):
     """Film, force, friction and pressure channels of the coupled run equal the uncoated run to 1e-8 of their
     maxima (measured: 4e-9 for the peak pressure, 1e-11 for the films; the coated kernel of the same material is
     the homogeneous one to 1e-14, amplified by the EHL Newton solves).
@@ -51,6 +53,12 @@ def test_a_coating_of_the_substrate_material_gives_the_uncoated_run_to_round_off
                                atol=2e-3 * p_peak)
     overall = np.maximum(coated.fields["stress_coating_von_mises_max"], coated.fields["stress_substrate_von_mises_max"])
     assert np.max(overall) == pytest.approx(np.max(plain.fields["stress_von_mises_max"]), abs=4e-3 * p_peak)
+    # the maxima by material and the coating itself survive the results file
+    coated.save(tmp_path / "coated.h5")
+    back = load_results(tmp_path / "coated.h5")
+    for name in COATED_FIELDS:
+        np.testing.assert_array_equal(back.fields["stress_" + name], coated.fields["stress_" + name])
+    assert back.metadata["parameters"]["tappet"]["coating"]["thickness"] == 5e-6
 
 
 @pytest.mark.slow
