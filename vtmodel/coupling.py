@@ -75,6 +75,7 @@ from contact.film_diagnostics import squeeze_cave
 from . import ehl_grid
 from .cam import reversal_angles, wrap_angle
 from .contact_laws import CamContactLaw, HertzContact, register_contact_law
+from .separations import kinematic_valve_lift
 from .stress_stream import StressStream, planned_map, stream_mode
 from .thermal_channels import ThermalChannels
 
@@ -360,8 +361,7 @@ class EhlContact(CamContactLaw):
         theta = np.linspace(params.cam.law.theta_open, params.cam.law.theta_close, 2001)
         s, _, d2s = params.cam.law.derivatives(theta)
         r = params.rocker_ratio
-        lash = params.valve.lash
-        valve_lift = np.maximum(r * s - lash, 0.0)
+        valve_lift = np.maximum(kinematic_valve_lift(s, r, params.valve.lash, params.lash_location), 0.0)
         spring = np.where(valve_lift > 0.0, params.spring.preload + params.spring.stiffness * valve_lift, 0.0)
         moving = params.tappet.mass + (params.pushrod.mass if params.pushrod is not None else 0.0)
         if params.rocker is not None:
