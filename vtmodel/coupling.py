@@ -227,10 +227,8 @@ class EhlContact(CamContactLaw):
         self.separation_load_fraction = check.in_range("separation_load_fraction", separation_load_fraction, "-",
                                                        1e-5, 0.2)
         self.newton_tolerance = check.in_range("newton_tolerance", newton_tolerance, "-", 1e-10, 1e-2)
-        if stress_workers is not None and (isinstance(stress_workers, bool) or int(stress_workers) != stress_workers
-                                           or stress_workers < 1):
-            raise ParameterError("stress_workers", stress_workers, "-", "an integer >= 1 or None")
-        self.stress_workers = None if stress_workers is None else int(stress_workers)
+        self.stress_workers = None if stress_workers is None else check.integer("stress_workers", stress_workers, "-",
+                                                                                 1, 1024)
         self.scheme = check.choice("scheme", scheme, ("euler", "bdf2"))
         self.max_force_change = check.in_range("max_force_change", max_force_change, "-", 1e-3, 10.0)
         self.field_reversal_window = check.in_range("field_reversal_window", field_reversal_window, "rad", 0.0,

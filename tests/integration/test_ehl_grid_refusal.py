@@ -40,3 +40,12 @@ def test_the_ehl_law_takes_the_separated_film_option():
     assert not EhlContact(params, separated_film=False).has_film
     with pytest.raises(ParameterError, match="separated_film"):
         EhlContact(params, separated_film="no")
+
+
+@pytest.mark.parametrize("value", ["a", 2.5, True, 0, -1])
+def test_bad_stress_workers_get_a_named_error(value):
+    from vtmodel.coupling import EhlContact
+
+    with pytest.raises(ParameterError) as info:
+        EhlContact(engines.get(), stress_workers=value)
+    assert info.value.field == "stress_workers" and "[1, 1024]" in info.value.allowed
