@@ -89,7 +89,7 @@ def study_row(results, reversals) -> dict:
 
 
 def run_coating_study(params, engine_speed_rpm, *, quick=False, thicknesses=None, coatings=None, progress=True):
-    """Coupled runs of the uncoated and every coated tappet: ``{"reversals", "rows"}``.
+    """Coupled runs of the uncoated and every coated tappet: ``{"reversals", "rows", "engine_speed_rpm"}``.
 
     ``rows`` is a list of dicts with ``coating`` (None or a :data:`COATINGS` name), ``thickness`` [m] and
     the quantities of :func:`study_row`.  ``quick`` uses :data:`QUICK` and :data:`QUICK_THICKNESSES`.
@@ -112,7 +112,7 @@ def run_coating_study(params, engine_speed_rpm, *, quick=False, thicknesses=None
         results = simulate(engine, engine_speed_rpm=engine_speed_rpm, revolutions=1.0, contact="ehl",
                            nodes=settings["nodes"], contact_options=options)
         rows.append({"coating": name, "thickness": thickness, **study_row(results, reversals)})
-    return {"reversals": reversals, "rows": rows}
+    return {"reversals": reversals, "rows": rows, "engine_speed_rpm": float(engine_speed_rpm)}
 
 
 def study_lines(study) -> list[str]:
@@ -188,5 +188,7 @@ def trade_off_figure(study, path) -> Path:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     labels = "; ".join(COATINGS[n][2] for n in names)
-    fig.suptitle(f"Coated tappet what-if: {labels}; r0/r1: the two entrainment reversals", fontsize=10)
+    rpm = study.get("engine_speed_rpm")
+    speed = f" at {rpm:.0f} rpm" if rpm is not None else ""
+    fig.suptitle(f"Coated tappet what-if{speed}: {labels}; r0/r1: the two entrainment reversals", fontsize=10)
     return _save(fig, path)
