@@ -8,6 +8,7 @@ import numpy as np
 
 from .asperity import asperity_area_fraction
 from .elasticity import hertz_half_width
+from .flow_factors import lubricant_film
 from .friction import shear_stresses
 from .newton import NewtonResult
 from .reynolds import ReynoldsSystem
@@ -38,7 +39,12 @@ class LineContactSolution:
     film_rate : ndarray
         dh/dt at the nodes [m/s] (zeros for a steady solution).
     h_central, h_min, h_min_position : float
-        Film at x = 0 [m], minimum film [m] and its position [m].
+        Mean-plane separation at x = 0 [m], its minimum [m] and the minimum's position [m] (the film of the
+        smooth-surface equations; with rough surfaces it may be negative).
+    film_central, film_min : float
+        The lubricant film at x = 0 and its minimum [m], > 0 whenever the solution is admissible
+        (:func:`contact.flow_factors.lubricant_film`: the mean gap sigma F_1(-h / sigma) with the average flow
+        model's contact factor, else the separation h).
     p_max : float
         Maximum film pressure [Pa].
     h0 : float
@@ -111,6 +117,8 @@ class LineContactSolution:
     nodes_per_half_width: float = float("inf")
     deflection_datum: float = 0.0
     extra: dict = field(default_factory=dict)
+    film_central: float = float("nan")
+    film_min: float = float("nan")
 
 
 def build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, speed, sliding, time=0.0,
@@ -159,4 +167,6 @@ def build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, spee
         sliding_speed=float(sliding), time=float(time), substeps=int(substeps),
         boundary_pressure_ratio=float(edge), nodes_per_half_width=float(b_now / dx),
         deflection_datum=float(sc.length),
-        extra={"viscosity": eta, "shear_film": h_shear, "area_fraction": (surfaces, h, area)})
+        extra={"viscosity": eta, "shear_film": h_shear, "area_fraction": (surfaces, h, area)},
+        film_central=float(lubricant_film(np.interp(0.0, x, h), surfaces)),
+        film_min=float(lubricant_film(h[i_min], surfaces)))

@@ -49,6 +49,11 @@ Mean gap. For Gaussian heights of the composite roughness the mean of the local 
 (h_T - h = sigma F_1(H), 3.8e-4 sigma at H = 3) and h_T > 0 always; its derivative dh_T/dh = Phi(H) is the contact
 factor of Wu & Zheng (1989).
 
+Separation and film. H may be negative: the mean planes interpenetrate where the asperities carry load, and h is
+then no film thickness. The film a run reports (:func:`lubricant_film`) is the one whose volume the equation
+conserves: the mean gap h_T with the contact factor, the separation h for the smooth-surface equation (whose film
+it is, and which has no film where h <= 0).
+
 References
 ----------
 Patir, N., Cheng, H.S. (1978) An average flow model for determining effects of three-dimensional roughness on
@@ -68,7 +73,7 @@ from .errors import ParameterError
 
 __all__ = ["GAMMAS", "PRESSURE_FLOW_TABLE", "SHEAR_FLOW_TABLE", "SHEAR_FLOW_SWITCH", "BELOW_RANGE",
            "check_surface_pattern", "minimum_film_ratio", "pressure_flow_factor", "shear_flow_factor",
-           "pressure_flow_factor_with_slope", "shear_flow_factor_with_slope", "mean_gap_ratio"]
+           "pressure_flow_factor_with_slope", "shear_flow_factor_with_slope", "mean_gap_ratio", "lubricant_film"]
 
 #: Tabulated surface-pattern parameters gamma [-].
 GAMMAS = (1.0 / 9.0, 1.0 / 6.0, 1.0 / 3.0, 1.0, 3.0, 6.0, 9.0)
@@ -232,3 +237,18 @@ def mean_gap_ratio(h_over_sigma):
     cdf = 0.5 * special.erfc(-H / np.sqrt(2.0))
     density = np.exp(-0.5 * H * H) / np.sqrt(2.0 * np.pi)
     return density + H * cdf, cdf
+
+
+def lubricant_film(separation, surfaces=None):
+    """The lubricant film [m] at the mean-plane separation ``separation`` h [m] (module notes).
+
+    With ``Surfaces(flow_factors="patir-cheng", contact_factor=True)``: the mean gap h_T = sigma F_1(-h / sigma) of
+    Gaussian heights, > 0 for every h (h_T = h to 4e-4 sigma for h >= 3 sigma). Otherwise (smooth surfaces, the
+    smooth-surface Reynolds equation, or the average flow model without the contact factor): h itself, the film of
+    those equations, which is no film where h <= 0.
+    """
+    h = np.asarray(separation, dtype=float)
+    if surfaces is None or surfaces.flow_factors != "patir-cheng" or not surfaces.contact_factor:
+        return h
+    sigma = float(surfaces.roughness)
+    return sigma * mean_gap_ratio(h / sigma)[0]

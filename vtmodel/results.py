@@ -7,7 +7,8 @@ It never refers to a live Exudyn system; :func:`load_results` reads a file
 written by :meth:`Results.save` without importing Exudyn.  Files are written
 atomically with checksums, and every reason a file cannot be read raises
 :class:`ResultsFileError` naming the file and the problem (:mod:`vtmodel.results_file`).
-A results object never holds a non-finite channel value or a time that does not increase.
+A results object never holds a non-finite channel value, a film channel (:data:`FILM_CHANNELS`) that is not
+positive, or a time that does not increase.
 
 Channels every run has (SI): ``time`` [s], ``cam_angle`` [rad, from the nose,
 unwrapped], ``cam_lift`` [m], ``tappet_lift``, ``tappet_velocity``,
@@ -22,8 +23,11 @@ the same as ``spring_force`` for the massless spring) [N], the states
 ``kinematic_valve_lift`` [m] (r s - lash with the lash at the valve tip,
 r (s - lash) at the cam: :func:`vtmodel.separations.kinematic_valve_lift`), ``cam_rest_gap`` [m] (the
 gap of the oil film the follower rides on at rest, the zero of the cam-tappet separations), plus any
-channels the contact law adds (the EHL law: ``lambda_min`` [-] = h_min / sigma, ``lubrication_regime`` [-] =
-0 full film, 1 mixed, 2 boundary by lambda_min (:mod:`vtmodel.regimes`), and the film channels).
+channels the contact law adds (the EHL law: the film channels ``film_thickness_min`` and ``film_thickness_central``
+[m], the lubricant film, always positive; ``separation_min`` and ``separation_central`` [m], the mean-plane
+separation of the rough surfaces, negative where they interpenetrate; ``lambda_min`` [-] = separation_min / sigma,
+``lubrication_regime`` [-] = 0 full film, 1 mixed, 2 boundary by lambda_min (:mod:`vtmodel.regimes`);
+:mod:`vtmodel.laws.ehl`).
 
 ``fields`` (with ``field_units``) holds distributions the contact law stored at
 some of its steps, for the EHL: ``x`` [m] and per stored step ``time``,
@@ -54,8 +58,9 @@ from .separations import (  # noqa: F401 (public names)
 )
 from .spring import spring_end_forces
 
-__all__ = ["EVENT_KINDS", "FORMAT", "FORMAT_VERSION", "REQUIRED", "Results", "ResultsFileError", "SeparationEvent",
-           "body_channels", "cam_channels", "camshaft_torques", "chain_channels", "detect_events", "load_results"]
+__all__ = ["EVENT_KINDS", "FILM_CHANNELS", "FORMAT", "FORMAT_VERSION", "REQUIRED", "Results", "ResultsFileError",
+           "SeparationEvent", "body_channels", "cam_channels", "camshaft_torques", "chain_channels", "detect_events",
+           "load_results"]
 
 REQUIRED = ("time", "cam_angle", "cam_lift", "tappet_lift", "tappet_velocity", "valve_lift", "valve_velocity",
             "cam_contact_force", "seat_force")
@@ -357,8 +362,13 @@ def load_results(path) -> Results:
     return results
 
 
+#: channels that hold a lubricant film thickness [m]: positive in every sample (a separation of rough surfaces that
+#: may be negative has channels of its own, ``separation_min`` and ``separation_central``)
+FILM_CHANNELS = ("film_thickness_min", "film_thickness_central")
+
+
 def _check_channels(channels: dict) -> None:
-    """Channels: numeric 1-D arrays of one length, finite, ``time`` strictly increasing."""
+    """Channels: numeric 1-D arrays of one length, finite, ``time`` strictly increasing, films positive."""
     size = channels["time"].shape
     for name, values in channels.items():
         if values.ndim != 1 or values.shape != size:
@@ -371,6 +381,12 @@ def _check_channels(channels: dict) -> None:
             bad = int(np.flatnonzero(~np.isfinite(values))[0])
             raise SimulationError(f"channel {name!r} has a non-finite value at sample {bad} "
                                   f"(t = {channels['time'][bad]!r} s)")
+    for name in FILM_CHANNELS:
+        values = channels.get(name)
+        if values is not None and not np.all(values > 0):
+            bad = int(np.flatnonzero(~(values > 0))[0])
+            raise SimulationError(f"film channel {name!r} holds {values[bad]!r} m at sample {bad} "
+                                  f"(t = {channels['time'][bad]!r} s): a film thickness must be positive")
     time = channels["time"]
     if time.size > 1 and not np.all(np.diff(time) > 0.0):
         bad = int(np.flatnonzero(~(np.diff(time) > 0.0))[0]) + 1

@@ -31,6 +31,7 @@ import math
 
 import numpy as np
 
+from contact.flow_factors import lubricant_film
 from contact.heat_partition import STEEL, ThermalBody
 from contact.thermal_contact import inlet_thermal_film_factor, thermal_contact_state
 
@@ -72,7 +73,9 @@ class ThermalChannels:
     film_correction : bool
         Apply the inlet shear-heating reduction of the film (:func:`contact.thermal_contact.inlet_thermal_film_factor`,
         Wilson & Sheu 1983) to the film channels of each EHL step: ``film_thickness_min``,
-        ``film_thickness_central`` and ``lambda_min`` are the EHL solve's times the factor C, reported as
+        ``film_thickness_central``, ``separation_min``, ``separation_central`` and ``lambda_min`` are the EHL
+        solve's separations times the factor C (the film channels the lubricant film of the corrected separation,
+        :func:`contact.flow_factors.lubricant_film`), reported as
         ``thermal_film_factor`` (1 outside the EHL window); ``thermal_film_extrapolated`` is 1 where the
         slide-roll ratio lay beyond the correlation's range (Z > 1, evaluated at Z = 1). A multiplier on the
         computed film only: the pressure, the friction at temperature and the stored fields keep the isothermal
@@ -167,8 +170,9 @@ class ThermalChannels:
         film = {}
         if self.film_correction:
             factor, _, within = inlet_thermal_film_factor(self.lubricant, u, sliding_speed)
-            film = {"film_thickness_min": solution.h_min * factor,
-                    "film_thickness_central": solution.h_central * factor,
+            film = {"film_thickness_min": float(lubricant_film(solution.h_min * factor, self.surfaces)),
+                    "film_thickness_central": float(lubricant_film(solution.h_central * factor, self.surfaces)),
+                    "separation_min": solution.h_min * factor, "separation_central": solution.h_central * factor,
                     "lambda_min": solution.h_min * factor / self.surfaces.roughness,
                     "thermal_film_factor": factor, "thermal_film_extrapolated": 0.0 if within else 1.0}
         return {

@@ -79,8 +79,8 @@ def test_the_ehl_carries_the_force_the_chain_feels(low_speed, rated):
 def test_result_channels_are_complete_finite_and_consistent(rated):
     _, law, results = rated
     # the SI unit of each channel by what it is (stated here, not read from the law's own table)
-    lengths = ("film_thickness_min", "film_thickness_central", "film_min_position", "cave_depth", "cave_position",
-               "radius_of_curvature", "rigid_separation")
+    lengths = ("film_thickness_min", "film_thickness_central", "separation_min", "separation_central",
+               "film_min_position", "cave_depth", "cave_position", "radius_of_curvature", "rigid_separation")
     expected = {**dict.fromkeys(lengths, "m"), **dict.fromkeys(("ehl_active", "lambda_min", "lubrication_regime",
                                                                  "asperity_load_share",
                                                                  "friction_coefficient"), "1"),

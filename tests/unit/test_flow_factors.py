@@ -14,6 +14,7 @@ from contact.asperity import Surfaces, gt_integral
 from contact.ehl import TransientLineContact, solve_steady
 from contact.flow_factors import (
     GAMMAS,
+    lubricant_film,
     mean_gap_ratio,
     minimum_film_ratio,
     pressure_flow_factor,
@@ -202,3 +203,18 @@ def test_roughness_orientation_orders_the_central_film():
     thin, thick = ratios[3.0], ratios[12.0]
     assert thin[0] > thick[0] and thin[2] < thick[2]  # the effect grows as the film thins
     assert abs(thick[1] - 1.0) < 0.05 and abs(thick[2] - 1.0) < 0.05
+
+
+def test_lubricant_film_is_the_mean_gap_with_the_contact_factor_and_the_separation_otherwise():
+    """lubricant_film: sigma F_1(-h / sigma) with the average flow model's contact factor (Greenwood-Tripp's F_1
+    from contact.asperity, an independent home: sigma / sqrt(2 pi) at h = 0, > 0 for h < 0, -> h at h = 5 sigma);
+    the separation itself for smooth surfaces, the smooth-surface equation and the model without the factor."""
+    sigma = 0.2e-6
+    h = np.array([-0.6e-6, -1e-8, 0.0, 2e-8, 1e-6])
+    average = Surfaces(roughness=sigma, flow_factors="patir-cheng", surface_pattern=9.0)
+    film = lubricant_film(h, average)
+    np.testing.assert_allclose(film, sigma * gt_integral(1.0, -h / sigma), rtol=1e-12)
+    assert film[2] == pytest.approx(sigma / np.sqrt(2.0 * np.pi), rel=1e-14)
+    assert np.all(film > 0.0) and np.all(film >= h) and film[-1] == pytest.approx(h[-1], rel=1e-7)
+    for surfaces in (None, Surfaces(roughness=sigma), dataclasses.replace(average, contact_factor=False)):
+        assert np.array_equal(lubricant_film(h, surfaces), h)

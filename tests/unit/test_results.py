@@ -465,3 +465,22 @@ def test_camshaft_torque_does_the_work_of_the_normal_force_on_the_follower():
     assert work_cam == pytest.approx(exact, rel=1e-5) and work_follower == pytest.approx(exact, rel=1e-4)
     _, friction_torque = camshaft_torques(normal, np.full_like(s, 30.0), ds, s, 0.018)
     np.testing.assert_allclose(friction_torque, 30.0 * (0.018 + s), rtol=1e-15)
+
+
+@pytest.mark.parametrize("value", [0.0, -1.0e-8])
+def test_a_film_channel_that_is_not_positive_is_refused(value, tmp_path):
+    """A film thickness of 0 or below never reaches a Results object or a results file; a separation may be
+    negative (rough surfaces interpenetrating) in its own channel."""
+    film = np.full(50, 5e-8)
+    channels, units = synthetic(film_thickness_min=film, film_thickness_central=film.copy(),
+                                separation_min=np.full(50, -1e-8))
+    results = Results(channels, units)
+    path = tmp_path / "run.h5"
+    results.save(path)
+    assert load_results(path).separation_min.min() == -1e-8
+    for name in ("film_thickness_min", "film_thickness_central"):
+        bad = dict(channels)
+        bad[name] = film.copy()
+        bad[name][7] = value
+        with pytest.raises(SimulationError, match=f"{name}.*sample 7.*positive"):
+            Results(bad, units)

@@ -41,6 +41,13 @@ tappet inside the window (load below ``separation_load_fraction``, 1 %, of the e
 dropped and started again from the steady film when they touch
 (``ehl_active`` = 1, film channels then hold ``separation_gap``).
 
+Film and separation.  ``separation_min`` and ``separation_central`` hold the mean-plane separation h of the
+rough surfaces, negative where they interpenetrate; ``lambda_min`` = separation_min / sigma.  The film channels
+``film_thickness_min`` and ``film_thickness_central`` hold the lubricant film
+(:func:`contact.flow_factors.lubricant_film`): the mean gap with the average flow model's contact factor, the
+separation itself for the smooth-surface equation; a film that is not positive raises ContactSolverError
+(physics.md section 9, "Separation and film").
+
 Grids: flooded through the whole event.  The inlet of a line contact needs about 10 sqrt(2 R h_c) where the
 film is thick and 4.5 b at heavy load (physics.md section 9); on the flanks of the default engine that is 1-4 mm
 (films of about a micrometre on radii of 20-43 mm), at the nose 0.26 mm.  The transient EHL therefore moves its
@@ -69,6 +76,7 @@ import numpy as np
 from contact.ehl import moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
+from contact.flow_factors import lubricant_film
 
 from ..cam import reversal_angles, wrap_angle
 from ..regimes import regime_code
@@ -93,6 +101,8 @@ CHANNELS = {
     "ehl_active": "1",
     "film_thickness_min": "m",
     "film_thickness_central": "m",
+    "separation_min": "m",
+    "separation_central": "m",
     "film_min_position": "m",
     "pressure_max": "Pa",
     "lambda_min": "1",
@@ -437,18 +447,26 @@ class EhlContact(CamContactLaw):
     def _commit(self, time, theta, solution, us):
         # h is the separation of the mean planes: below zero the rough surfaces interpenetrate and the asperities
         # carry load (contact.ehl allows it down to -4 sigma); beyond -3 sigma the Gaussian asperity statistics
-        # no longer describe real surfaces and the result is an artefact of an under-resolved run.
+        # no longer describe real surfaces and the result is an artefact of an under-resolved run. The film
+        # channels hold the lubricant film (contact.flow_factors.lubricant_film), which must be a film.
+        grid = (f"the grid ({self.nodes} nodes over {(solution.x[-1] - solution.x[0]) * 1e3:.3f} mm, "
+                f"{solution.nodes_per_half_width:.1f} nodes per Hertz semi-width) or the EHL step "
+                f"({math.degrees(self.step_angle_at(theta)):.2f} deg here)")
+        inputs = {"time": time, "cam_angle": theta, "nodes": self.nodes, "ehl_step_angle": self.step_angle_at(theta)}
+        state = {"h_min": solution.h_min, "h_central": solution.h_central, "p_max": solution.p_max,
+                 "film_min": solution.film_min}
         if not solution.h_min > -3.0 * self.surfaces.roughness:
             raise ContactSolverError(
                 f"EHL film thickness fell below -3 sigma (h_min = {solution.h_min:.3e} m at cam angle "
-                f"{math.degrees(theta):.2f} deg): the grid ({self.nodes} nodes over "
-                f"{(solution.x[-1] - solution.x[0]) * 1e3:.3f} mm, "
-                f"{solution.nodes_per_half_width:.1f} nodes per Hertz semi-width) or the EHL step "
-                f"({math.degrees(self.step_angle_at(theta)):.2f} deg here) is too coarse; refine nodes or "
-                f"ehl_step_angle",
-                inputs={"time": time, "cam_angle": theta, "nodes": self.nodes,
-                        "ehl_step_angle": self.step_angle_at(theta)},
-                state={"h_min": solution.h_min, "h_central": solution.h_central, "p_max": solution.p_max})
+                f"{math.degrees(theta):.2f} deg): {grid} is too coarse; refine nodes or ehl_step_angle",
+                inputs=inputs, state=state)
+        if not (solution.film_min > 0.0 and solution.film_central > 0.0):
+            raise ContactSolverError(
+                f"EHL film is not positive (minimum {solution.film_min:.3e} m, central {solution.film_central:.3e} m "
+                f"at cam angle {math.degrees(theta):.2f} deg): the mean planes of the rough surfaces interpenetrate "
+                f"(separation h_min = {solution.h_min:.3e} m) and the smooth-surface Reynolds equation has no film "
+                f"there; use Surfaces(flow_factors='patir-cheng') with its contact factor (the mean gap), or check "
+                f"{grid}", inputs=inputs, state=state)
         self.solves += 1
         self._ehl_steps += 1
         self._last_solve = time
@@ -458,8 +476,10 @@ class EhlContact(CamContactLaw):
         friction = solution.friction_force * self.width
         self._last_sample = {
             "ehl_active": 1.0,
-            "film_thickness_min": solution.h_min,
-            "film_thickness_central": solution.h_central,
+            "film_thickness_min": solution.film_min,
+            "film_thickness_central": solution.film_central,
+            "separation_min": solution.h_min,
+            "separation_central": solution.h_central,
             "film_min_position": solution.h_min_position,
             "pressure_max": solution.p_max,
             "lambda_min": (lam := solution.h_min / self.surfaces.roughness), "lubrication_regime": regime_code(lam),
@@ -485,6 +505,7 @@ class EhlContact(CamContactLaw):
         near_nose = abs(wrap_angle(float(theta))) <= self.step_angle_at(theta)  # a field within 1/2 step of it
         if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal or near_nose):
             pressure, film, p_asperity, tau_viscous, tau_boundary = onto_storage_grid(self.field_x, solution)
+            film = lubricant_film(film, self.surfaces)  # the lubricant film, as in the film channels
             self.fields["time"].append(time)
             self.fields["cam_angle"].append(theta)
             self.fields["pressure"].append(pressure)
@@ -501,7 +522,8 @@ class EhlContact(CamContactLaw):
     def _quiet_sample(self, h_min, h_central, radius, u, us, force, active=0.0):
         thermal = {} if self.thermal is None else self.thermal.quiet()
         return {**thermal, "ehl_active": active, "film_thickness_min": h_min, "film_thickness_central": h_central,
-                "film_min_position": 0.0, "pressure_max": 0.0, "lambda_min": (lam := h_min / self.surfaces.roughness),
+                "separation_min": h_min, "separation_central": h_central, "film_min_position": 0.0,
+                "pressure_max": 0.0, "lambda_min": (lam := h_min / self.surfaces.roughness),
                 "lubrication_regime": regime_code(lam), "asperity_load_share": 0.0, "friction_force": 0.0,
                 "viscous_friction": 0.0, "boundary_friction": 0.0, "friction_coefficient": 0.0, "friction_power": 0.0,
                 "squeeze_velocity_central": 0.0, "cave_depth": 0.0, "cave_position": 0.0,

@@ -1,0 +1,60 @@
+"""Film and separation channels of a coupled run whose mean planes interpenetrate (Patir-Cheng, gamma = 9).
+
+With longitudinal roughness (gamma = 9) the average flow model leaks pressure flow along the ridges and the nose
+of the paper's engine at 1400 rpm runs at a mean-plane separation of about -0.05 sigma: a nominal separation below
+zero with the asperities carrying 8 % of the load, while the mean gap sigma F_1(-h / sigma) stays about 75 nm. The
+film channels report the mean gap, the separation channels the separation; the reference is the steady average flow
+solve at the nose's load, radius and speeds, and Greenwood-Tripp's F_1 for the mean gap.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import vtmodel
+from contact.asperity import gt_integral
+from contact.ehl import solve_steady
+from vtmodel import engines
+from vtmodel.scenario import QUICK
+
+
+@pytest.fixture(scope="module")
+def longitudinal():
+    params = engines.get()
+    surfaces = dataclasses.replace(params.surfaces, flow_factors="patir-cheng", surface_pattern=9.0)
+    params = dataclasses.replace(params, surfaces=surfaces)
+    # from the base circle (the chain starts at rest there) to 1 deg past the nose, quick EHL settings
+    results = vtmodel.simulate(params, engine_speed_rpm=1400.0, contact="ehl", revolutions=80.0 / 360.0,
+                               start_angle=-1.38, nodes=QUICK["nodes"], output_angle=math.radians(0.5),
+                               contact_options={"ehl_step_angle": QUICK["ehl_step_angle"]})
+    return params, results
+
+
+def test_nose_film_is_the_mean_gap_of_the_steady_average_flow_solve(longitudinal):
+    params, r = longitudinal
+    sigma = params.surfaces.roughness
+    k = len(r) - 1
+    assert abs(math.degrees(r.cam_angle[k])) < 1.5 and r.ehl_active[k] == 1.0
+    steady = solve_steady(r.ehl_load[k] / params.cam.width, r.radius_of_curvature[k], params.reduced_modulus,
+                          r.entrainment_speed[k], params.lubricant, surfaces=params.surfaces,
+                          sliding_speed=r.sliding_speed[k])
+    # the case: the mean planes interpenetrate at the nose (steady and coupled alike)
+    assert steady.h_central < 0.0 and r.separation_central[k] < 0.0
+    assert r.separation_central[k] == pytest.approx(steady.h_central, abs=0.02 * sigma)  # measured 0.003 sigma
+    mean_gap = sigma * float(gt_integral(1.0, -steady.h_central / sigma))
+    assert r.film_thickness_central[k] == pytest.approx(mean_gap, rel=0.02)  # measured 0.3 %
+    assert r.film_thickness_min[k] == pytest.approx(sigma * float(gt_integral(1.0, -steady.h_min / sigma)), rel=0.02)
+
+
+def test_film_channels_are_positive_and_the_separation_has_its_own(longitudinal):
+    params, r = longitudinal
+    sigma = params.surfaces.roughness
+    active = r.ehl_active > 0.5
+    assert r.separation_min[active].min() < 0.0 < r.film_thickness_min.min()
+    assert np.all(r.film_thickness_min >= r.separation_min) and np.all(r.film_thickness_central > 0.0)
+    np.testing.assert_allclose(r.lambda_min, r.separation_min / sigma, rtol=1e-12)
+    assert r.units["separation_min"] == r.units["film_thickness_min"] == "m"
+    fields = np.asarray(r.fields["film"])
+    assert fields.size and fields.min() > 0.0  # the stored film distributions are films too
