@@ -58,3 +58,18 @@ def test_film_channels_are_positive_and_the_separation_has_its_own(longitudinal)
     assert r.units["separation_min"] == r.units["film_thickness_min"] == "m"
     fields = np.asarray(r.fields["film"])
     assert fields.size and fields.min() > 0.0  # the stored film distributions are films too
+
+
+def test_a_film_that_is_not_positive_stops_the_run_with_a_named_error():
+    """Without the contact factor the average flow model's film is the separation itself; at 700 rpm with
+    gamma = 9 it falls below zero before the nose (steady solve at half the nose speeds: h_min = -14 nm), and the
+    run stops with ContactSolverError naming the film, instead of reporting it."""
+    from contact.errors import ContactSolverError
+
+    params = engines.get()
+    surfaces = dataclasses.replace(params.surfaces, flow_factors="patir-cheng", surface_pattern=9.0,
+                                   contact_factor=False)
+    with pytest.raises(ContactSolverError, match="film is not positive.*interpenetrate"):
+        vtmodel.simulate(dataclasses.replace(params, surfaces=surfaces), engine_speed_rpm=700.0, contact="ehl",
+                         revolutions=80.0 / 360.0, start_angle=-1.38, nodes=QUICK["nodes"],
+                         output_angle=math.radians(0.5), contact_options={"ehl_step_angle": QUICK["ehl_step_angle"]})

@@ -464,9 +464,10 @@ class EhlContact(CamContactLaw):
             raise ContactSolverError(
                 f"EHL film is not positive (minimum {solution.film_min:.3e} m, central {solution.film_central:.3e} m "
                 f"at cam angle {math.degrees(theta):.2f} deg): the mean planes of the rough surfaces interpenetrate "
-                f"(separation h_min = {solution.h_min:.3e} m) and the smooth-surface Reynolds equation has no film "
-                f"there; use Surfaces(flow_factors='patir-cheng') with its contact factor (the mean gap), or check "
-                f"{grid}", inputs=inputs, state=state)
+                f"(separation h_min = {solution.h_min:.3e} m); the film of this model is the separation (the "
+                f"smooth-surface Reynolds equation, or the average flow model without its contact factor), which is "
+                f"no film there: use Surfaces(flow_factors='patir-cheng', contact_factor=True) (the mean gap), or "
+                f"check {grid}", inputs=inputs, state=state)
         self.solves += 1
         self._ehl_steps += 1
         self._last_solve = time
