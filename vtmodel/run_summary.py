@@ -21,7 +21,9 @@ Definitions
   omega (rb + s), it equals the time mean of F_f (rb + s) to round-off).
 * ``film_thickness_min`` [m] and its cam angle [rad, unwrapped], ``film_thickness_central_min`` [m],
   ``lambda_min`` [-]: minima over the window's samples where the EHL solves the contact (``ehl_active`` = 1, or
-  every sample of a run without that channel).
+  every sample of a run without that channel).  The films are the lubricant film (positive; the mean gap with the
+  average flow model's contact factor), lambda the minimum mean-plane separation over sigma
+  (:mod:`vtmodel.laws.ehl`, "Film and separation").
 * ``pressure_max`` [Pa]: maximum over the window.
 * ``seat_impacts`` [-], ``seating_velocity`` and ``seating_velocity_max`` [m/s]: the landings of the valve in the
   window (:func:`vtmodel.separations.landing_velocities`: negative, closing), the first and the hardest.

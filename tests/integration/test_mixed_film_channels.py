@@ -56,6 +56,9 @@ def test_film_channels_are_positive_and_the_separation_has_its_own(longitudinal)
     assert np.all(r.film_thickness_min >= r.separation_min) and np.all(r.film_thickness_central > 0.0)
     np.testing.assert_allclose(r.lambda_min, r.separation_min / sigma, rtol=1e-12)
     assert r.units["separation_min"] == r.units["film_thickness_min"] == "m"
+    # the nose lies below the fits' range (h / sigma >= 0.5 for gamma = 9): flagged as the factors' extension
+    assert r.flow_factor_extrapolated[-1] == 1.0 and r.units["flow_factor_extrapolated"] == "1"
+    np.testing.assert_array_equal(r.flow_factor_extrapolated[active], (r.lambda_min[active] < 0.5).astype(float))
     fields = np.asarray(r.fields["film"])
     assert fields.size and fields.min() > 0.0  # the stored film distributions are films too
 

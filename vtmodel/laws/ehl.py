@@ -46,7 +46,8 @@ rough surfaces, negative where they interpenetrate; ``lambda_min`` = separation_
 ``film_thickness_min`` and ``film_thickness_central`` hold the lubricant film
 (:func:`contact.flow_factors.lubricant_film`): the mean gap with the average flow model's contact factor, the
 separation itself for the smooth-surface equation; a film that is not positive raises ContactSolverError
-(physics.md section 9, "Separation and film").
+(physics.md section 9, "Separation and film").  With the average flow model ``flow_factor_extrapolated`` is 1
+where lambda_min lay below the flow factors' fit range (their extension decided the film there).
 
 Grids: flooded through the whole event.  The inlet of a line contact needs about 10 sqrt(2 R h_c) where the
 film is thick and 4.5 b at heavy load (physics.md section 9); on the flanks of the default engine that is 1-4 mm
@@ -76,7 +77,7 @@ import numpy as np
 from contact.ehl import moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
-from contact.flow_factors import lubricant_film
+from contact.flow_factors import lubricant_film, minimum_film_ratio
 
 from ..cam import reversal_angles, wrap_angle
 from ..regimes import regime_code
@@ -88,7 +89,7 @@ from .ehl_options import DEFAULT_NODES, EhlOptions
 from .hertz import HertzContact
 from .stress_stream import StressStream, planned_map, stream_mode
 
-__all__ = ["CHANNELS", "DEFAULT_NODES", "EhlContact", "EhlOptions"]
+__all__ = ["CHANNELS", "DEFAULT_NODES", "FLOW_FACTOR_CHANNELS", "EhlContact", "EhlOptions"]
 
 #: points of the storage grid of the stored fields (2.1 um apart over +-3 b_max for the default engine)
 FIELD_NODES = 256
@@ -122,6 +123,10 @@ CHANNELS = {
     "ehl_load": "N",
     "rigid_separation": "m",
 }
+
+#: Added with the average flow model: 1 where the minimum separation lay below the flow factors' fit range
+#: (contact.flow_factors.minimum_film_ratio), so the factors there are their extension (physics.md section 9).
+FLOW_FACTOR_CHANNELS = {"flow_factor_extrapolated": "1"}
 
 
 class EhlContact(CamContactLaw):
@@ -175,6 +180,8 @@ class EhlContact(CamContactLaw):
         self.damping = params.cam_contact.damping
         self.lubricant = params.lubricant
         self.surfaces = params.surfaces
+        self._flow_range = (minimum_film_ratio(self.surfaces.surface_pattern)
+                            if self.surfaces.flow_factors == "patir-cheng" else None)
         self._flooded = None
         self._reset_run_state()
 
@@ -499,6 +506,8 @@ class EhlContact(CamContactLaw):
             "ehl_load": self._last_force,
             "rigid_separation": solution.h0,
         }
+        if self._flow_range is not None:
+            self._last_sample["flow_factor_extrapolated"] = float(lam < self._flow_range)
         if self.thermal is not None:  # flash temperatures, and the friction at temperature fed back to the chain
             self._last_sample.update(self.thermal.update(solution, time, us))
             self.friction_coefficient = self._last_sample["friction_coefficient"]
@@ -529,7 +538,8 @@ class EhlContact(CamContactLaw):
                 "viscous_friction": 0.0, "boundary_friction": 0.0, "friction_coefficient": 0.0, "friction_power": 0.0,
                 "squeeze_velocity_central": 0.0, "cave_depth": 0.0, "cave_position": 0.0,
                 "entrainment_speed": u, "sliding_speed": us, "radius_of_curvature": radius,
-                "ehl_load": force, "rigid_separation": 0.0}
+                "ehl_load": force, "rigid_separation": 0.0,
+                **({} if self._flow_range is None else {"flow_factor_extrapolated": 0.0})}
 
     def _quiet_update(self, force, radius, u, us, active=0.0):
         load = force / self.width
@@ -543,7 +553,10 @@ class EhlContact(CamContactLaw):
 
     # ---------------------------------------------------------------- outputs
     def result_channels(self) -> dict:
-        return dict(CHANNELS) if self.thermal is None else {**CHANNELS, **self.thermal.channels()}
+        channels = dict(CHANNELS) if self.thermal is None else {**CHANNELS, **self.thermal.channels()}
+        if self._flow_range is not None:
+            channels.update(FLOW_FACTOR_CHANNELS)
+        return channels
 
     def sample(self) -> tuple:
         last = self._last_sample
