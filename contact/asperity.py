@@ -79,7 +79,9 @@ class Surfaces:
     regularised flow film of :meth:`contact.reynolds.ReynoldsSystem.flow_film`), the shear flow
     (u_s / 2) sigma d(rho V_r Phi_s)/dx is added when ``variance_ratio`` V_r is nonzero, and, with
     ``contact_factor=True``, the Couette and squeeze terms carry the mean gap h_T = sigma F_1(-h / sigma) of
-    Gaussian heights (its slope dh_T/dh is the contact factor) instead of the flow film. Where h_f / sigma falls
+    Gaussian heights (its slope dh_T/dh is the contact factor) instead of the flow film; that mean gap is then the
+    film the solutions report (``film_min``, ``film_central``: :func:`contact.flow_factors.lubricant_film`), while
+    ``h`` stays the mean-plane separation, negative where the surfaces interpenetrate. Where h_f / sigma falls
     below the fits' range (:func:`contact.flow_factors.minimum_film_ratio`: 0.5 for gamma >= 1, up to 1 for
     gamma = 1/9) the factors are extended exponentially from their value and slope there
     (``below_range="extend"``, an extrapolation). The shear stress factors of Patir & Cheng (1979) are not
