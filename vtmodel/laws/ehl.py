@@ -41,6 +41,14 @@ tappet inside the window (load below ``separation_load_fraction``, 1 %, of the e
 dropped and started again from the steady film when they touch
 (``ehl_active`` = 1, film channels then hold ``separation_gap``).
 
+Film and separation.  ``separation_min`` and ``separation_central`` hold the mean-plane separation h of the
+rough surfaces, negative where they interpenetrate; ``lambda_min`` = separation_min / sigma.  The film channels
+``film_thickness_min`` and ``film_thickness_central`` hold the lubricant film
+(:func:`contact.flow_factors.lubricant_film`): the mean gap with the average flow model's contact factor, the
+separation itself for the smooth-surface equation; a film that is not positive raises ContactSolverError
+(physics.md section 9, "Separation and film").  With the average flow model ``flow_factor_extrapolated`` is 1
+where lambda_min lay below the flow factors' fit range (their extension decided the film there).
+
 Grids: flooded through the whole event.  The inlet of a line contact needs about 10 sqrt(2 R h_c) where the
 film is thick and 4.5 b at heavy load (physics.md section 9); on the flanks of the default engine that is 1-4 mm
 (films of about a micrometre on radii of 20-43 mm), at the nose 0.26 mm.  The transient EHL therefore moves its
@@ -69,6 +77,7 @@ import numpy as np
 from contact.ehl import moes_central_film
 from contact.errors import ContactSolverError, ParameterError
 from contact.film_diagnostics import squeeze_cave
+from contact.flow_factors import lubricant_film, minimum_film_ratio
 
 from ..cam import reversal_angles, wrap_angle
 from ..regimes import regime_code
@@ -80,7 +89,7 @@ from .ehl_options import DEFAULT_NODES, EhlOptions
 from .hertz import HertzContact
 from .stress_stream import StressStream, planned_map, stream_mode
 
-__all__ = ["CHANNELS", "DEFAULT_NODES", "EhlContact", "EhlOptions"]
+__all__ = ["CHANNELS", "DEFAULT_NODES", "FLOW_FACTOR_CHANNELS", "EhlContact", "EhlOptions"]
 
 #: points of the storage grid of the stored fields (2.1 um apart over +-3 b_max for the default engine)
 FIELD_NODES = 256
@@ -93,6 +102,8 @@ CHANNELS = {
     "ehl_active": "1",
     "film_thickness_min": "m",
     "film_thickness_central": "m",
+    "separation_min": "m",
+    "separation_central": "m",
     "film_min_position": "m",
     "pressure_max": "Pa",
     "lambda_min": "1",
@@ -112,6 +123,10 @@ CHANNELS = {
     "ehl_load": "N",
     "rigid_separation": "m",
 }
+
+#: Added with the average flow model: 1 where the minimum separation lay below the flow factors' fit range
+#: (contact.flow_factors.minimum_film_ratio), so the factors there are their extension (physics.md section 9).
+FLOW_FACTOR_CHANNELS = {"flow_factor_extrapolated": "1"}
 
 
 class EhlContact(CamContactLaw):
@@ -165,6 +180,8 @@ class EhlContact(CamContactLaw):
         self.damping = params.cam_contact.damping
         self.lubricant = params.lubricant
         self.surfaces = params.surfaces
+        self._flow_range = (minimum_film_ratio(self.surfaces.surface_pattern)
+                            if self.surfaces.flow_factors == "patir-cheng" else None)
         self._flooded = None
         self._reset_run_state()
 
@@ -437,18 +454,27 @@ class EhlContact(CamContactLaw):
     def _commit(self, time, theta, solution, us):
         # h is the separation of the mean planes: below zero the rough surfaces interpenetrate and the asperities
         # carry load (contact.ehl allows it down to -4 sigma); beyond -3 sigma the Gaussian asperity statistics
-        # no longer describe real surfaces and the result is an artefact of an under-resolved run.
+        # no longer describe real surfaces and the result is an artefact of an under-resolved run. The film
+        # channels hold the lubricant film (contact.flow_factors.lubricant_film), which must be a film.
+        grid = (f"the grid ({self.nodes} nodes over {(solution.x[-1] - solution.x[0]) * 1e3:.3f} mm, "
+                f"{solution.nodes_per_half_width:.1f} nodes per Hertz semi-width) or the EHL step "
+                f"({math.degrees(self.step_angle_at(theta)):.2f} deg here)")
+        inputs = {"time": time, "cam_angle": theta, "nodes": self.nodes, "ehl_step_angle": self.step_angle_at(theta)}
+        state = {"h_min": solution.h_min, "h_central": solution.h_central, "p_max": solution.p_max,
+                 "film_min": solution.film_min}
         if not solution.h_min > -3.0 * self.surfaces.roughness:
             raise ContactSolverError(
                 f"EHL film thickness fell below -3 sigma (h_min = {solution.h_min:.3e} m at cam angle "
-                f"{math.degrees(theta):.2f} deg): the grid ({self.nodes} nodes over "
-                f"{(solution.x[-1] - solution.x[0]) * 1e3:.3f} mm, "
-                f"{solution.nodes_per_half_width:.1f} nodes per Hertz semi-width) or the EHL step "
-                f"({math.degrees(self.step_angle_at(theta)):.2f} deg here) is too coarse; refine nodes or "
-                f"ehl_step_angle",
-                inputs={"time": time, "cam_angle": theta, "nodes": self.nodes,
-                        "ehl_step_angle": self.step_angle_at(theta)},
-                state={"h_min": solution.h_min, "h_central": solution.h_central, "p_max": solution.p_max})
+                f"{math.degrees(theta):.2f} deg): {grid} is too coarse; refine nodes or ehl_step_angle",
+                inputs=inputs, state=state)
+        if not (solution.film_min > 0.0 and solution.film_central > 0.0):
+            raise ContactSolverError(
+                f"EHL film is not positive (minimum {solution.film_min:.3e} m, central {solution.film_central:.3e} m "
+                f"at cam angle {math.degrees(theta):.2f} deg): the mean planes of the rough surfaces interpenetrate "
+                f"(separation h_min = {solution.h_min:.3e} m); the film of this model is the separation (the "
+                f"smooth-surface Reynolds equation, or the average flow model without its contact factor), which is "
+                f"no film there: use Surfaces(flow_factors='patir-cheng', contact_factor=True) (the mean gap), or "
+                f"check {grid}", inputs=inputs, state=state)
         self.solves += 1
         self._ehl_steps += 1
         self._last_solve = time
@@ -458,8 +484,10 @@ class EhlContact(CamContactLaw):
         friction = solution.friction_force * self.width
         self._last_sample = {
             "ehl_active": 1.0,
-            "film_thickness_min": solution.h_min,
-            "film_thickness_central": solution.h_central,
+            "film_thickness_min": solution.film_min,
+            "film_thickness_central": solution.film_central,
+            "separation_min": solution.h_min,
+            "separation_central": solution.h_central,
             "film_min_position": solution.h_min_position,
             "pressure_max": solution.p_max,
             "lambda_min": (lam := solution.h_min / self.surfaces.roughness), "lubrication_regime": regime_code(lam),
@@ -478,6 +506,8 @@ class EhlContact(CamContactLaw):
             "ehl_load": self._last_force,
             "rigid_separation": solution.h0,
         }
+        if self._flow_range is not None:
+            self._last_sample["flow_factor_extrapolated"] = float(lam < self._flow_range)
         if self.thermal is not None:  # flash temperatures, and the friction at temperature fed back to the chain
             self._last_sample.update(self.thermal.update(solution, time, us))
             self.friction_coefficient = self._last_sample["friction_coefficient"]
@@ -485,6 +515,7 @@ class EhlContact(CamContactLaw):
         near_nose = abs(wrap_angle(float(theta))) <= self.step_angle_at(theta)  # a field within 1/2 step of it
         if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal or near_nose):
             pressure, film, p_asperity, tau_viscous, tau_boundary = onto_storage_grid(self.field_x, solution)
+            film = lubricant_film(film, self.surfaces)  # the lubricant film, as in the film channels
             self.fields["time"].append(time)
             self.fields["cam_angle"].append(theta)
             self.fields["pressure"].append(pressure)
@@ -501,12 +532,14 @@ class EhlContact(CamContactLaw):
     def _quiet_sample(self, h_min, h_central, radius, u, us, force, active=0.0):
         thermal = {} if self.thermal is None else self.thermal.quiet()
         return {**thermal, "ehl_active": active, "film_thickness_min": h_min, "film_thickness_central": h_central,
-                "film_min_position": 0.0, "pressure_max": 0.0, "lambda_min": (lam := h_min / self.surfaces.roughness),
+                "separation_min": h_min, "separation_central": h_central, "film_min_position": 0.0,
+                "pressure_max": 0.0, "lambda_min": (lam := h_min / self.surfaces.roughness),
                 "lubrication_regime": regime_code(lam), "asperity_load_share": 0.0, "friction_force": 0.0,
                 "viscous_friction": 0.0, "boundary_friction": 0.0, "friction_coefficient": 0.0, "friction_power": 0.0,
                 "squeeze_velocity_central": 0.0, "cave_depth": 0.0, "cave_position": 0.0,
                 "entrainment_speed": u, "sliding_speed": us, "radius_of_curvature": radius,
-                "ehl_load": force, "rigid_separation": 0.0}
+                "ehl_load": force, "rigid_separation": 0.0,
+                **({} if self._flow_range is None else {"flow_factor_extrapolated": 0.0})}
 
     def _quiet_update(self, force, radius, u, us, active=0.0):
         load = force / self.width
@@ -520,7 +553,10 @@ class EhlContact(CamContactLaw):
 
     # ---------------------------------------------------------------- outputs
     def result_channels(self) -> dict:
-        return dict(CHANNELS) if self.thermal is None else {**CHANNELS, **self.thermal.channels()}
+        channels = dict(CHANNELS) if self.thermal is None else {**CHANNELS, **self.thermal.channels()}
+        if self._flow_range is not None:
+            channels.update(FLOW_FACTOR_CHANNELS)
+        return channels
 
     def sample(self) -> tuple:
         last = self._last_sample
