@@ -18,7 +18,8 @@ default engine's seat force swings 30 N away from the retainer force; vtmodel.sp
 each) for each element count and prints the first speed with loss of control (a follower jump or valve float of
 at least ``SeparationThresholds.control_gap``), every speed that loses it, and the quick onset search
 (``vtmodel.sweep_analysis.find_float_onset``, 10 rpm, synchronous, in a temporary folder) for comparison: with a
-spring of masses the answer is not monotonic in speed, which the quick search assumes.
+spring of masses loss of control is not monotonic in speed, and the quick search walks down its surge bands
+(``FloatOnset.search``).
 
     python benchmarks/spring.py [--rpm 3600] [--engine gx160_ohv] [--repeat 3] [--figure surge.png]
                                 [--onset 0,4,10] [--scan 5000:7000:50]

@@ -8,10 +8,15 @@ figures only; nothing here passes or fails.
 
     python benchmarks/sweep.py [--workers 2] [--speeds 3000:8500:500] [--step-angle-deg 0.02] [--repeat 2]
     python benchmarks/sweep.py --onset-only      # only the float-onset search figures
+    python benchmarks/sweep.py --onset-only --onset-springs 0    # ... of the massless spring only
 
 It also prints the cost of the float-onset search of the scenario from 4000 to 10000 rpm to +-20 rpm
-(tolerance 40 rpm), synchronously in this process, quick and full, in units of one dry revolution at the
-quasi-static onset estimate (the best of ``--repeat`` runs each; target of the quick search: <= 15).
+(tolerance 40 rpm), synchronously in this process, quick and full, for the massless spring and for a spring of
+coil masses (``--onset-springs``, ``spring.elements``; default 0 and 10): the runs, the camshaft revolutions they
+simulate (``FloatOnset.revolutions``: a quick run is cut 25 deg after the valve closes) and the wall time in units
+of one dry revolution of the same engine at its quasi-static onset estimate (the best of ``--repeat`` searches;
+target of the quick search with the massless spring: <= 15).  With coil masses both searches look for surge bands
+of loss of control (``FloatOnset.search``); the full one scans the whole range at the surge steps (about 150 runs).
 """
 
 from __future__ import annotations
@@ -54,25 +59,32 @@ def _wait_for_idle(limit_s: float) -> float:
             return busy
 
 
-def onset_cost(scenario: str, repeat: int) -> None:
-    """Print the float-onset search cost (quick and full) in single dry revolutions."""
+def onset_cost(scenario: str, repeat: int, springs=(0, 10)) -> None:
+    """Print the float-onset search cost (quick and full) per spring: runs, simulated revolutions, dry revolutions."""
     from vtmodel import simulate, sweep_analysis
     from vtmodel.separations import quasi_static_jump_onset
 
-    params = sweep.Case(scenario, 4000.0).parameters()
-    estimate = quasi_static_jump_onset(params)
-    revolution = min(_timed(lambda: simulate(params, engine_speed_rpm=estimate)) for _ in range(max(repeat, 3)))
-    print(f"one dry revolution at {estimate:.0f} rpm (quasi-static onset estimate): {revolution * 1e3:.1f} ms")
-    for strategy in ("quick", "full"):
-        best, found = math.inf, None
-        for _ in range(repeat):
-            with tempfile.TemporaryDirectory(prefix="onset_bench_") as folder:
-                start = time.perf_counter()
-                found = sweep_analysis.find_float_onset(scenario, 4000.0, 10000.0, folder, tolerance_rpm=40.0,
-                                                        scheduler=sweep.SYNCHRONOUS, strategy=strategy)
-                best = min(best, time.perf_counter() - start)
-        print(f"float onset {strategy:5s}: {best:6.2f} s = {best / revolution:5.1f} dry revolutions, "
-              f"{len(found.evaluations)} runs: {found}" + ("  (target <= 15)" if strategy == "quick" else ""))
+    for elements in springs:
+        overrides = {"spring.elements": elements} if elements else {}
+        params = sweep.Case(scenario, 4000.0, overrides).parameters()
+        estimate = quasi_static_jump_onset(params)
+        revolution = min(_timed(lambda p=params, e=estimate: simulate(p, engine_speed_rpm=e))
+                         for _ in range(max(repeat, 3)))
+        print(f"spring elements {elements}: one dry revolution at {estimate:.0f} rpm (quasi-static onset estimate): "
+              f"{revolution * 1e3:.1f} ms")
+        for strategy in ("quick", "full"):
+            best, found = math.inf, None
+            for _ in range(repeat):
+                with tempfile.TemporaryDirectory(prefix="onset_bench_") as folder:
+                    start = time.perf_counter()
+                    found = sweep_analysis.find_float_onset(scenario, 4000.0, 10000.0, folder, overrides=overrides,
+                                                            tolerance_rpm=40.0, scheduler=sweep.SYNCHRONOUS,
+                                                            strategy=strategy)
+                    best = min(best, time.perf_counter() - start)
+            target = "  (target <= 15)" if strategy == "quick" and not elements else ""
+            print(f"  float onset {strategy:5s}: {best:6.2f} s = {best / revolution:5.1f} dry revolutions of wall "
+                  f"time; {len(found.evaluations)} runs simulating {found.revolutions:.1f} revolutions "
+                  f"({found.search}): {found}{target}")
 
 
 def _timed(function) -> float:
@@ -90,10 +102,12 @@ def main(argv=None) -> int:
     parser.add_argument("--step-angle-deg", type=float, default=0.02, help="cam angle per time step [deg]")
     parser.add_argument("--repeat", type=int, default=2, help="repetitions; the best pair is reported")
     parser.add_argument("--onset-only", action="store_true", help="only the float-onset search figures")
+    parser.add_argument("--onset-springs", default="0,10", metavar="N,N",
+                        help="spring.elements of the float-onset searches (0: massless spring)")
     parser.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS",
                         help="before each run wait up to this long for the machine to be idle")
     args = parser.parse_args(argv)
-    onset_cost(args.scenario, args.repeat)
+    onset_cost(args.scenario, args.repeat, [int(n) for n in args.onset_springs.split(",") if n.strip()])
     if args.onset_only:
         return 0
 

@@ -63,7 +63,7 @@ def test_sweep_benchmark_smallest():
     """About 20 s: one speed on one worker (a local cluster on loopback, ports chosen by the system) and the
     float-onset search, whose onset is checked."""
     out = run_benchmark("benchmarks/sweep.py", "--workers", "1", "--speeds", "3000", "--revolutions", "0.3",
-                        "--repeat", "1")
+                        "--repeat", "1", "--onset-springs", "0")
     assert "speed-up" in out
     # the quick onset search (40 rpm tolerance) finds the dynamic onset of the default engine, 6730 +- 20 rpm
     # (README, Separations; tests/integration/test_separation_runs.py)

@@ -68,3 +68,24 @@ def test_quick_onset_search_equals_the_full_search(tmp_path):
     assert max(quick.lower_rpm, full.lower_rpm) < min(quick.upper_rpm, full.upper_rpm)
     assert len(quick.evaluations) < len(full.evaluations)
     assert math.isclose(quick.speed_rpm, 6730.0, abs_tol=tolerance)
+
+
+@pytest.mark.slow
+def test_quick_onset_search_of_a_spring_of_masses_equals_the_full_search(tmp_path):
+    """About 30 s.  Ten coil masses: control is lost at 6525-6600 rpm, held at 6625-6700 and lost from 6725
+    (dry, one revolution; docs/decisions.md), so a bisection between 6344 (the quasi-static estimate, held) and
+    6824 rpm (lost) could end on either edge.  The quick search (a surge walk on cut runs) and the full search (the
+    range scanned at the surge steps with whole runs) both find the lowest onset, 6500-6525 rpm, within the
+    tolerance of each other, and the full scan shows the band of control held above it."""
+    tolerance = 40.0
+    common = dict(overrides={"spring.elements": 10}, tolerance_rpm=tolerance, scheduler="synchronous")
+    quick = sweep_analysis.find_float_onset("gx160_ohv", 6000.0, 7000.0, tmp_path / "q", **common)
+    full = sweep_analysis.find_float_onset("gx160_ohv", 6000.0, 7000.0, tmp_path / "f", strategy="full", **common)
+    assert quick.status == full.status == "bracketed"
+    assert (quick.search, full.search) == ("surge walk", "surge scan")
+    assert abs(quick.speed_rpm - full.speed_rpm) <= tolerance
+    assert max(quick.lower_rpm, full.lower_rpm) < min(quick.upper_rpm, full.upper_rpm)
+    assert 6480.0 < quick.speed_rpm < 6545.0, quick
+    held_above = [rpm for rpm, lost in full.evaluations if rpm > full.upper_rpm and not lost]
+    assert held_above and max(held_above) < 6725.0  # the band of kept control, then lost for good
+    assert quick.revolutions < full.revolutions

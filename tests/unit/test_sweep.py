@@ -15,6 +15,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
+import vtmodel.spring
 from contact.errors import ParameterError, SimulationError
 from vtmodel import engines, sweep, sweep_analysis
 from vtmodel.sweep import cli as sweep_cli
@@ -390,6 +391,47 @@ def test_float_onset_bisection_logic_and_input_checks(tmp_path):
                                             tmp_path, simulate=step_float_simulate, scheduler="synchronous",
                                             **arguments)
         assert info.value.field == field
+
+
+def banded_float_simulate(params, *, engine_speed_rpm, contact="hertz"):
+    """tiny_simulate with surge-like loss of control: a 1 um float (the contact opens, control kept) from
+    5000 rpm, a 1 mm float (control lost) in the band [5200, 5300) rpm and from 6000 rpm upwards."""
+    results = tiny_simulate(params, engine_speed_rpm=engine_speed_rpm)
+    gap = 1e-3 if 5200.0 <= engine_speed_rpm < 5300.0 or engine_speed_rpm >= 6000.0 else 1e-6
+    if engine_speed_rpm >= 5000.0:
+        results.events = [{"kind": "valve_float", "start_angle": 0.2, "end_angle": 0.4, "max_gap": gap}]
+    return results
+
+
+def test_float_onset_of_a_spring_of_masses_is_the_lowest_band(tmp_path):
+    """Loss of control in a band below the monotonic onset: with coil masses both strategies find the band's
+    lower edge (5200 rpm), the quick one walking down from a lost speed at the surge steps and stopping two speeds
+    below where the contact first opens (5000 rpm); the massless spring keeps the bisection, which finds an edge
+    of loss of control, here the upper one (6000 rpm)."""
+    spring = sweep.Case("gx160_ohv", 5000.0, {"spring.elements": 10}).parameters().spring
+    step = sweep_analysis.surge_scan_step(spring, 5200.0)
+    f1 = float(vtmodel.spring.surge_frequencies(spring, 1)[0])
+    orders = 120.0 * f1 / 5200.0  # the cam harmonic meeting the first surge mode at 5200 rpm
+    assert step == pytest.approx(5200.0 / (orders + 1.0) / 16.0, rel=1e-12) and 25.0 < step < 35.0
+    common = dict(tolerance_rpm=10.0, simulate=banded_float_simulate, scheduler="synchronous",
+                  overrides={"spring.elements": 10})
+    quick = sweep_analysis.find_float_onset("gx160_ohv", 4800.0, 6500.0, tmp_path / "quick", **common)
+    full = sweep_analysis.find_float_onset("gx160_ohv", 4800.0, 6500.0, tmp_path / "full", strategy="full",
+                                           **common)
+    assert (quick.search, full.search) == ("surge walk", "surge scan")
+    for onset in (quick, full):
+        assert onset.status == "bracketed" and onset.lower_rpm < 5200.0 <= onset.upper_rpm, onset
+        assert onset.upper_rpm - onset.lower_rpm <= 10.0 and "surge" in str(onset)
+    assert abs(quick.speed_rpm - full.speed_rpm) <= 10.0
+    walked = [rpm for rpm, _ in quick.evaluations if rpm < 5000.0]
+    assert len(walked) == 2 and min(walked) > 5000.0 - 2.5 * step  # two quiet speeds, then it stopped
+    assert len(quick.evaluations) < len(full.evaluations) and quick.revolutions == len(quick.evaluations)
+    massless = sweep_analysis.find_float_onset("gx160_ohv", 4800.0, 6500.0, tmp_path / "massless",
+                                               **(common | {"overrides": {}}))
+    assert massless.search == "monotonic" and abs(massless.speed_rpm - 6000.0) <= 5.0
+    none = sweep_analysis.find_float_onset("gx160_ohv", 4500.0, 5150.0, tmp_path / "none", **common)
+    assert none.status == "above_range" and none.lower_rpm == 5150.0 and none.search == "surge walk"
+    assert min(rpm for rpm, _ in none.evaluations) < 5000.0  # walked down from the top of the range
 
 
 def test_float_onset_stops_on_a_failed_run(tmp_path):

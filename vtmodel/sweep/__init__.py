@@ -44,7 +44,7 @@ from .cases import (
     parameter_unit,
 )
 from .curves import SpeedCurve, speed_curves, summary_table
-from .onset import FloatOnset, find_float_onset
+from .onset import FloatOnset, find_float_onset, surge_scan_step
 from .plots import plot_sweep
 from .run import (
     CONNECT_TIMEOUT,
@@ -101,6 +101,7 @@ __all__ = [
     "speed_curves",
     "summarize_results",
     "summary_table",
+    "surge_scan_step",
     "sweep_lock",
     "verify_results_file",
     "worker_count",

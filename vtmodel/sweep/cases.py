@@ -175,7 +175,7 @@ class Case:
 
     def parameters(self):
         """The case's ``EngineParameters`` at its engine speed, overrides applied (validated)."""
-        params = apply_overrides(load_scenario(self.scenario), {k: python_value(v) for k, v in self.overrides})
+        params = apply_overrides(_shared_scenario(self.scenario), {k: python_value(v) for k, v in self.overrides})
         return params.with_engine_speed(self.engine_speed_rpm)
 
 
@@ -217,6 +217,24 @@ def load_scenario(name: str):
                                  str(error)) from None
         return factory()
     return engines.get(name)
+
+
+_SHARED = {}
+
+
+def _shared_scenario(name: str):
+    """:func:`load_scenario`, built once per process for a built-in engine name.
+
+    The parameters are frozen, so the cases of a sweep can share them; sharing the cam object lets what is
+    derived once per cam (:func:`vtmodel.cam_base.derived`: the symbolic drive's fits, 0.1-0.3 s a run) serve every
+    case of the process instead of being rebuilt for each.  A ``"module:function"`` scenario is built every time
+    (its function may depend on state this module cannot see).
+    """
+    if ":" in name:
+        return load_scenario(name)
+    if name not in _SHARED:
+        _SHARED[name] = load_scenario(name)
+    return _SHARED[name]
 
 
 # --- dotted parameter paths ----------------------------------------------------------------------------------
