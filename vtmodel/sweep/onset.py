@@ -43,7 +43,8 @@ QUICK_END_MARGIN = math.radians(25.0)
 #: sixteenth (42-47 rpm there) put at least one speed in each.
 SURGE_SCAN_DIVISIONS = 16
 
-#: Consecutive speeds of the quick surge walk without any separation (jump or float of any gap) that end it [-].
+#: Consecutive speeds of the quick surge walk without any separation (an event of the searched kinds, of any gap)
+#: that end it [-].
 SURGE_QUIET_STEPS = 2
 
 
@@ -136,13 +137,15 @@ def find_float_onset(scenario: str, low_rpm: float, high_rpm: float, results_dir
 
     * ``"quick"`` brackets a lost speed as above (or starts at ``high_rpm`` if none is found), then walks
       down from it at those steps, ``workers`` speeds a round, until :data:`SURGE_QUIET_STEPS` consecutive
-      speeds show no jump or float at all (of any gap: the contact never opened) or ``low_rpm`` is reached,
+      speeds show no event of ``kinds`` at all (of any gap: the contact never opened) or ``low_rpm`` is reached,
       and bisects between the lowest lost speed and the walk speed below it.  It assumes no band of loss of
       control lies below a stretch of speed where the contact never opens;
     * ``"full"`` (without ``bracket_points``) scans the whole range at those steps with whole runs and bisects
       the first bracket.
 
-    The result's ``search`` says which was done.  A band narrower than the step can still go unseen (and a
+    The result's ``search`` says which was done.  Cost for the default engine with 10 coil masses, 4000-10000 rpm
+    to +-20 rpm: quick 20 runs (15.8 simulated revolutions), full 153 whole runs, against 4 and 11 runs for the
+    massless spring (docs/decisions.md).  A band narrower than the step can still go unseen (and a
     band of kept control narrower than the step above the onset does not matter: the lowest onset is below it).
     ``bracket_points`` given, the full strategy scans evenly spaced speeds whatever the spring.
 
