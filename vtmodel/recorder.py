@@ -25,6 +25,10 @@ class Recorder:
     at every accepted step and stores a sample every ``output_period`` [s]), or with Exudyn sensors storing
     every sample in C++ (:meth:`add_sensors`, :meth:`collect_sensors` after the run; the hook then only
     counts steps, :meth:`count_step`).  Reentrant, no globals.
+
+    :attr:`observers` are called as ``observer.step()`` right after the law's ``accept_step`` of every accepted
+    step (the run's stress observer, :class:`vtmodel.laws.stress_stream.StressObserver`, reads the law's stored
+    steps there); the run adds and ends them.
     """
 
     def __init__(self, mbs, model, law, drive, chain, output_period):
@@ -42,6 +46,7 @@ class Recorder:
         self.mbs = mbs
         self.max_steps = None
         self.cam_lift = []
+        self.observers = []
 
     def _state(self, accelerations=True):
         """Chain coordinates, velocities and (if asked, else None) accelerations: fresh arrays Exudyn returns."""
@@ -141,6 +146,8 @@ class Recorder:
                 self.failure = f"contact law accept_step returned {forces!r} at t = {time!r} s"
                 return False
             self.last_forces = forces
+            for observer in self.observers:
+                observer.step()
         if time >= self.next_time * (1.0 - 1e-9) - 1e-15:
             self.record_state(time, None if state is None else state[:2])
             if not (np.isfinite(self.q[-1]).all() and np.isfinite(self.v[-1]).all()):

@@ -34,8 +34,16 @@ circle half a revolution before the nose), unwrapped.
 
 :func:`simulate` runs five stages in order: ``_validate`` (every argument checked, nothing built), ``_plan`` (the
 contact law, the chain model, the cam drive and the time steps), ``_build`` (the Exudyn system, its recorder and
-solver settings), ``_run`` (the law's set-up, the integration, the law's finish; a failure aborts the law) and
-``_collect`` (the end-of-run checks, the Results with their metadata and the law's stored fields, the solution file).
+solver settings), ``_run`` (the law's set-up, the run's stress observer, the integration, the law's and the
+observer's finish; a failure aborts both) and ``_collect`` (the end-of-run checks, the Results with their metadata
+and the law's stored fields, the solution file).
+
+The stress observer.  When the law offers stored steps (``law.stress_source()``, the EHL law), the run owns a
+:class:`vtmodel.laws.stress_stream.StressObserver` of them: made after the law's set-up (``law.stress_observer``),
+called after every accepted step (the recorder's post-step hook), finished after the integration (the last block
+goes to its worker, which maps it while the results are assembled), asked for its summary when the law's stored
+fields are collected, and aborted on any failure, a KeyboardInterrupt included (its worker process or thread ends;
+no run leaves one behind).
 """
 
 from __future__ import annotations
@@ -60,6 +68,7 @@ from .integrator_settings import (
     integrator_settings,
 )
 from .laws import ContactContext, make_contact_law
+from .laws.stress_stream import StressObserver
 from .recorder import Recorder
 from .results import Results
 from .run_metadata import chain_description, git_revision, max_lift, package_versions, replay_geometry
@@ -176,8 +185,8 @@ def simulate(params, *, engine_speed_rpm, revolutions=1, contact="hertz", nodes=
                         step_fraction=step_fraction, verbose=verbose)
     plan = _plan(request)
     built = _build(request, plan)
-    success, wall = _run(request, plan, built)
-    return _collect(request, plan, built, success, wall)
+    outcome = _run(request, plan, built)
+    return _collect(request, plan, built, outcome)
 
 
 @dataclass
@@ -234,6 +243,15 @@ class _Built:
     solution: object
     settings: object
     solver_type: object
+
+
+@dataclass
+class _Outcome:
+    """What the integration gave: whether it reached its end, its wall time [s], the run's stress observer."""
+
+    success: bool
+    wall: float
+    stress: StressObserver | None
 
 
 def _validate(params, *, engine_speed_rpm, revolutions, contact, nodes, contact_options, integrator, step_angle,
@@ -334,12 +352,16 @@ def _build(request: _Request, plan: _Plan) -> _Built:
     return _Built(mbs, chain, recorder, in_cpp, run_id, solution, settings, solver_type)
 
 
-def _run(request: _Request, plan: _Plan, built: _Built) -> tuple:
-    """Set the law up, integrate, and finish the law (also after a failure, which aborts it); returns
-    ``(success, wall time [s])``."""
+def _run(request: _Request, plan: _Plan, built: _Built) -> _Outcome:
+    """Set the law up and make the run's stress observer of its stored steps, integrate, and finish the law and the
+    observer; any failure (KeyboardInterrupt included) aborts both and discards the solution file."""
     law, recorder, solution = plan.law, built.recorder, built.solution
     law.setup(ContactContext(params=request.params, cam_speed=plan.omega, start_time=0.0, end_time=plan.end_time,
                              start_angle=request.start_angle, time_step=plan.step))
+    stress = StressObserver.for_law(law)   # None: the law stores no steps whose stress is mapped
+    if stress is not None:
+        law.stress_observer = stress
+        recorder.observers.append(stress)
     wall = clock.perf_counter()
     try:
         if not built.in_cpp:
@@ -350,23 +372,38 @@ def _run(request: _Request, plan: _Plan, built: _Built) -> tuple:
                 recorder.read_solver(built.mbs)
             recorder.collect_sensors()
     except SimulationError:
-        _abort(law, solution)
+        _abort(law, stress, solution)
         raise
     except RuntimeError as error:  # Exudyn reports solver aborts as RuntimeError
-        _abort(law, solution)
+        _abort(law, stress, solution)
         raise SimulationError(f"Exudyn {request.integration.method} aborted: {error}") from error
     except BaseException:  # KeyboardInterrupt and the like
-        _abort(law, solution)
+        _abort(law, stress, solution)
         raise
     finally:
+        _finish(law, stress, solution)
+    return _Outcome(success, clock.perf_counter() - wall, stress)
+
+
+def _finish(law, stress, solution):
+    """After the integration (also a failed one): the law's ``finish``, then the observer's (the last block to its
+    worker, the stream closed; nothing after an abort).  If the law's ``finish`` raises (the EHL law's solver
+    error), both are aborted and the solution file is discarded."""
+    try:
         law.finish()
-    return success, clock.perf_counter() - wall
+    except BaseException:
+        _abort(law, stress, solution)
+        raise
+    if stress is not None:
+        stress.finish()
 
 
-def _collect(request: _Request, plan: _Plan, built: _Built, success: bool, wall: float) -> Results:
-    """Check the run reached its end, assemble the Results (channels, events, metadata, the law's stored fields)
-    and commit the solution file; a failure here aborts the law and discards the file."""
+def _collect(request: _Request, plan: _Plan, built: _Built, outcome: _Outcome) -> Results:
+    """Check the run reached its end, assemble the Results (channels, events, metadata, the law's stored fields
+    with the stress observer's summary) and commit the solution file; a failure here aborts the law and the
+    observer and discards the file."""
     params, law, chain, recorder, solution = request.params, plan.law, built.chain, built.recorder, built.solution
+    success, wall, stress = outcome.success, outcome.wall, outcome.stress
     integration, integrator, end_time = request.integration, request.integration.method, plan.end_time
     try:
         if chain.failure:
@@ -424,18 +461,23 @@ def _collect(request: _Request, plan: _Plan, built: _Built, success: bool, wall:
                 raise SimulationError(f"the driven cam coordinate left the cam lift by {drive_error:.3g} m (allowed "
                                       f"{allowed:g} m with {integrator}): tighten the tolerance or the step")
             results.metadata["statistics"]["cam_drive_error"] = drive_error
+        if stress is not None:
+            stress.summary()   # waits for the worker: the stress of the stored steps, which stored_fields gives
         results.attach_fields(*law.stored_fields())  # distributions the law kept (EHL fields, stress summary)
         if solution is not None:
             results.metadata.update(solution.commit())
         return results
     except BaseException:
-        _abort(law, solution)
+        _abort(law, stress, solution)
         raise
 
 
-def _abort(law, solution=None):
-    """A failed run: the law ends what it started (:meth:`CamContactLaw.abort`, the EHL law's stress worker); the
-    temporary solution file goes."""
+def _abort(law, stress=None, solution=None):
+    """A failed run: the temporary solution file goes, the stress observer ends its worker
+    (:meth:`~vtmodel.laws.stress_stream.StressObserver.abort`) and the law what it started
+    (:meth:`~vtmodel.laws.base.CamContactLaw.abort`).  Safe to call more than once."""
     if solution is not None:
         solution.discard()
+    if stress is not None:
+        stress.abort()
     law.abort()

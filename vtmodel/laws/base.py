@@ -34,8 +34,16 @@ Life cycle of one run, in the order the chain calls it:
 6. On success, ``stored_fields()`` once, after ``finish``: the distributions the law kept (the EHL law's
    fields and stress summary) as ``({name: array}, {name: unit})``, attached to the results (default: none).
    On failure (the integrator aborted, a check after the run failed, an interrupt) ``abort()`` instead, also
-   after ``finish``: it ends whatever the law started for the run (the EHL law's stress worker); default: nothing.
-   ``abort`` may be called more than once and must not raise.
+   after ``finish``: it ends whatever the law started for the run; default: nothing.  ``abort`` may be called
+   more than once and must not raise.
+
+Stored steps and their stress.  A law that stores steps whose subsurface stress is to be mapped (the EHL law)
+offers them through :meth:`CamContactLaw.stress_source` (a :class:`vtmodel.laws.stress_stream.StoredSteps`,
+asked right after ``setup``; default None: nothing to map) and stores them in ``accept_step``, so it sets
+``needs_step_hook``.  The run then owns a :class:`vtmodel.laws.stress_stream.StressObserver`: it sets it as
+``law.stress_observer``, calls its ``step()`` after every ``accept_step``, its ``finish()`` after the law's
+``finish``, and on failure its ``abort()`` beside the law's (the worker process or thread ends).  The law reads
+the observer's summary in ``stored_fields`` and never starts, feeds or ends it.
 
 New laws register a factory under a name with :func:`vtmodel.laws.register_contact_law`, so
 ``simulate(params, contact="mylaw")`` works without editing the simulation.
@@ -87,6 +95,9 @@ class CamContactLaw:
     """Largest chain step in cam angle the law asks for [rad] (None: the chain's own bound)."""
     allows_tension = False
     """Whether the normal force may be negative (an oil film holding an opening gap, bounded by cavitation)."""
+    stress_observer = None
+    """The run's :class:`vtmodel.laws.stress_stream.StressObserver` of the law's stored steps, set by the run
+    after ``setup`` when :meth:`stress_source` offers some (None otherwise); the run owns its life cycle."""
 
     def setup(self, context: ContactContext) -> None:
         """Called once before the first step; default: nothing."""
@@ -142,6 +153,12 @@ class CamContactLaw:
 
     def abort(self) -> None:
         """End what the law started for a run that failed (no :meth:`stored_fields` follows); default: nothing."""
+
+    def stress_source(self):
+        """The stored steps the law offers the run's stress observer, after ``setup``: a
+        :class:`vtmodel.laws.stress_stream.StoredSteps` (the storage grid, the surface tractions of the stored
+        steps, the exits from the law's window, the planned map), or None (default: nothing to map)."""
+        return None
 
     def stiffness_bound(self) -> float:
         """An upper bound of d(normal force)/d(approach) [N/m], used to choose the time step."""

@@ -57,12 +57,16 @@ flooded film to 0.94-1.01 on the closing flank (the opening flank: docs/decision
 tests/integration/test_coupled_ehl.py).  Stored fields are interpolated onto one storage grid, +-``domain_factor``
 Hertz semi-widths of the largest estimated load, ``FIELD_NODES`` points (outside the solved grid: the rigid
 gap, no pressure).
+
+Subsurface stress of the stored steps.  The law only stores: :meth:`EhlContact.stress_source` offers the stored
+steps (their surface tractions, the exits from the EHL window, the planned map :meth:`EhlContact.stress_map_grid`)
+to the run's observer, :class:`vtmodel.laws.stress_stream.StressObserver`, which the run makes, feeds after every
+accepted step, finishes and aborts; :meth:`EhlContact.stored_fields` returns its summary.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
@@ -78,16 +82,14 @@ from .base import CamContactLaw
 from .ehl_grid import FloodedTransient, onto_storage_grid
 from .ehl_options import DEFAULT_NODES, EhlOptions
 from .hertz import HertzContact
-from .stress_stream import StressStream, planned_map, stream_mode
+from .stress_stream import STRESS_BLOCK, StoredSteps, StressObserver, planned_map
 
-__all__ = ["CHANNELS", "DEFAULT_NODES", "EhlContact", "EhlOptions"]
+__all__ = ["CHANNELS", "DEFAULT_NODES", "STRESS_BLOCK", "EhlContact", "EhlOptions"]
 
 #: points of the storage grid of the stored fields (2.1 um apart over +-3 b_max for the default engine)
 FIELD_NODES = 256
 #: subsurface stress map of the stored steps: points along x and in depth
 STRESS_MAP_SIZE = (120, 60)
-#: stored steps per block handed to the stress thread
-STRESS_BLOCK = 32
 
 CHANNELS = {
     "ehl_active": "1",
@@ -132,7 +134,9 @@ class EhlContact(CamContactLaw):
         change the solution; it is not pickled with the law (it belongs to the process that set it).
 
     Seams for inspection and tests: :attr:`on_solve`, :meth:`stress_map_grid` (the planned stress map, which a
-    subclass may replace), :attr:`storage_domain` and :attr:`stress_stream`.
+    subclass may replace), :attr:`storage_domain`, :attr:`window_exits`, :meth:`stored_tractions`,
+    :meth:`stress_source` (what the run's stress observer reads), :attr:`stress_observer` and
+    :attr:`stress_stream` (the run's, read-only).
     """
 
     name = "ehl"
@@ -187,11 +191,8 @@ class EhlContact(CamContactLaw):
         gap = self.separation_gap
         self._last_sample = self._quiet_sample(gap, gap, self.params.cam.base_radius, 0.0, 0.0, 0.0)
         self._sampled = (None, ())
-        if getattr(self, "_stress", None) is not None:
-            self._stress.abort()     # a run that ended without stored_fields
-        self._stress = None          # StressStream on the planned map (made with the first stored field)
-        self._stress_sent = 0        # stored fields handed to it
-        self._stress_cuts = [0]      # stored fields at each exit from the EHL window (a block ends there)
+        self.stress_observer = None  # the run's StressObserver of the stored fields (set by the run after setup)
+        self._window_exits = []      # stored fields at each exit from the EHL window (a stress block ends there)
         self._stress_result = None   # the CycleStress of the stored fields, once made (kept when pickled)
         self._ehl_steps = 0
 
@@ -207,16 +208,11 @@ class EhlContact(CamContactLaw):
             slack=self.grid_slack, coating=self.coating)
 
     def finish(self):
-        # the last stored fields go to the stress worker, which maps them while the results are assembled
-        # (stored_fields waits for it)
+        """Raise the contact solver's error of a run that failed in :meth:`accept_step` (the run then aborts)."""
         if self.error is not None:
-            self.abort()
             raise self.error
-        if self._stress is not None and self._stress.mode != "serial" and not self._stress.closed:
-            self._send_stress(final=True)   # never raises: a worker's failure is reported by its builder()
-            self._stress.close()
 
-    # ---------------------------------------------------------------- subsurface stress during the run
+    # ---------------------------------------------------------------- what the run's stress observer reads
     def stress_map_grid(self) -> tuple:
         """The stress map of the stored steps, fixed before the run: ``(x_map, depths)`` [m, m].
 
@@ -235,41 +231,36 @@ class EhlContact(CamContactLaw):
 
     @property
     def stress_stream(self):
-        """The run's :class:`vtmodel.laws.stress_stream.StressStream` (None before the first stored field)."""
-        return self._stress
+        """The :class:`vtmodel.laws.stress_stream.StressStream` of the run's stress observer, read-only (None
+        before the first stored field or without an observer)."""
+        return None if self.stress_observer is None else self.stress_observer.stream
 
-    def _send_stress(self, final=False):
-        """Hand the stored fields not yet sent to the stress stream, in blocks of ``STRESS_BLOCK``; a block never
-        runs past the last exit from the EHL window (so the steps of one lift event end their own block, sent
-        as the run leaves the window and mapped during the quiet rest of the run, whatever the mode)."""
+    @property
+    def window_exits(self) -> tuple:
+        """The number of stored fields at each exit from the EHL window so far (ascending; the stored steps of one
+        lift event end there)."""
+        return tuple(self._window_exits)
+
+    def stored_tractions(self, start: int = 0, stop: int | None = None) -> tuple:
+        """Surface tractions of the stored fields ``start`` to ``stop - 1`` (default: all) on the storage grid:
+        ``(p, tau, cam_angles)``, film + asperity pressure and viscous + boundary shear, (steps, nodes) [Pa],
+        and the cam angles [rad] (what the subsurface stress maps take)."""
         fields = self.fields
-        stored = len(fields["pressure"])
-        while stored > self._stress_sent:
-            end = min(stored, self._stress_sent + STRESS_BLOCK)
-            cut = next((n for n in self._stress_cuts if n > self._stress_sent), None)
-            if cut is not None:
-                end = min(end, cut)
-            elif not final and end - self._stress_sent < STRESS_BLOCK:
-                return
-            part = slice(self._stress_sent, end)
-            self._stress.add(np.array(fields["pressure"][part]) + np.array(fields["p_asperity"][part]),
-                             np.array(fields["tau_viscous"][part]) + np.array(fields["tau_boundary"][part]),
-                             np.array(fields["cam_angle"][part]))
-            self._stress_sent = part.stop
+        part = slice(start, len(fields["pressure"]) if stop is None else stop)
+        return (np.array(fields["pressure"][part]) + np.array(fields["p_asperity"][part]),
+                np.array(fields["tau_viscous"][part]) + np.array(fields["tau_boundary"][part]),
+                np.array(fields["cam_angle"][part]))
 
-    def _start_stress(self):
-        x_map, depths = self.stress_map_grid()
-        mode = stream_mode(self.stress_workers)
-        options = dict(poisson_ratio=self.params.tappet.material.poisson_ratio, coating=self.coating)
-        try:
-            self._stress = StressStream(self.field_x, x_map, depths, mode=mode, **options)
-        except OSError:  # no process could be started: map after the run instead
-            self._stress = StressStream(self.field_x, x_map, depths, mode="serial", **options)
-
-    def abort(self):
-        """End the stress worker of a run that failed (no stored_fields will follow)."""
-        if self._stress is not None:
-            self._stress.abort()
+    def stress_source(self):
+        """The stored fields as the run's stress observer reads them (:class:`~vtmodel.laws.stress_stream.StoredSteps`:
+        the storage grid, :meth:`stored_tractions`, :attr:`window_exits`, :meth:`stress_map_grid`, the tappet's
+        Poisson ratio and coating, ``stress_workers``), or None before ``setup``."""
+        if self.field_x is None:
+            return None
+        return StoredSteps(x=self.field_x, poisson_ratio=self.params.tappet.material.poisson_ratio,
+                           coating=self.coating, workers=self.stress_workers, map_size=STRESS_MAP_SIZE,
+                           count=lambda: len(self.fields["pressure"]), window_exits=lambda: self._window_exits,
+                           tractions=self.stored_tractions, map_grid=self.stress_map_grid)
 
     def describe(self) -> dict:
         return {"name": self.name, "type": type(self).__name__, "nodes": self.nodes,
@@ -281,7 +272,7 @@ class EhlContact(CamContactLaw):
                 "thermal": self.thermal is not None,
                 "thermal_film_correction": getattr(self.thermal, "film_correction", False),
                 "coating": None if self.coating is None else repr(self.coating),
-                "stress_maps": None if getattr(self, "_stress", None) is None else self._stress.mode,
+                "stress_maps": None if self.stress_observer is None else self.stress_observer.mode,
                 "dry_law": self.dry.describe(),
                 "window": list(getattr(self, "_window", (None, None))),
                 "domain": list(getattr(self, "_domain", (None, None))),  # the storage grid of the stored fields
@@ -346,7 +337,7 @@ class EhlContact(CamContactLaw):
     def __getstate__(self):
         state = dict(self.__dict__)
         state["_mu_symbol"] = None  # an Exudyn symbolic variable does not pickle; it is made again on use
-        state["_stress"] = None  # its worker belongs to the run (and does not pickle)
+        state["stress_observer"] = None  # it belongs to the run (its worker does not pickle); the summary stays
         state["on_solve"] = None  # the observer belongs to the process that set it
         return state
 
@@ -396,10 +387,9 @@ class EhlContact(CamContactLaw):
     def _advance(self, time, theta, force, radius, u, us):
         if not self._in_window(theta):
             self._film = None
-            if self._stress is not None and len(self.fields["pressure"]) > self._stress_cuts[-1]:
-                self._stress_cuts.append(len(self.fields["pressure"]))   # the lift event's last block ends here
-                if self._stress.mode != "serial" and not self._stress.closed:
-                    self._send_stress()
+            stored = len(self.fields["pressure"])
+            if stored > (self._window_exits[-1] if self._window_exits else 0):
+                self._window_exits.append(stored)   # the lift event's stored fields end here
             self._quiet_update(force, radius, u, us)
             return
         load = force / self.width
@@ -492,10 +482,6 @@ class EhlContact(CamContactLaw):
             self.fields["p_asperity"].append(p_asperity)
             self.fields["tau_viscous"].append(tau_viscous)
             self.fields["tau_boundary"].append(tau_boundary)
-            if self._stress is None:
-                self._start_stress()
-            if self._stress.mode != "serial":
-                self._send_stress()
 
     # ---------------------------------------------------------------- outside the window
     def _quiet_sample(self, h_min, h_central, radius, u, us, force, active=0.0):
@@ -528,34 +514,15 @@ class EhlContact(CamContactLaw):
             self._sampled = (last, tuple(float(last[name]) for name in self.result_channels()))
         return self._sampled[1]
 
-    def _cycle_stress(self, out):
-        """The stress summary of the stored fields ``out``: from the stream that mapped them during the run, or
-        (a maximum on the planned map's edge, a failed stream, or none) on a map fitted to the fields."""
-        if self._stress_result is not None and self._stress_result.cam_angle.size == out["time"].size:
+    def _cycle_stress(self, steps):
+        """The stress summary of the ``steps`` stored fields: the run's stress observer's, kept once made (also when
+        pickled); for a law run without one, a serial observer maps them here (the same blocks)."""
+        if self._stress_result is not None and self._stress_result.cam_angle.size == steps:
             return self._stress_result
-        builder = None
-        if self._stress is not None:
-            try:
-                self._send_stress(final=True)
-                builder = self._stress.builder()
-            except Exception as error:  # noqa: BLE001 -- mapped again below, which raises a real input problem
-                warnings.warn(f"the stress maps made during the run failed ({error!r}); mapping the stored "
-                              "fields again", RuntimeWarning, stacklevel=3)
-                builder = None
-        if builder is not None and builder.steps == out["time"].size and builder.covers:
-            self._stress_result = builder.result()
-            return self._stress_result
-        from contact.stress import cycle_stress, default_map_region
-        from contact.stress.coated_cycle import coated_map_depths
-
-        p = out["pressure"] + out["p_asperity"]
-        region = {"map_size": STRESS_MAP_SIZE}
-        if self.coating is not None:  # rows over the coating and at its interface
-            x_map, depths = default_map_region([out["x"]] * len(p), p, STRESS_MAP_SIZE)
-            region = {"x_map": x_map, "depths": coated_map_depths(depths, self.coating.thickness)}
-        self._stress_result = cycle_stress(out["x"], p, out["tau_viscous"] + out["tau_boundary"], out["cam_angle"],
-                                           poisson_ratio=self.params.tappet.material.poisson_ratio,
-                                           workers=self.stress_workers, coating=self.coating, **region)
+        observer = self.stress_observer
+        if observer is None:
+            observer = StressObserver(self.stress_source(), mode="serial")
+        self._stress_result = observer.summary()
         return self._stress_result
 
     def stored_fields(self, *, stress=True) -> tuple:
@@ -565,7 +532,10 @@ class EhlContact(CamContactLaw):
         with ``stress`` the subsurface stress summary of every stored step in the tappet
         (:class:`contact.stress.cycle.CycleStressBuilder`, film + asperity pressure and total shear,
         tappet Poisson ratio) as ``stress_*`` (per-step maxima and their positions, per-depth cycle quantities
-        ``stress_*_at_depth`` on ``stress_depth``, map abscissae ``stress_x``).  The map is the one planned
+        ``stress_*_at_depth`` on ``stress_depth``, map abscissae ``stress_x``): the summary of the run's stress
+        observer (:meth:`vtmodel.laws.stress_stream.StressObserver.summary`, which mapped the stored steps in
+        blocks while the run went on), kept with the law (also when pickled); a law run without an observer maps
+        them here, serially, in the same blocks.  The map is the one planned
         before the run (:meth:`stress_map_grid`: the EHL domain widened by the largest estimated Hertz
         semi-width b, depths to 3 b, 120 x 60); if any step's maximum sits on its sides or bottom, all
         steps are mapped again on a map fitted to the stored fields
@@ -582,7 +552,7 @@ class EhlContact(CamContactLaw):
         for key, values in self.fields.items():
             out[key] = np.asarray(values)
         if stress and out["time"].size:
-            summary = self._cycle_stress(out)
+            summary = self._cycle_stress(out["time"].size)
             for name, values in summary.as_dict().items():
                 if name == "cam_angle":
                     continue

@@ -86,7 +86,8 @@ class EhlOptions:
         Newton tolerance of the transient EHL solves [-] (default 1e-4; against 1e-6 the minimum,
         nose and reversal films change by < 0.05 % at 40 % fewer iterations).
     stress_workers : int, optional
-        Subsurface stress maps of the stored steps.  None (default): computed on a thread of their
+        Subsurface stress maps of the stored steps.  None (default): computed by the run's stress
+        observer (:class:`vtmodel.laws.stress_stream.StressObserver`) in a process or thread of their
         own while the run goes on, in blocks of ``STRESS_BLOCK`` stored steps, when the process may
         use two or more CPUs.  1: after the run, in the calling thread (sweeps running one process
         per core pass 1).  The results are the same either way.  Other values set the threads of the
