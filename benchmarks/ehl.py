@@ -118,11 +118,11 @@ _PARTS = (
     ("residual + Jacobian bands", "contact.reynolds", "ReynoldsSystem", "evaluate"),
     ("Jacobian bands (added)", "contact.reynolds", "ReynoldsSystem", "complete"),
     ("Newton matrix set-up", "contact.newton", None, "_NewtonMatrix"),
-    ("Jacobian diagonal", "contact.newton", None, "_jacobian_diagonal"),
+    ("Newton scaling and merit", "contact.newton", None, "_scaling"),
     ("GMRES (preconditioner + products)", "contact.newton", None, "gmres"),
     ("dense refresh: LU", "contact.newton", "lapack", "dgetrf"),
     ("solution record", "contact.ehl_transient", None, "build_solution"),
-    ("finiteness check", "contact.ehl_transient", None, "_ensure_finite"),
+    ("finiteness check", "contact.ehl_transient", None, "ensure_finite"),
     ("step checks", "contact.ehl_transient", "TransientLineContact", "_check_step"),
 )
 

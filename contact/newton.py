@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.linalg import lapack
 
+from . import ehl_kernels as kernels
 from .precondition import TwoGridPreconditioner, Workspace, gmres
 from .reynolds import (
     STIFFNESS_TOLERANCE,
@@ -32,6 +33,8 @@ from .reynolds import (
 )
 
 __all__ = ["NewtonResult", "solve"]
+
+_NONE = np.empty(0)  # an absent optional array in the kernels' arguments
 
 
 @dataclass
@@ -55,54 +58,48 @@ class _NewtonMatrix:
         self.ev = ev
         self.scale_c = scale_c
         self.active = active
-        self.rows = np.flatnonzero(active)
         self.load_scale = load_scale
         self.load_mode = load_mode
         n = system.nodes
         self.n = n
         self.size = n + 1 if load_mode else n
-        dRdH0 = ev.jac_h.sum(axis=0)
-        dRdH0[0] = dRdH0[-1] = 0.0
-        self.column = dRdH0
-        # Scaled bands (P and H) with the active rows replaced by identity rows (for fast products).
+        # Scaled bands (P and H) with the active rows replaced by identity rows (for fast products), and the
+        # scaled h0 column (zero on the active rows).
         bands = np.empty((2, 5, n))
-        np.multiply(ev.jac_p, scale_c, out=bands[0])
-        np.multiply(ev.jac_h, scale_c, out=bands[1])
-        bands[:, :, self.rows] = 0.0
-        bands[0, 2, self.rows] = 1.0
+        self._column_scaled = np.empty(n)
+        kernels.newton_bands(ev.jac_p, ev.jac_h, scale_c, active, bands, self._column_scaled)
         self._bands = bands
         self._bands_p = bands[0]
         self._bands_h = bands[1]
-        self._column_scaled = dRdH0 * scale_c
-        self._column_scaled[self.rows] = 0.0
+        self.load_row, self.load_corner = _NONE, 0.0
         if load_mode:
-            dpa = ev.asperity_derivative
-            self.load_row = (system.dX * (1.0 + system.elastic(dpa)) if system.surfaces is not None
-                             else np.full(n, system.dX))
-            self.load_corner = system.dX * dpa.sum()
+            if system.surfaces is not None:
+                dpa = ev.asperity_derivative
+                self.load_row = system.dX * (1.0 + system.elastic(dpa))
+                self.load_corner = system.dX * float(dpa.sum())
+            else:  # smooth: d(load)/dP = dX, no asperity load
+                self.load_row = _uniform_row(system)
+        kernel = system.kernel
+        self._dense_kernel = kernel is not None and not kernel.use_fft
 
-    def _banded(self, bands: np.ndarray, v: np.ndarray) -> np.ndarray:
-        self.system._pad[2:-2] = v
-        return np.einsum("ij,ij->j", bands, self.system._window)
+    @property
+    def rows(self) -> np.ndarray:
+        """Indices of the active rows (identity rows of the matrix)."""
+        return np.flatnonzero(self.active)
 
     def matvec(self, v: np.ndarray) -> np.ndarray:
+        """The product A v (compiled band product, :func:`contact.ehl_kernels.band_product`)."""
         n = self.n
+        kernel = self.system.kernel
         vp = v[:n]
-        system = self.system
-        kernel = system.kernel
         if kernel is None:
-            out = self._banded(self._bands_p, vp)
-        else:  # both band products in one pass: window rows (v, K v)
-            pad = system._pad2
-            pad[0, 2:-2] = vp
-            pad[1, 2:-2] = kernel.apply(vp) if kernel.use_fft else kernel.dense @ vp
-            out = np.einsum("akj,akj->j", self._bands, system._window2)
-        if not self.load_mode:
-            return out
-        result = np.empty(n + 1)
-        np.add(out, self._column_scaled * v[n], out=result[:n])
-        result[n] = (self.load_row @ vp + self.load_corner * v[n]) / self.load_scale
-        return result
+            kv = _NONE
+        else:
+            kv = kernel.dense @ vp if self._dense_kernel else kernel.apply(vp)
+        out = np.empty(self.size)
+        kernels.band_product(self._bands, v, kv, self._column_scaled, self.load_row, float(self.load_corner),
+                             float(self.load_scale), out)
+        return out
 
     def dense(self, J: np.ndarray | None = None, out: np.ndarray | None = None) -> np.ndarray:
         """The matrix as a dense C-ordered array (``J``: a given unscaled dR/dP instead of the system's;
@@ -131,19 +128,35 @@ class _NewtonMatrix:
         return A
 
 
-def _jacobian_diagonal(system: ReynoldsSystem, ev: Evaluation) -> np.ndarray:
-    """Diagonal of dR/dP (local bands plus the elastic part) without forming the matrix."""
-    diag = ev.jac_p[2].copy()
-    if system.kernel is not None:
-        k = system.kernel.column
-        n = system.nodes
-        diag += ev.jac_h[2] * k[0]
-        diag[1:] += ev.jac_h[1, 1:] * k[1]
-        diag[:-1] += ev.jac_h[3, :-1] * k[1]
-        if n > 2:
-            diag[2:] += ev.jac_h[0, 2:] * k[2]
-            diag[:-2] += ev.jac_h[4, :-2] * k[2]
-    return diag
+def _kernel_diagonal(system: ReynoldsSystem) -> tuple[float, float, float]:
+    """K[i, i], K[i, i +- 1], K[i, i +- 2] (zeros when rigid): the elastic part of the Jacobian's diagonal."""
+    if system.kernel is None:
+        return 0.0, 0.0, 0.0
+    k = system.kernel.column
+    return float(k[0]), float(k[1]) if k.size > 1 else 0.0, float(k[2]) if k.size > 2 else 0.0
+
+
+def _uniform_row(system: ReynoldsSystem) -> np.ndarray:
+    """The load row of smooth surfaces, dX at every node (kept on the system; read-only)."""
+    row = system._uniform_load_row
+    if row is None:
+        row = np.full(system.nodes, system.dX)
+        row.flags.writeable = False
+        system._uniform_load_row = row
+    return row
+
+
+def _scaling(system: ReynoldsSystem, ev: Evaluation, P: np.ndarray, interior: np.ndarray, rhs=None):
+    """Row scaling c = 1/|diag dR/dP| (bounded), the active set, (max |phi|, sum phi^2) of the merit and the
+    Newton right-hand side in ``rhs[:N]`` (:func:`contact.ehl_kernels.newton_scaling`)."""
+    n = system.nodes
+    scale_c = np.empty(n)
+    active = np.empty(n, dtype=bool)
+    rhs = np.empty(n) if rhs is None else rhs
+    k0, k1, k2 = _kernel_diagonal(system)
+    worst, total = kernels.newton_scaling(ev.jac_p, ev.jac_h, k0, k1, k2, ev.residual, P, interior, scale_c, active,
+                                          rhs)
+    return scale_c, active, worst, total
 
 
 def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, stats: dict,
@@ -179,10 +192,8 @@ def _linear_solve(matrix: _NewtonMatrix, rhs: np.ndarray, workspace: Workspace, 
         lu = workspace.lu
         # Precondition with the old Jacobian under the current row scaling: the rows of
         # the stored matrix were scaled by c_old, those of the current one by c_new.
-        ratio = np.ones(matrix.size)
-        both = ~(matrix.active | workspace.active)
-        ratio[: matrix.n][both] = workspace.scale[both] / matrix.scale_c[both]
-
+        ratio = np.empty(matrix.size)
+        kernels.scaling_ratio(workspace.scale, workspace.active, matrix.scale_c, matrix.active, ratio)
         x, converged, its = gmres(matrix.matvec, _factor_preconditioner(lu, ratio), rhs,
                                   workspace.krylov_tolerance if tolerance is None else tolerance,
                                   workspace.max_krylov(matrix.size))
@@ -251,36 +262,30 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
         P = solve(system, P, H0, fixed, tolerance=1e-4, max_iterations=max_iterations,
                   workspace=Workspace(krylov_tolerance=workspace.krylov_tolerance)).P
 
-    def merit_parts(ev, P_, scale_c):
-        phi = np.minimum(P_, -scale_c * ev.residual)
-        phi[0], phi[-1] = P_[0], P_[-1]
-        if load_mode:
-            w_film, w_asp = system.load(P_, ev.asperity)
-            load_res = (w_film + w_asp - op.load) / load_scale
-        else:
-            load_res = 0.0
-        return phi, load_res
+    def load_residual(ev, P_):
+        if not load_mode:
+            return 0.0
+        w_film, w_asp = system.load(P_, ev.asperity)
+        return (w_film + w_asp - op.load) / load_scale
 
     ev = system.evaluate(P, H0, op)
     res_value = np.inf
     for iteration in range(1, max_iterations + 1):
-        diagonal = np.abs(_jacobian_diagonal(system, ev))
-        # local scaling c_i = 1/|J_ii|, bounded to 1e12 times the smallest scaling
-        scale_c = 1.0 / np.maximum(diagonal, 1e-12 * max(float(diagonal.max()), 1e-300))
-        phi, load_res = merit_parts(ev, P, scale_c)
+        # local scaling c_i = 1/|J_ii| (bounded to 1e12 times the smallest scaling), the active set and the
+        # merit phi = min(P, -c R)
+        rhs = np.empty(n + 1 if load_mode else n)
+        scale_c, active, phi_max, phi_sum = _scaling(system, ev, P, interior, rhs)
+        load_res = load_residual(ev, P)
         p_scale = max(float(P.max()), 1e-12)
-        res_value = max(float(np.abs(phi).max()) / p_scale, abs(load_res))
+        res_value = max(phi_max / p_scale, abs(load_res))
         stats.update(iteration=iteration, residual=res_value)
         if not np.isfinite(res_value):
             raise NewtonFailure("non-finite residual", _failure_state(P, H0, ev, stats))
-        active = ~interior | (P <= -scale_c * ev.residual)
         if (res_value <= tolerance and iteration > 1) or res_value <= 0.01 * tolerance:
             break
         matrix = _NewtonMatrix(system, ev, scale_c, active, load_scale, load_mode)
-        rhs = -scale_c * ev.residual
-        rhs[matrix.rows] = -P[matrix.rows]
         if load_mode:
-            rhs = np.append(rhs, -load_res)
+            rhs[n] = -load_res
         try:
             step = _linear_solve(matrix, rhs, workspace, stats)
         except (ValueError, np.linalg.LinAlgError) as err:
@@ -289,21 +294,23 @@ def solve(system: ReynoldsSystem, P: np.ndarray, H0: float, op: Operating, *, to
             raise NewtonFailure("non-finite Newton step", _failure_state(P, H0, ev, stats))
         dP = step[:n]
         dH0 = step[n] if load_mode else 0.0
-        merit0 = float(np.sum(phi**2) / p_scale**2 + load_res**2)
+        merit0 = float(phi_sum / p_scale**2 + load_res**2)
         omega = 1.0
         best = None
         for _ in range(12):
-            P_try = np.maximum(P + omega * dP, 0.0)
+            P_try = P + omega * dP
+            np.maximum(P_try, 0.0, out=P_try)
             H0_try = H0 + omega * dH0
             with np.errstate(over="ignore", invalid="ignore"):  # wild trial steps are rejected below
                 ev_try = system.evaluate(P_try, H0_try, op, jacobian=False)
-            if np.isfinite(ev_try.residual).all() and ev_try.film.min() > system.film_limit:
-                phi_t, load_t = merit_parts(ev_try, P_try, scale_c)
-                merit_t = float(np.sum(phi_t**2) / p_scale**2 + load_t**2)
-                if best is None or merit_t < best[0]:
-                    best = (merit_t, P_try, H0_try, ev_try)
-                if merit_t <= (1.0 - 1e-4 * omega) * merit0:
-                    break
+            if ev_try.film.min() > system.film_limit:
+                _, phi_t = kernels.merit(P_try, ev_try.residual, scale_c)  # nan unless the residual is finite
+                merit_t = float(phi_t / p_scale**2 + load_residual(ev_try, P_try) ** 2)
+                if np.isfinite(merit_t):
+                    if best is None or merit_t < best[0]:
+                        best = (merit_t, P_try, H0_try, ev_try)
+                    if merit_t <= (1.0 - 1e-4 * omega) * merit0:
+                        break
             omega *= 0.5
         if best is None:
             raise NewtonFailure("line search found no admissible iterate (film <= 0 or non-finite)",
@@ -333,8 +340,7 @@ def _stiffness(system: ReynoldsSystem, matrix: _NewtonMatrix, workspace: Workspa
             rhs[n] = 1.0
             z = _warm_solve(matrix, rhs, workspace, stats, matrix.load_scale)[n]
             return float(-matrix.load_scale / z) if z != 0.0 and np.isfinite(z) else 0.0
-        rhs = -matrix.column * matrix.scale_c
-        rhs[matrix.rows] = 0.0
+        rhs = -matrix._column_scaled  # zero on the active rows
         y = _warm_solve(matrix, rhs, workspace, stats, 1.0)
     except (ValueError, np.linalg.LinAlgError):
         return 0.0

@@ -36,6 +36,8 @@ import numpy as np
 from scipy import sparse
 from scipy.linalg import lapack
 
+from .ehl_kernels import arnoldi_step, gmres_combination
+
 __all__ = ["COARSENING", "KERNEL_BAND", "MIN_COARSE_NODES", "PRE_SMOOTHING", "GridTransfer", "TwoGridPreconditioner",
            "Workspace", "gmres"]
 
@@ -304,13 +306,13 @@ def _gmres(matvec, precondition, rhs, tolerance, max_iterations):
     beta = math.sqrt(float(basis[0] @ basis[0]))
     basis[0] *= 1.0 / beta
     r = np.zeros((m, m))  # the rotated Hessenberg factor (small)
-    cs: list[float] = []
-    sn: list[float] = []
-    g = [beta]
+    cs = np.zeros(m)
+    sn = np.zeros(m)
+    g = np.zeros(m + 1)
+    g[0] = beta
     target = tolerance * beta
     converged = False
     j = 0
-    hypot = math.hypot
     for j in range(m):
         if j == capacity:
             capacity = min(m, 2 * capacity)
@@ -318,42 +320,14 @@ def _gmres(matvec, precondition, rhs, tolerance, max_iterations):
             directions = np.concatenate([directions, np.empty((capacity - directions.shape[0], n))])
         z = directions[j] = precondition(basis[j])
         w = matvec(z)
-        norm_before = math.sqrt(float(w @ w))
-        block = basis[: j + 1]
-        h = block @ w
-        w -= h @ block
-        norm_w = math.sqrt(float(w @ w))
-        if norm_w < 0.7 * norm_before:  # cancellation: orthogonalise once more (classical Gram-Schmidt twice)
-            h2 = block @ w
-            w -= h2 @ block
-            h += h2
-            norm_w = math.sqrt(float(w @ w))
-        column = h.tolist()
-        column.append(norm_w)
-        for i in range(j):  # previous Givens rotations
-            c, s_ = cs[i], sn[i]
-            x0, x1 = column[i], column[i + 1]
-            column[i] = c * x0 + s_ * x1
-            column[i + 1] = c * x1 - s_ * x0
-        x0, x1 = column[j], column[j + 1]
-        radius = hypot(x0, x1)
-        if radius == 0.0 or not math.isfinite(radius):
+        status = arnoldi_step(basis, j, w, r, cs, sn, g, target, beta)
+        if status < 0:
             return np.zeros(n), False, j + 1
-        c, s_ = x0 / radius, x1 / radius
-        cs.append(c)
-        sn.append(s_)
-        column[j] = radius
-        g.append(-s_ * g[j])
-        g[j] = c * g[j]
-        r[: j + 1, j] = column[: j + 1]
-        if abs(g[j + 1]) <= target or norm_w <= 1e-14 * beta:
+        if status > 0:
             converged = True
             break
-        np.multiply(w, 1.0 / norm_w, out=basis[j + 1])
     k = j + 1
-    if k == 1:
-        return (size * g[0] / r[0, 0]) * directions[0], converged, 1
-    y, info = lapack.dtrtrs(r[:k, :k], np.array(g[:k]))
-    if info != 0:
-        raise np.linalg.LinAlgError(f"singular GMRES Hessenberg factor (dtrtrs info {info})")
-    return size * (y @ directions[:k]), converged, k
+    x = np.empty(n)
+    if not gmres_combination(r, g, directions, k, size, x):
+        raise np.linalg.LinAlgError("singular GMRES Hessenberg factor")
+    return x, converged, k

@@ -59,8 +59,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.lib.stride_tricks import as_strided, sliding_window_view
 
+from . import ehl_kernels as kernels
 from . import rheology
 from .asperity import Surfaces, asperity_pressure_with_derivative
 from .elasticity import Coating, influence_matrix
@@ -90,6 +90,9 @@ TWO_GRID_MAX_KRYLOV = 40
 TWO_GRID_REFRESH_AFTER = 6
 #: Relative GMRES tolerance of the load-stiffness sensitivity solve.
 STIFFNESS_TOLERANCE = 1e-2
+#: Stand for an absent optional array in the kernels' arguments.
+_NONE = np.empty(0)
+_NONE2 = np.empty((0, 0))
 
 
 class NewtonFailure(Exception):
@@ -221,9 +224,9 @@ class ReynoldsSystem:
             length=scales.length)
         alpha = lubricant.alpha if lubricant.viscosity != "isoviscous" else 0.0
         self._pressure_cap = (_LOG_VISCOSITY_CAP / alpha / scales.pressure) if alpha > 0 else np.inf
+        self._law = _law_parameters(lubricant, scales.pressure)
+        self._inv_dx2 = 1.0 / self.dX**2
         self._couette_bands = {1: self._upwind_bands(+1), -1: self._upwind_bands(-1)}
-        # Work buffer and its (5, N) sliding view for band products: window[k, i] = v[i + k - 2].
-        self._pad = np.zeros(self.nodes + 4)
         self._transfer = None
         # Smooth surfaces: the film must stay positive (h <= 0 is a failure).  Rough surfaces:
         # the asperities carry the load where the film collapses and h (the mean-plane
@@ -235,11 +238,8 @@ class ReynoldsSystem:
             self._sigma = surfaces.roughness / scales.film
             self.film_limit = -FILM_LIMIT * self._sigma
         self._flow = _AverageFlow(surfaces, self._sigma) if _AverageFlow.wanted(surfaces) else None
-        self._window = sliding_window_view(self._pad, self.nodes)
-        # Two padded rows (v, K v) and their (2, 5, N) window: both band products of a Newton matrix in one pass.
-        self._pad2 = np.zeros((2, self.nodes + 4))
-        self._window2 = sliding_window_view(self._pad2, self.nodes, axis=1)
-        self._kernel_rows = None  # K padded with two zero rows at each end, and its (N, 5, N) row windows
+        self._kernel_sigma = 0.0 if self._sigma is None else float(self._sigma)
+        self._uniform_load_row = None  # dX at every node, the load row of smooth surfaces (contact.newton)
 
     def shear_flow_coefficient(self, sliding_speed: float) -> float:
         """kappa_s = 12 eta0 (u_s / 2) l / (p_ref h_ref^2) [-] of the shear flow (0 without one)."""
@@ -284,34 +284,19 @@ class ReynoldsSystem:
         """rho_bar, d rho_bar/dP, 1/eta_bar and d(1/eta_bar)/dP at scaled pressures P >= 0.
 
         Evaluated through ln(eta) so that 1/eta underflows to 0 instead of eta
-        overflowing; the laws are those of :mod:`contact.rheology`.
+        overflowing; the laws are those of :mod:`contact.rheology` (compiled:
+        :func:`contact.ehl_kernels.nodal_properties`).
         """
-        p_ref = self.scales.pressure
-        lub = self.lubricant
-        p = P * p_ref
-        if lub.viscosity == "roelands":
-            c = rheology.ROELANDS_PRESSURE_COEFFICIENT
-            ln_ratio = np.log(lub.eta0) - rheology.ROELANDS_LN_ETA_INFINITY
-            z = lub.alpha / (c * ln_ratio)
-            base = 1.0 + c * p
-            power = base**z
-            inv_eta = np.exp(-ln_ratio * (power - 1.0))
-            dln_eta = ln_ratio * z * c * power / base * p_ref
-        elif lub.viscosity == "barus":
-            inv_eta = np.exp(-lub.alpha * p)
-            dln_eta = lub.alpha * p_ref
-        else:
-            inv_eta = np.ones_like(P)
-            dln_eta = 0.0
-        if lub.compressible:
-            a, b = rheology.DOWSON_HIGGINSON_A, rheology.DOWSON_HIGGINSON_B
-            denominator = 1.0 / (1.0 + b * p)
-            rho = 1.0 + a * p * denominator
-            drho = a * denominator**2 * p_ref
-        else:
-            rho = np.ones_like(P)
-            drho = np.zeros_like(P)
-        return rho, drho, inv_eta, -dln_eta * inv_eta
+        P = np.ascontiguousarray(P, dtype=float)
+        out = self._nodal(P, np.zeros_like(P))
+        return out[kernels.RHO], out[kernels.DRHO], out[kernels.INV_ETA], out[kernels.DINV_ETA]
+
+    def _nodal(self, P: np.ndarray, H: np.ndarray) -> np.ndarray:
+        """The (6, N) nodal array of :func:`contact.ehl_kernels.nodal_properties` (rho, drho, 1/eta, d(1/eta),
+        h_f, dh_f/dH)."""
+        out = np.empty((6, P.size))
+        kernels.nodal_properties(P, H, self._law, self._kernel_sigma, FLOW_FILM_SHARPNESS, out)
+        return out
 
     def asperity(self, H: np.ndarray):
         """Scaled asperity pressure and its H-derivative (zeros for smooth surfaces).
@@ -341,48 +326,28 @@ class ReynoldsSystem:
 
     # ------------------------------------------------------------------ system
     def evaluate(self, P: np.ndarray, H0: float, op: Operating, *, jacobian: bool = True) -> Evaluation:
-        """Residual R (boundary rows: P) and, if asked, the banded local Jacobians w.r.t. P and H."""
-        n = self.nodes
-        inv_dx2 = 1.0 / self.dX**2
+        """Residual R (boundary rows: P) and, if asked, the banded local Jacobians w.r.t. P and H.
+
+        The nodal laws, the residual and the bands are compiled kernels (:mod:`contact.ehl_kernels`); the
+        average flow model's factors come from :mod:`contact.flow_factors` between them.
+        """
+        P = np.ascontiguousarray(P, dtype=float)
         H = self.film(P, H0, op.curvature)
-        rho, drho, inv_eta, dinv_eta = self.properties(P)
-        Hc, dHc = self.flow_film(H)
-        H2 = Hc * Hc
-        rho_inv_eta = rho * inv_eta
-        eps = rho_inv_eta * H2
-        eps *= Hc
-        q = rho * Hc
-        flow = None if self._flow is None else self._flow.terms(H, Hc, dHc)
-        if flow is not None:
-            eps = eps * flow["phi"]
-            q = rho * flow["Hq"]
-        face = eps[:-1] + eps[1:]
-        face *= 0.5
-        dP = P[1:] - P[:-1]
-        flux = face * dP
-        residual = np.empty(n)
-        inner = residual[1:-1]
-        np.subtract(flux[1:], flux[:-1], out=inner)
-        inner *= inv_dx2
+        nodal = self._nodal(P, H)
+        flow = _NONE2 if self._flow is None else self._flow.rows(H, nodal[kernels.FLOW_FILM],
+                                                                  nodal[kernels.DFLOW_FILM])
         bands = self._couette_bands[1 if op.kappa_u >= 0.0 else -1]
-        self._pad[2:-2] = q
-        couette = np.einsum("ij,ij->j", bands, self._window)
-        couette *= op.kappa_u
-        residual -= couette
-        if op.kappa_s and flow is not None and "shear" in flow:
-            self._pad[2:-2] = rho * flow["shear"]
-            residual -= op.kappa_s * np.einsum("ij,ij->j", self._shear_bands(op), self._window)
-        if op.time_coefficient:
-            residual -= op.time_coefficient * q
-            if op.history is not None:
-                residual -= op.history
-        residual[0] = P[0]
-        residual[-1] = P[-1]
+        shear_bands = self._shear_bands(op) if flow.shape[0] else bands
+        history = _NONE if op.history is None else np.ascontiguousarray(op.history, dtype=float)
+        coefficients = np.array([op.kappa_u, op.kappa_s, op.time_coefficient, self._inv_dx2])
+        residual = np.empty(self.nodes)
+        eps_q = np.empty((2, self.nodes))
+        kernels.reynolds_residual(P, nodal, flow, bands, shear_bands, coefficients, history, residual, eps_q)
         if op.dry is not None:
             residual[op.dry] = P[op.dry]
         pa, dpa = self.asperity(H)
-        parts = dict(H=H, Hc=Hc, dHc=dHc, H2=H2, rho=rho, drho=drho, inv_eta=inv_eta, dinv_eta=dinv_eta,
-                     rho_inv_eta=rho_inv_eta, face=face, dP=dP, bands=bands, op=op, q=q, flow=flow)
+        parts = dict(P=P, nodal=nodal, eps_q=eps_q, q=eps_q[1], flow=flow, bands=bands, shear_bands=shear_bands,
+                     coefficients=coefficients, op=op)
         ev = Evaluation(residual, H, None, None, pa, dpa, parts)
         if jacobian:
             self.complete(ev)
@@ -392,80 +357,24 @@ class ReynoldsSystem:
         """Add the Jacobian bands to an evaluation made with ``jacobian=False`` (in place)."""
         if ev.jac_p is not None:
             return ev
-        n = self.nodes
-        inv_2dx2 = 0.5 / self.dX**2
         k = ev.parts
-        op = k["op"]
-        dP_left = k["dP"][:-1]
-        dP_right = k["dP"][1:]
-        # d residual / d eps_{i+o} (o = -1, 0, 1) and / d q_{i+o}, then the chain rule to P and H.
-        d_eps = np.zeros((5, n))
-        d_eps[1, 1:-1] = -dP_left * inv_2dx2
-        d_eps[2, 1:-1] = (dP_right - dP_left) * inv_2dx2
-        d_eps[3, 1:-1] = dP_right * inv_2dx2
-        d_q = -op.kappa_u * k["bands"]
-        d_q[2] -= op.time_coefficient
-        d_q[:, 0] = 0.0
-        d_q[:, -1] = 0.0
-        Hc, H2 = k["Hc"], k["H2"]
-        deps_dP = H2 * Hc * (k["drho"] * k["inv_eta"] + k["rho"] * k["dinv_eta"])
-        deps_dH = 3.0 * k["rho_inv_eta"] * H2 * k["dHc"]
-        dq_dP = k["drho"] * Hc
-        dq_dH = k["rho"] * k["dHc"]
-        flow = k["flow"]
-        if flow is not None:  # the average flow model: phi_x(H) in eps, the mean gap in q
-            deps_dH = k["rho_inv_eta"] * H2 * (3.0 * flow["phi"] * k["dHc"] + Hc * flow["dphi"])
-            deps_dP = deps_dP * flow["phi"]
-            dq_dP = k["drho"] * flow["Hq"]
-            dq_dH = k["rho"] * flow["dHq"]
-        window = self._window
-        pad = self._pad
-        pad[2:-2] = deps_dP
-        jac_p = d_eps * window
-        pad[2:-2] = dq_dP
-        jac_p += d_q * window
-        pad[2:-2] = deps_dH
-        jac_h = d_eps * window
-        pad[2:-2] = dq_dH
-        jac_h += d_q * window
-        if op.kappa_s and flow is not None and "shear" in flow:  # the shear flow kappa_s d(rho s(H))/dX
-            d_s = -op.kappa_s * self._shear_bands(op)
-            d_s[:, 0] = 0.0
-            d_s[:, -1] = 0.0
-            pad[2:-2] = k["drho"] * flow["shear"]
-            jac_p += d_s * window
-            pad[2:-2] = k["rho"] * flow["dshear"]
-            jac_h += d_s * window
-        face = k["face"]
-        two = 2.0 * inv_2dx2
-        jac_p[1, 1:-1] += face[:-1] * two
-        jac_p[2, 1:-1] -= (face[:-1] + face[1:]) * two
-        jac_p[3, 1:-1] += face[1:] * two
-        jac_p[2, 0] = 1.0
-        jac_p[2, -1] = 1.0
-        if op.dry is not None:  # P = 0 beyond the meniscus: identity rows
-            jac_p[:, op.dry] = 0.0
-            jac_p[2, op.dry] = 1.0
-            jac_h[:, op.dry] = 0.0
+        jac = np.empty((2, 5, self.nodes))
+        kernels.jacobian_bands(k["P"], k["nodal"], k["eps_q"], k["flow"], k["bands"], k["shear_bands"],
+                               k["coefficients"], jac)
+        jac_p, jac_h = jac[0], jac[1]
+        dry = k["op"].dry
+        if dry is not None:  # P = 0 beyond the meniscus: identity rows
+            jac_p[:, dry] = 0.0
+            jac_p[2, dry] = 1.0
+            jac_h[:, dry] = 0.0
         ev.jac_p, ev.jac_h = jac_p, jac_h
         return ev
 
     def banded_kernel_product(self, bands: np.ndarray, out: np.ndarray) -> np.ndarray:
-        """Fill ``out`` (an (N, N) array or view) with B K: B the five row-indexed bands (``bands[o + 2, i] =
-        B[i, i + o]``), K the dense influence matrix.
-
-        Row i of B K is sum_o B[i, i + o] K[i + o, :]: one batched (1 x 5) @ (5 x N) product per row over a
-        strided view of the rows of K (zero rows padded at the ends), written into ``out`` (no temporary of
-        N x N: fresh pages of large arrays cost more than the product here).
-        """
-        if self._kernel_rows is None:
-            n = self.nodes
-            padded = np.zeros((n + 4, n))
-            padded[2:-2] = self.kernel.dense
-            row, col = padded.strides
-            self._kernel_rows = (padded, as_strided(padded, shape=(n, 5, n), strides=(row, row, col),
-                                                    writeable=False))
-        np.matmul(bands.T[:, None, :], self._kernel_rows[1], out=out[:, None, :])
+        """Fill ``out`` (an (N, N) C-ordered array or a view with contiguous rows) with B K: B the five
+        row-indexed bands (``bands[o + 2, i] = B[i, i + o]``), K the dense influence matrix; row i is
+        sum_o B[i, i + o] K[i + o, :] (compiled, :func:`contact.ehl_kernels.banded_times_dense`)."""
+        kernels.banded_times_dense(np.ascontiguousarray(bands), self.kernel.dense, out)
         return out
 
     def dense_jacobian(self, ev: Evaluation, out: np.ndarray | None = None) -> np.ndarray:
@@ -501,19 +410,21 @@ class ReynoldsSystem:
         h_f = sigma ln(1 + exp(k h/sigma)) / k with k = FLOW_FILM_SHARPNESS = 10:
         h_f = h to 0.1 % for h > 0.5 sigma, h_f > 0 always (a thin flow path
         through the contact patches, so the film can rebuild after a reversal).
+        (Compiled: :func:`contact.ehl_kernels.nodal_properties`.)
         """
-        if self._sigma is None:
-            return np.maximum(H, 0.0), (H > 0.0).astype(float)
-        z = FLOW_FILM_SHARPNESS * H / self._sigma
-        return self._sigma * np.logaddexp(0.0, z) / FLOW_FILM_SHARPNESS, 0.5 * (1.0 + np.tanh(0.5 * z))
+        H = np.ascontiguousarray(H, dtype=float)
+        out = self._nodal(np.zeros_like(H), H)
+        return out[kernels.FLOW_FILM], out[kernels.DFLOW_FILM]
 
     def mass(self, P: np.ndarray, H: np.ndarray) -> np.ndarray:
         """Nodal mass rho_bar h_f [-] (the quantity under d/dt; see :meth:`flow_film`; the mean gap H_T with the
         average flow model's contact factor)."""
-        Hc, dHc = self.flow_film(H)
+        H = np.ascontiguousarray(H, dtype=float)
+        nodal = self._nodal(np.ascontiguousarray(P, dtype=float), H)
+        Hc = nodal[kernels.FLOW_FILM]
         if self._flow is not None:
-            Hc = self._flow.terms(H, Hc, dHc)["Hq"]
-        return self.properties(P)[0] * Hc
+            Hc = self._flow.rows(H, Hc, nodal[kernels.DFLOW_FILM])[kernels.MASS_FILM]
+        return nodal[kernels.RHO] * Hc
 
     def _shear_bands(self, op: Operating) -> np.ndarray:
         """Upwind bands of the shear-flow term, by the sign of kappa_s V_r (its transport direction)."""
@@ -524,12 +435,26 @@ class ReynoldsSystem:
         return float(P.sum() * self.dX), float(pa.sum() * self.dX)
 
 
+def _law_parameters(lubricant: Lubricant, p_ref: float) -> np.ndarray:
+    """The ``law`` array of :func:`contact.ehl_kernels.nodal_properties`: p_ref [Pa], law code, alpha [1/Pa],
+    ln(eta0 / eta_inf), Roelands z and c [1/Pa], compressible (1 or 0), Dowson-Higginson A and B [1/Pa]."""
+    codes = {"roelands": kernels.VISCOSITY_ROELANDS, "barus": kernels.VISCOSITY_BARUS}
+    code = codes.get(lubricant.viscosity, kernels.VISCOSITY_ISO)
+    ln_ratio = z = 0.0
+    c = rheology.ROELANDS_PRESSURE_COEFFICIENT
+    if code == kernels.VISCOSITY_ROELANDS:
+        ln_ratio = float(np.log(lubricant.eta0) - rheology.ROELANDS_LN_ETA_INFINITY)
+        z = float(lubricant.alpha / (c * ln_ratio))
+    return np.array([p_ref, code, lubricant.alpha, ln_ratio, z, c, float(bool(lubricant.compressible)),
+                     rheology.DOWSON_HIGGINSON_A, rheology.DOWSON_HIGGINSON_B], dtype=float)
+
+
 class _AverageFlow:
     """Patir and Cheng's flow factors on the scaled film of a :class:`ReynoldsSystem` (physics.md section 9).
 
-    ``terms(H, Hc, dHc)`` gives, at the nodes: ``phi`` = phi_x(Hc / sigma_bar) and ``dphi`` its H derivative;
-    ``Hq`` the film of the mass (the mean gap sigma_bar F_1(-H / sigma_bar) with the contact factor, else Hc) and
-    ``dHq``; ``shear`` = sigma_bar V_r Phi_s(Hc / sigma_bar) and ``dshear``. Below the fits' range the factors
+    ``rows(H, Hc, dHc)`` gives, at the nodes: phi = phi_x(Hc / sigma_bar) and its H derivative; the film of the
+    mass (the mean gap sigma_bar F_1(-H / sigma_bar) with the contact factor, else Hc) and its derivative; the
+    shear-flow film s = sigma_bar V_r Phi_s(Hc / sigma_bar) and ds/dH. Below the fits' range the factors
     are extended (value and slope continuous; :mod:`contact.flow_factors`).
     """
 
@@ -543,20 +468,24 @@ class _AverageFlow:
     def wanted(surfaces: Surfaces | None) -> bool:
         return surfaces is not None and surfaces.flow_factors == "patir-cheng"
 
-    def terms(self, H: np.ndarray, Hc: np.ndarray, dHc: np.ndarray) -> dict:
+    def rows(self, H: np.ndarray, Hc: np.ndarray, dHc: np.ndarray) -> np.ndarray:
+        """The (6, N) array of the kernels (rows PHI, DPHI, MASS_FILM, DMASS_FILM, SHEAR, DSHEAR of
+        :mod:`contact.ehl_kernels`; the shear rows zero without a shear flow)."""
         sigma = self.sigma
         ratio = Hc / sigma
+        out = np.zeros((6, H.size))
         phi, slope = pressure_flow_factor_with_slope(ratio, self.gamma)
-        out = {"phi": phi, "dphi": slope * dHc / sigma}
+        out[kernels.PHI] = phi
+        out[kernels.DPHI] = slope * dHc / sigma
         if self.contact_factor:
             mean, factor = mean_gap_ratio(H / sigma)
-            out["Hq"], out["dHq"] = sigma * mean, factor
+            out[kernels.MASS_FILM], out[kernels.DMASS_FILM] = sigma * mean, factor
         else:
-            out["Hq"], out["dHq"] = Hc, dHc
+            out[kernels.MASS_FILM], out[kernels.DMASS_FILM] = Hc, dHc
         if self.variance_ratio:
             shear, shear_slope = shear_flow_factor_with_slope(ratio, self.gamma)
-            out["shear"] = sigma * self.variance_ratio * shear
-            out["dshear"] = self.variance_ratio * shear_slope * dHc
+            out[kernels.SHEAR] = sigma * self.variance_ratio * shear
+            out[kernels.DSHEAR] = self.variance_ratio * shear_slope * dHc
         return out
 
 

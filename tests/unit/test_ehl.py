@@ -252,7 +252,7 @@ def test_two_grid_preconditioner_is_mesh_independent(nodes):
     op = Operating(sc.radius / (2 * RADIUS), sc.kappa_u(OIL.eta0, 0.8), sc.kappa_t(OIL.eta0) / 2e-5,
                    -sc.kappa_t(OIL.eta0) * state.q / 2e-5, LOAD / sc.load)
     ev = system.evaluate(state.P, state.H0, op)
-    scale = 1.0 / np.abs(newton._jacobian_diagonal(system, ev))
+    scale = newton._scaling(system, ev, state.P, np.arange(nodes) % (nodes - 1) != 0)[0]
     active = np.zeros(nodes, bool)
     active[[0, -1]] = True
     active |= (state.P <= -scale * ev.residual) & (np.arange(nodes) > 0)

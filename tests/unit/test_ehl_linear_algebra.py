@@ -29,7 +29,7 @@ def _newton_matrix(nodes=65, rough=True, load_mode=True):
     op = Operating(0.5, 3.0, time_coefficient=2.0, history=np.full(nodes, 0.1),
                    load=float(P.sum() * system.dX) if load_mode else None)
     ev = system.evaluate(P, 0.3, op)
-    scale = 1.0 / np.abs(newton._jacobian_diagonal(system, ev))
+    scale = newton._scaling(system, ev, P, np.arange(P.size) % (P.size - 1) != 0)[0]
     active = np.zeros(nodes, bool)
     active[[0, 1, 2, -3, -2, -1]] = True
     return newton._NewtonMatrix(system, ev, scale, active, 2.0, load_mode)
