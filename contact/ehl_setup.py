@@ -131,7 +131,7 @@ def ensure_finite(solution: LineContactSolution, inputs: dict) -> LineContactSol
     # Fast path: a sum is finite only if every term is (a NaN or an infinity propagates; a finite sum that
     # overflowed only sends the check to the exact per-field test below).
     with np.errstate(over="ignore", invalid="ignore"):
-        total = sum(float(np.sum(getattr(solution, name))) for name in arrays)
+        total = sum(float(np.add.reduce(getattr(solution, name), axis=None)) for name in arrays)
         total += sum(getattr(solution, name) or 0.0 for name in scalars)
     if math.isfinite(total):
         return solution

@@ -421,12 +421,17 @@ class TransientLineContact:
         return solution
 
     # ------------------------------------------------------------ history
-    def snapshot(self) -> dict:
-        """A copy of the full history state (restore with :meth:`restore`; later steps leave it unchanged)."""
+    def snapshot(self, *, shared: bool = False) -> dict:
+        """A copy of the full history state (restore with :meth:`restore`; later steps leave it unchanged).
+
+        ``shared=True`` keeps the committed state by reference instead of copying it (free): a step never
+        writes into the committed state (it builds a new one), so such a snapshot stays valid for
+        :meth:`restore` until the next :meth:`regrid`, which rewrites the committed state in place.
+        """
         self._require_initialised()
         # The discrete system is immutable after initialise() (only scratch buffers), so it is
         # shared, not copied; the history is copied (:meth:`TransientHistory.copy`).
-        return {"state": self._history.copy(), "system": self.system}
+        return {"state": self._history if shared else self._history.copy(), "system": self.system}
 
     def restore(self, snapshot: dict) -> None:
         """Return to a state saved by :meth:`snapshot` (the snapshot stays reusable)."""

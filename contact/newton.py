@@ -225,7 +225,9 @@ def _factor_preconditioner(lu, ratio):
     factors, pivots = lu
 
     def precondition(r):
-        return lapack.dgetrs(factors, pivots, r if ratio is None else ratio * r, trans=1)[0]
+        if ratio is None:
+            return lapack.dgetrs(factors, pivots, r, trans=1)[0]
+        return lapack.dgetrs(factors, pivots, ratio * r, trans=1, overwrite_b=1)[0]  # the product is a temporary
 
     return precondition
 

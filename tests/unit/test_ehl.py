@@ -130,6 +130,23 @@ def test_snapshot_restore_round_trip(transient):
     assert transient.time == 0.0
 
 
+def test_shared_snapshot_is_not_altered_by_steps(transient):
+    """snapshot(shared=True) holds the committed state by reference: steps build new states, so restoring it
+    gives back exactly the state it was taken at (its arrays untouched)."""
+    saved = transient.snapshot(shared=True)
+    kept = {name: getattr(saved["state"], name).copy() for name in ("P", "q", "H")}
+    time = transient.time
+    first = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.2, load_per_length=LOAD)
+    transient.step(2e-5, radius=RADIUS, entrainment_speed=0.1, load_per_length=LOAD)
+    for name, value in kept.items():
+        np.testing.assert_array_equal(getattr(saved["state"], name), value)
+    transient.restore(saved)
+    assert transient.time == time
+    repeat = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.2, load_per_length=LOAD)
+    np.testing.assert_allclose(repeat.p, first.p, rtol=1e-7, atol=1e-7 * first.p_max)
+    transient.restore(saved)
+
+
 def test_step_requires_exactly_one_driver(transient):
     with pytest.raises(ParameterError):
         transient.step(1e-5, radius=RADIUS, entrainment_speed=1.0)

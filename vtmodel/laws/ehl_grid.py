@@ -199,7 +199,7 @@ class FloodedTransient:
         if needs_regrid(domain, required, self.slack) or solver.nodes < self.nodes_for(domain, load, radius,
                                                                                          thinnest):
             domain = self._regrid(required, tag, load, radius, thinnest)
-        saved = solver.snapshot()
+        saved = solver.snapshot(shared=True)  # valid until the next regrid
         for _ in range(MAX_REPEATS + 1):
             try:
                 solution = solver.step(dt, radius=radius, entrainment_speed=speed, sliding_speed=sliding,
@@ -212,7 +212,7 @@ class FloodedTransient:
                 self.solver.regrid(domain=domain, nodes=int(math.ceil(1.5 * solver.nodes)))
                 self.refinements += 1
                 self.changes.append((tag, domain[0], domain[1]))
-                saved = solver.snapshot()
+                saved = solver.snapshot(shared=True)  # valid until the next regrid
                 self.repeats += 1
                 continue
             required = self.required(load, radius, speed, solution.h_central, symmetric)
@@ -220,7 +220,7 @@ class FloodedTransient:
                 return solution
             solver.restore(saved)  # the film grew beyond the estimate: the step again on a longer grid
             domain = self._regrid(required, tag, load, radius, min(thinnest, solution.h_central))
-            saved = solver.snapshot()
+            saved = solver.snapshot(shared=True)  # valid until the next regrid
             self.repeats += 1
         raise self._unflooded(domain, solution, tag)
 
