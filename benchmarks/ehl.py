@@ -22,7 +22,8 @@ loads, and against the limiter switched off, each in its own subprocess.
 
 ``--profile`` prints instead where the time of a transient step goes at each N (wall clock around the
 solver's parts, measured on one pass of the sequence: residual and Jacobian bands, Newton-matrix set-up,
-GMRES with its preconditioner, dense refreshes, the solution record and the per-step checks).
+GMRES with its preconditioner, dense refreshes, the LU solves, the influence products, the load-stiffness
+solve, the solution record and the per-step checks; a nested part is subtracted from its parent).
 
 ``--quick`` runs the smallest mode: N = 256 only, one steady solve, one pass of a 20-step sequence, no
 growth exponent and no threading comparison (a few seconds; the tests run it).
@@ -121,6 +122,10 @@ _PARTS = (
     ("Newton scaling and merit", "contact.newton", None, "_scaling"),
     ("GMRES (preconditioner + products)", "contact.newton", None, "gmres"),
     ("dense refresh: LU", "contact.newton", "lapack", "dgetrf"),
+    ("LU solves (preconditioner, refresh)", "contact.newton", "lapack", "dgetrs"),
+    ("influence products K v", "contact.elasticity", "InfluenceMatrix", "apply"),
+    ("Arnoldi step (compiled)", "contact.precondition", None, "arnoldi_step"),
+    ("load stiffness solve", "contact.newton", None, "_stiffness"),
     ("solution record", "contact.ehl_transient", None, "build_solution"),
     ("finiteness check", "contact.ehl_transient", None, "ensure_finite"),
     ("step checks", "contact.ehl_transient", "TransientLineContact", "_check_step"),

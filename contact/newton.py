@@ -79,8 +79,6 @@ class _NewtonMatrix:
                 self.load_corner = system.dX * float(dpa.sum())
             else:  # smooth: d(load)/dP = dX, no asperity load
                 self.load_row = _uniform_row(system)
-        kernel = system.kernel
-        self._dense_kernel = kernel is not None and not kernel.use_fft
 
     @property
     def rows(self) -> np.ndarray:
@@ -95,7 +93,7 @@ class _NewtonMatrix:
         if kernel is None:
             kv = _NONE
         else:
-            kv = kernel.dense @ vp if self._dense_kernel else kernel.apply(vp)
+            kv = kernel.apply(vp)
         out = np.empty(self.size)
         kernels.band_product(self._bands, v, kv, self._column_scaled, self.load_row, float(self.load_corner),
                              float(self.load_scale), out)
