@@ -7,10 +7,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .asperity import asperity_area_fraction
+from .ehl_kernels import FLOW_FILM
 from .elasticity import hertz_half_width
 from .friction import shear_stresses
 from .newton import NewtonResult
-from .reynolds import ReynoldsSystem
+from .reynolds import ASPERITY_LAMBDA_CUTOFF, ReynoldsSystem
 
 __all__ = ["LineContactSolution", "build_solution"]
 
@@ -128,10 +129,19 @@ def build_solution(system: ReynoldsSystem, result: NewtonResult, *, radius, spee
         area = np.zeros_like(h)
         tau0, mcoef = 0.0, 0.0
     else:
-        area = np.minimum(asperity_area_fraction(h, surfaces), 1.0)  # a fraction: at most the whole area
+        # a fraction: at most the whole area; zero beyond h = ASPERITY_LAMBDA_CUTOFF sigma, as the asperity
+        # pressure (F_2 there is below 1e-14 of its value at h = 0)
+        area = np.zeros_like(h)
+        near = h < ASPERITY_LAMBDA_CUTOFF * surfaces.roughness
+        if near.all():
+            area = np.minimum(asperity_area_fraction(h, surfaces), 1.0)
+        elif near.any():
+            area[near] = np.minimum(asperity_area_fraction(h[near], surfaces), 1.0)
         tau0, mcoef = surfaces.boundary_shear_strength, surfaces.boundary_pressure_coefficient
-    # the viscous shear acts across the lubricant film (the regularised flow film, rough surfaces)
-    h_shear = system.flow_film(ev.film)[0] * sc.film
+    # the viscous shear acts across the lubricant film (the regularised flow film, rough surfaces): the
+    # evaluation's own nodal flow film where it has one
+    nodal = None if ev.parts is None else ev.parts.get("nodal")
+    h_shear = (system.flow_film(ev.film)[0] if nodal is None else nodal[FLOW_FILM]) * sc.film
     tau_v, tau_b = shear_stresses(p, h_shear, eta, pa, area, sliding, lub, tau0, mcoef)
     dx = x[1] - x[0]
     w_film = float(p.sum() * dx)

@@ -200,24 +200,29 @@ def test_rough_surfaces_share_the_load():
 
 
 def test_reynolds_jacobian_matches_finite_differences():
-    """The banded local Jacobians times the influence matrix reproduce dR/dP and dR/dH0."""
+    """The banded local Jacobians times the influence matrix reproduce dR/dP and dR/dH0 (Barus, Roelands with
+    Dowson-Higginson, isoviscous incompressible; smooth and rough surfaces, whose regularised flow film
+    sigma ln(1 + e^(k H / sigma)) / k is exercised where H ~ sigma)."""
     rng = np.random.default_rng(3)
     scales = Scales(1e-4, RADIUS, E_RED)
     x = np.linspace(-4e-4, 4e-4, 41)
-    for lubricant in (Lubricant(0.01, 2e-8, viscosity="barus"), OIL):
+    rough = Surfaces(roughness=0.5e-6)  # sigma = 0.5 film scales; H0 = -0.45 puts the centre at H ~ 0.15
+    cases = [(Lubricant(0.01, 2e-8, viscosity="barus"), None, 0.3), (OIL, None, 0.3),
+             (Lubricant(0.01, 2e-8, viscosity="isoviscous", compressible=False), rough, -0.45), (OIL, rough, -0.45)]
+    for lubricant, surfaces, H0 in cases:
         for kappa_u in (3.0, -3.0):
-            system = ReynoldsSystem(x, scales, lubricant)
+            system = ReynoldsSystem(x, scales, lubricant, surfaces=surfaces)
             P = 0.5 * np.sqrt(np.clip(1 - (x / 1e-4) ** 2, 0, None)) + 0.01 * rng.random(41)
             P[0] = P[-1] = 0.0
             op = Operating(0.5, kappa_u, time_coefficient=2.0, history=rng.random(41))
-            ev = system.evaluate(P, 0.3, op)
+            ev = system.evaluate(P, H0, op)
             J = system.dense_jacobian(ev)
             numeric = np.empty_like(J)
             for j in range(41):
                 d = np.zeros(41)
                 d[j] = 1e-7
-                numeric[:, j] = (system.evaluate(P + d, 0.3, op, jacobian=False).residual
-                                 - system.evaluate(P - d, 0.3, op, jacobian=False).residual) / 2e-7
+                numeric[:, j] = (system.evaluate(P + d, H0, op, jacobian=False).residual
+                                 - system.evaluate(P - d, H0, op, jacobian=False).residual) / 2e-7
             assert np.abs(J - numeric).max() < 1e-8 * np.abs(J).max()
 
 
