@@ -346,7 +346,8 @@ class ReynoldsSystem:
         if op.dry is not None:
             residual[op.dry] = P[op.dry]
         pa, dpa = self.asperity(H)
-        parts = dict(P=P, nodal=nodal, eps_q=eps_q, q=eps_q[1], flow=flow, bands=bands, shear_bands=shear_bands,
+        # the iterate is copied: complete() takes its bands at this P even if the caller's array changes
+        parts = dict(P=P.copy(), nodal=nodal, eps_q=eps_q, q=eps_q[1], flow=flow, bands=bands, shear_bands=shear_bands,
                      coefficients=coefficients, op=op)
         ev = Evaluation(residual, H, None, None, pa, dpa, parts)
         if jacobian:
