@@ -130,6 +130,23 @@ def test_snapshot_restore_round_trip(transient):
     assert transient.time == 0.0
 
 
+def test_shared_snapshot_is_not_altered_by_steps(transient):
+    """snapshot(shared=True) holds the committed state by reference: steps build new states, so restoring it
+    gives back exactly the state it was taken at (its arrays untouched)."""
+    saved = transient.snapshot(shared=True)
+    kept = {name: getattr(saved["state"], name).copy() for name in ("P", "q", "H")}
+    time = transient.time
+    first = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.2, load_per_length=LOAD)
+    transient.step(2e-5, radius=RADIUS, entrainment_speed=0.1, load_per_length=LOAD)
+    for name, value in kept.items():
+        np.testing.assert_array_equal(getattr(saved["state"], name), value)
+    transient.restore(saved)
+    assert transient.time == time
+    repeat = transient.step(2e-5, radius=RADIUS, entrainment_speed=0.2, load_per_length=LOAD)
+    np.testing.assert_allclose(repeat.p, first.p, rtol=1e-7, atol=1e-7 * first.p_max)
+    transient.restore(saved)
+
+
 def test_step_requires_exactly_one_driver(transient):
     with pytest.raises(ParameterError):
         transient.step(1e-5, radius=RADIUS, entrainment_speed=1.0)
@@ -183,24 +200,29 @@ def test_rough_surfaces_share_the_load():
 
 
 def test_reynolds_jacobian_matches_finite_differences():
-    """The banded local Jacobians times the influence matrix reproduce dR/dP and dR/dH0."""
+    """The banded local Jacobians times the influence matrix reproduce dR/dP and dR/dH0 (Barus, Roelands with
+    Dowson-Higginson, isoviscous incompressible; smooth and rough surfaces, whose regularised flow film
+    sigma ln(1 + e^(k H / sigma)) / k is exercised where H ~ sigma)."""
     rng = np.random.default_rng(3)
     scales = Scales(1e-4, RADIUS, E_RED)
     x = np.linspace(-4e-4, 4e-4, 41)
-    for lubricant in (Lubricant(0.01, 2e-8, viscosity="barus"), OIL):
+    rough = Surfaces(roughness=0.5e-6)  # sigma = 0.5 film scales; H0 = -0.45 puts the centre at H ~ 0.15
+    cases = [(Lubricant(0.01, 2e-8, viscosity="barus"), None, 0.3), (OIL, None, 0.3),
+             (Lubricant(0.01, 2e-8, viscosity="isoviscous", compressible=False), rough, -0.45), (OIL, rough, -0.45)]
+    for lubricant, surfaces, H0 in cases:
         for kappa_u in (3.0, -3.0):
-            system = ReynoldsSystem(x, scales, lubricant)
+            system = ReynoldsSystem(x, scales, lubricant, surfaces=surfaces)
             P = 0.5 * np.sqrt(np.clip(1 - (x / 1e-4) ** 2, 0, None)) + 0.01 * rng.random(41)
             P[0] = P[-1] = 0.0
             op = Operating(0.5, kappa_u, time_coefficient=2.0, history=rng.random(41))
-            ev = system.evaluate(P, 0.3, op)
+            ev = system.evaluate(P, H0, op)
             J = system.dense_jacobian(ev)
             numeric = np.empty_like(J)
             for j in range(41):
                 d = np.zeros(41)
                 d[j] = 1e-7
-                numeric[:, j] = (system.evaluate(P + d, 0.3, op, jacobian=False).residual
-                                 - system.evaluate(P - d, 0.3, op, jacobian=False).residual) / 2e-7
+                numeric[:, j] = (system.evaluate(P + d, H0, op, jacobian=False).residual
+                                 - system.evaluate(P - d, H0, op, jacobian=False).residual) / 2e-7
             assert np.abs(J - numeric).max() < 1e-8 * np.abs(J).max()
 
 
@@ -252,7 +274,7 @@ def test_two_grid_preconditioner_is_mesh_independent(nodes):
     op = Operating(sc.radius / (2 * RADIUS), sc.kappa_u(OIL.eta0, 0.8), sc.kappa_t(OIL.eta0) / 2e-5,
                    -sc.kappa_t(OIL.eta0) * state.q / 2e-5, LOAD / sc.load)
     ev = system.evaluate(state.P, state.H0, op)
-    scale = 1.0 / np.abs(newton._jacobian_diagonal(system, ev))
+    scale = newton._scaling(system, ev, state.P, np.arange(nodes) % (nodes - 1) != 0)[0]
     active = np.zeros(nodes, bool)
     active[[0, -1]] = True
     active |= (state.P <= -scale * ev.residual) & (np.arange(nodes) > 0)
