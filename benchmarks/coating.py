@@ -10,7 +10,8 @@ Prints, never asserts a timing:
 * a coupled revolution of the default engine (transient EHL + the stress maps of the stored steps,
   :func:`vtmodel.simulation.simulate`) uncoated and with a soft and a hard tappet coating: wall time with
   the stress maps (on their own process when two CPUs are free, as by default) and of the EHL run alone
-  (no stored steps), and the coated / uncoated ratios (issue 18 asks for at most 1.5).
+  (no stored steps), and the coated / uncoated ratios (issue 18 asks for at most 1.5); the repeats are
+  interleaved (each repeat runs every case) and the best of each case is printed.
 
     python benchmarks/coating.py [--repeat N] [--threads N] [--coupled-only] [--coupled-quick] [--rpm RPM]
 """
@@ -60,23 +61,26 @@ def _coupled(args):
     params = engines.get("gx160_ohv")
     nodes, step = (128, math.radians(1.0)) if args.coupled_quick else (None, math.radians(0.2))
     print(f"coupled revolution, {params.name} at {args.rpm:.0f} rpm, nodes {nodes or 'default'}, EHL step "
-          f"{math.degrees(step):.1f} deg (wall time, best of {args.repeat}):")
+          f"{math.degrees(step):.1f} deg (wall time, best of {args.repeat}, interleaved):")
     cases = [("uncoated", params), ("soft 5 um, 40 GPa", coated_engine(params, "soft", 5e-6)),
              ("hard 5 um, 250 GPa", coated_engine(params, "hard", 5e-6))]
-    base = {}
+    tags = (("with stress maps", {}), ("EHL alone", {"field_every": 0, "field_reversal_window": 0.0}))
+    best = {}
     stored = {}
-    for label, engine in cases:
-        row = []
-        for tag, extra in (("with stress maps", {}), ("EHL alone", {"field_every": 0, "field_reversal_window": 0.0})):
-            def run(engine=engine, extra=extra, tag=tag, label=label):
+    # interleaved: every repeat runs every case once, so a slow spell of a shared machine hits all cases alike
+    for _ in range(args.repeat):
+        for label, engine in cases:
+            for tag, extra in tags:
+                start = time.perf_counter()
                 results = simulate(engine, engine_speed_rpm=args.rpm, revolutions=1.0, contact="ehl", nodes=nodes,
                                    contact_options={"ehl_step_angle": step, **extra})
+                seconds = time.perf_counter() - start
+                best[label, tag] = min(seconds, best.get((label, tag), float("inf")))
                 if tag == "with stress maps":
                     stored[label] = (results.fields, engine.tappet.coating)
-
-            seconds = _best(run, args.repeat)
-            base.setdefault(tag, seconds)
-            row.append(f"{tag} {seconds:6.1f} s ({seconds / base[tag]:.2f} x)")
+    for label, _ in cases:
+        row = [f"{tag} {best[label, tag]:6.1f} s ({best[label, tag] / best[cases[0][0], tag]:.2f} x)"
+               for tag, _ in tags]
         print(f"  {label:20s} " + ", ".join(row))
     _map_cost(stored)
 
@@ -90,18 +94,20 @@ def _map_cost(stored):
     from contact.stress.cycle import CycleStressBuilder
     from vtmodel.laws.ehl import STRESS_BLOCK
 
-    print("stress maps of the stored steps (CPU time in this process, one thread):")
+    print("stress maps of the stored steps (CPU time in this process, one thread, after one untimed pass):")
     reference = None
     for label, (fields, coating) in stored.items():
         p = np.asarray(fields["pressure"]) + np.asarray(fields["p_asperity"])
         tau = np.asarray(fields["tau_viscous"]) + np.asarray(fields["tau_boundary"])
         depths = np.asarray(fields["stress_depth"])
-        builder = CycleStressBuilder(np.asarray(fields["x"]), fields["stress_x"], depths, coating=coating)
-        start = time.process_time()
-        for first in range(0, p.shape[0], STRESS_BLOCK):
-            part = slice(first, first + STRESS_BLOCK)
-            builder.add(p[part], tau[part], np.asarray(fields["cam_angle"])[part])
-        seconds = time.process_time() - start
+        seconds = float("inf")
+        for _ in range(2):  # the first pass loads the compiled kernels
+            builder = CycleStressBuilder(np.asarray(fields["x"]), fields["stress_x"], depths, coating=coating)
+            start = time.process_time()
+            for first in range(0, p.shape[0], STRESS_BLOCK):
+                part = slice(first, first + STRESS_BLOCK)
+                builder.add(p[part], tau[part], np.asarray(fields["cam_angle"])[part])
+            seconds = min(seconds, time.process_time() - start)
         reference = seconds if reference is None else reference
         print(f"  {label:20s} {seconds:6.2f} s for {p.shape[0]} steps ({1e3 * seconds / p.shape[0]:.1f} ms a step, "
               f"{seconds / reference:.1f} x)")

@@ -79,8 +79,10 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import ParameterError
+from .jit import jit
 
-__all__ = ["compliance_ratio", "harmonic_functions", "long_wave_sigma_x", "surface_state"]
+__all__ = ["compliance_ratio", "harmonic_constants", "harmonic_functions", "long_wave_sigma_x", "surface_state",
+           "unit_load_functions"]
 
 #: alpha t up to which the transfer-matrix form is used (above: the exponential basis)
 _PROPAGATOR_LIMIT = 1.0
@@ -228,6 +230,112 @@ def compliance_ratio(alpha_t, coating):
     return (1.0 + 4.0 * m * tau * e2 - lam * m * e4) / (1.0 - (lam + m + 4.0 * m * tau * tau) * e2 + lam * m * e4)
 
 
+def harmonic_constants(alpha, coating):
+    """Per wavenumber, the constants of the unit-load solutions (P = 1, Q = 1) of the layered half-plane.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Wavenumbers [1/m], > 0, shape (K,).
+    coating : Coating
+
+    Returns
+    -------
+    small : ndarray of bool, (K,)
+        alpha t <= ``_PROPAGATOR_LIMIT``: the layer constants are those of the basis cosh s, sinh s,
+        s cosh s, s sinh s; otherwise A, B, C, D of the exponential basis (module docstring).
+    layer : ndarray, (K, 2, 4)
+        The layer constants per load (P, Q).
+    substrate : ndarray, (K, 2, 2)
+        E, F of the substrate's (E + F u) e^-u per load.
+    """
+    alpha = np.asarray(alpha, dtype=float).ravel()
+    tau = alpha * float(coating.thickness)
+    ratio, nu_c, nu_s = _materials(coating)
+    small = tau <= _PROPAGATOR_LIMIT
+    layer = np.empty((alpha.size, 2, 4))
+    substrate = np.empty((alpha.size, 2, 2))
+    if small.any():
+        z0 = _propagator_solution(tau[small], ratio, nu_c, nu_s)                    # (k, 2, 4)
+        coeff = z0 @ _HYPERBOLIC_AT_ZERO_INV.T                                       # hyperbolic-basis constants
+        at_interface = np.einsum("kij,klj->kli", _hyperbolic_states(tau[small]), coeff)
+        below = at_interface @ _interface_map(ratio, nu_c, nu_s).T
+        layer[small] = coeff
+        substrate[small] = np.stack([below[..., 0], below[..., 1] + below[..., 0]], axis=-1)
+    if (~small).any():
+        c = _exponential_solution(tau[~small], ratio, nu_c, nu_s)                    # (k, 2, 6)
+        layer[~small] = c[..., :4]
+        substrate[~small] = c[..., 4:]
+    return small, layer, substrate
+
+
+@jit
+def _layer_pair(s, c):
+    """g, g', g'' at s of the hyperbolic-basis layer constants c (4,)."""
+    ch, sh = np.cosh(s), np.sinh(s)
+    g = c[0] * ch + c[1] * sh + c[2] * s * ch + c[3] * s * sh
+    g1 = c[0] * sh + c[1] * ch + c[2] * (ch + s * sh) + c[3] * (sh + s * ch)
+    g2 = c[0] * ch + c[1] * sh + c[2] * (2.0 * sh + s * ch) + c[3] * (2.0 * ch + s * sh)
+    return g, g1, g2
+
+
+@jit
+def _layer_exponential(s, tau, c):
+    """g, g', g'' at s of the exponential-basis layer constants c = (A, B, C, D)."""
+    w = tau - s
+    e_top, e_bottom = np.exp(-s), np.exp(-w)
+    A, B, C, D = c[0], c[1], c[2], c[3]
+    return ((A + B * s) * e_top + (C + D * w) * e_bottom, (B - A - B * s) * e_top + (C + D * (w - 1.0)) * e_bottom,
+            (A - 2.0 * B + B * s) * e_top + (C + D * (w - 2.0)) * e_bottom)
+
+
+@jit
+def _substrate(s, tau, c):
+    """g, g', g'' at s of the substrate constants c = (E, F)."""
+    u = s - tau
+    decay = np.exp(-u)
+    E, F = c[0], c[1]
+    return (E + F * u) * decay, (F - E - F * u) * decay, (E - 2.0 * F + F * u) * decay
+
+
+@jit
+def unit_load_functions(s, tau, in_coating, small, layer, substrate, relative):
+    """g, g', g'' of the unit loads P and Q at s = alpha y, alpha t = ``tau`` (compiled, scalar).
+
+    ``layer`` (2, 4) and ``substrate`` (2, 2) are one wavenumber's rows of :func:`harmonic_constants`;
+    ``relative``: minus the homogeneous half-plane's (1 + s) e^-s (P) and -s e^-s (Q).
+    Returns (g_P, g_P', g_P'', g_Q, g_Q', g_Q'').
+    """
+    if in_coating and small:
+        p0, p1, p2 = _layer_pair(s, layer[0])
+        q0, q1, q2 = _layer_pair(s, layer[1])
+    elif in_coating:
+        p0, p1, p2 = _layer_exponential(s, tau, layer[0])
+        q0, q1, q2 = _layer_exponential(s, tau, layer[1])
+    else:
+        p0, p1, p2 = _substrate(s, tau, substrate[0])
+        q0, q1, q2 = _substrate(s, tau, substrate[1])
+    if relative:
+        e0 = np.exp(-s)
+        p0 -= (1.0 + s) * e0
+        p1 -= -s * e0
+        p2 -= (s - 1.0) * e0
+        q0 -= -s * e0
+        q1 -= (s - 1.0) * e0
+        q2 -= (2.0 - s) * e0
+    return p0, p1, p2, q0, q1, q2
+
+
+@jit
+def _functions_on_grid(alpha, depth, tau, in_coating, small, layer, substrate, relative, out):
+    for k in range(alpha.size):
+        for r in range(depth.size):
+            p0, p1, p2, q0, q1, q2 = unit_load_functions(alpha[k] * depth[r], tau[k], in_coating[r], small[k],
+                                                         layer[k], substrate[k], relative)
+            out[0, 0, k, r], out[0, 1, k, r], out[0, 2, k, r] = p0, p1, p2
+            out[1, 0, k, r], out[1, 1, k, r], out[1, 2, k, r] = q0, q1, q2
+
+
 def harmonic_functions(alpha, depth, coating, *, interface_side="coating", relative_to_homogeneous=False):
     """g, g', g'' of the unit loads at the given wavenumbers and depths.
 
@@ -256,52 +364,11 @@ def harmonic_functions(alpha, depth, coating, *, interface_side="coating", relat
     alpha = np.asarray(alpha, dtype=float).ravel()
     depth = np.asarray(depth, dtype=float).ravel()
     t = float(coating.thickness)
-    ratio, nu_c, nu_s = _materials(coating)
-    tau = alpha * t                                              # (K,)
-    s = np.multiply.outer(alpha, depth)                          # (K, R)
     in_coating = depth < t if interface_side == "substrate" else depth <= t
-    out = np.zeros((2, 3, alpha.size, depth.size))
-    small = tau <= _PROPAGATOR_LIMIT
-    EF = np.empty((alpha.size, 2, 2))    # substrate constants E, F per load
-    if small.any():
-        z0 = _propagator_solution(tau[small], ratio, nu_c, nu_s)                    # (k, 2, 4)
-        coeff = z0 @ _HYPERBOLIC_AT_ZERO_INV.T                                       # hyperbolic-basis constants
-        at_interface = np.einsum("kij,klj->kli", _hyperbolic_states(tau[small]), coeff)
-        substrate = at_interface @ _interface_map(ratio, nu_c, nu_s).T
-        EF[small] = np.stack([substrate[..., 0], substrate[..., 1] + substrate[..., 0]], axis=-1)
-        Ws = _hyperbolic_states(np.where(in_coating[None, :], s[small], 0.0))       # (k, R, 4, 4)
-        layer = np.einsum("krij,klj->lkri", Ws, coeff)                               # (2, k, R, 4)
-        for order in range(3):
-            out[:, order, small, :] = np.where(in_coating[None, None, :], layer[..., order], 0.0)
-    if (~small).any():
-        c = _exponential_solution(tau[~small], ratio, nu_c, nu_s)                    # (k, 2, 6)
-        tb = tau[~small][:, None, None]
-        sb = np.where(in_coating[None, :], s[~small], 0.0)[:, None, :]              # (k, 1, R)
-        A, B, C, D = (c[:, :, i][:, :, None] for i in range(4))                      # (k, 2, 1)
-        e_top = np.exp(-sb)
-        w = tb - sb
-        e_bottom = np.exp(-w)
-        g = (A + B * sb) * e_top + (C + D * w) * e_bottom
-        g1 = (B - A - B * sb) * e_top + (C + D * (w - 1.0)) * e_bottom
-        g2 = (A - 2 * B + B * sb) * e_top + (C + D * (w - 2.0)) * e_bottom
-        for order, values in enumerate((g, g1, g2)):
-            out[:, order, ~small, :] = np.where(in_coating[None, None, :], np.moveaxis(values, 1, 0), 0.0)
-        EF[~small] = c[..., 4:]
-    E = EF[..., 0][:, :, None]
-    F = EF[..., 1][:, :, None]
-    u = np.where(in_coating[None, :], 0.0, s - tau[:, None])[:, None, :]            # (K, 1, R)
-    decay = np.exp(-u)
-    sub = [(E + F * u) * decay, (F - E - F * u) * decay, (E - 2 * F + F * u) * decay]
-    for order in range(3):
-        out[:, order] += np.where(in_coating[None, None, :], 0.0, np.moveaxis(sub[order], 1, 0))
-    if relative_to_homogeneous:
-        e0 = np.exp(-s)
-        out[0, 0] -= (1.0 + s) * e0
-        out[0, 1] -= -s * e0
-        out[0, 2] -= (s - 1.0) * e0
-        out[1, 0] -= -s * e0
-        out[1, 1] -= (s - 1.0) * e0
-        out[1, 2] -= (2.0 - s) * e0
+    small, layer, substrate = harmonic_constants(alpha, coating)
+    out = np.empty((2, 3, alpha.size, depth.size))
+    _functions_on_grid(alpha, depth, alpha * t, in_coating, small, layer, substrate, bool(relative_to_homogeneous),
+                       out)
     return out
 
 

@@ -65,15 +65,18 @@ import numpy as np
 import scipy.fft
 
 from ..errors import ParameterError
+from ..jit import jit
 from ..validation import finite_array, in_range, positive
 from .halfplane import uniform_strip_stress
 
 __all__ = [
     "HARMONICS_PER_CELL",
     "IMAGE_ERROR_CONSTANT",
+    "MIRROR_TOLERANCE",
     "PERIOD_EXTENT_FACTOR",
     "HarmonicPlan",
     "HarmonicSetup",
+    "TrigTable",
     "checked_loads",
     "choose_half_period",
     "cos_sin_table",
@@ -375,6 +378,60 @@ def cos_sin_table(xi, step, first, count):
     return np.ascontiguousarray(phase.real), np.ascontiguousarray(phase.imag)
 
 
+#: abscissae count as mirrored about their midpoint when xi_j + xi_{N-1-j} - 2 c is below this fraction of
+#: their range (linspace grids: ~1e-16); the mirrored sums are then evaluated at -xi_j + 2 c exactly
+MIRROR_TOLERANCE = 1e-12
+
+
+class TrigTable:
+    """cos and sin of (k step xi) for k = first..first+count-1 and the sums of coefficient columns against them.
+
+    When the abscissae are mirrored about their midpoint c (any linspace grid), the table holds only the
+    points xi_j - c <= 0 of one half: with eta = xi - c,
+
+        sum_k C_k cos(k step xi) + S_k sin(k step xi) = sum_k C'_k cos(k step eta) + S'_k sin(k step eta),
+        C' = C cos(k step c) + S sin(k step c),   S' = S cos(k step c) - C sin(k step c),
+
+    and at the mirror point -eta the cos part keeps its sign and the sin part changes it, so the two halves
+    cost one half-size product each (half the multiply-adds of the full table).  Otherwise the full table
+    (:func:`cos_sin_table`).
+    """
+
+    def __init__(self, xi, step, first, count):
+        xi = np.asarray(xi, dtype=float)
+        n = xi.size
+        middle = 0.5 * (xi[0] + xi[-1]) if n else 0.0
+        span = float(xi[-1] - xi[0]) if n else 0.0
+        mirrored = n >= 2 and bool(np.all(np.abs(xi + xi[::-1] - 2.0 * middle) <= MIRROR_TOLERANCE * span))
+        self.size, self.count = n, int(count)
+        self.half = (n + 1) // 2 if mirrored else n
+        self.mirrored = mirrored
+        shift = middle if mirrored else 0.0
+        self.cos, self.sin = cos_sin_table(xi[:self.half] - shift, step, first, count)
+        if mirrored and shift != 0.0:
+            turn = (first + np.arange(count)) * (step * shift)
+            self.turn_cos, self.turn_sin = np.cos(turn)[:, None], np.sin(turn)[:, None]
+        else:
+            self.turn_cos = self.turn_sin = None
+
+    def sums(self, rhs_cos, rhs_sin):
+        """sum over the first m = rhs_cos.shape[0] harmonics of the table of rhs_cos cos + rhs_sin sin:
+        array (xi.size, columns) from the factors (m, columns)."""
+        m = rhs_cos.shape[0]
+        if self.turn_cos is not None:
+            c, s = self.turn_cos[:m], self.turn_sin[:m]
+            rhs_cos, rhs_sin = rhs_cos * c + rhs_sin * s, rhs_sin * c - rhs_cos * s
+        even = self.cos[:, :m] @ rhs_cos
+        odd = self.sin[:, :m] @ rhs_sin
+        if not self.mirrored:
+            return even + odd
+        out = np.empty((self.size,) + even.shape[1:])
+        out[:self.half] = even + odd
+        rest = self.size - self.half          # mirror of point j is size - 1 - j
+        out[self.half:] = (even[:rest] - odd[:rest])[::-1]
+        return out
+
+
 def _harmonic_terms(coefficients, alpha, depth, active):
     """Right-hand factors (K, 3 n) of the separable sums for cos and for sin of alpha xi.
 
@@ -415,6 +472,27 @@ def _depth_blocks(counts):
     return blocks
 
 
+@jit
+def _series_factors(alpha, depth, coefficients, rhs_cos, rhs_sin):
+    """Right-hand factors (m, S, 3, r) of the separable sums for cos and for sin of alpha xi (compiled): the
+    forms of :func:`_harmonic_terms` for the harmonics alpha (m,) at the depths (r,) of S coefficient sets
+    (m, S, 4) = (a, b, c, d)."""
+    for k in range(alpha.size):
+        for r in range(depth.size):
+            s = alpha[k] * depth[r]
+            e0 = np.exp(-s)
+            e1 = s * e0
+            for step in range(coefficients.shape[1]):
+                a, b = coefficients[k, step, 0], coefficients[k, step, 1]
+                c, d = coefficients[k, step, 2], coefficients[k, step, 3]
+                rhs_cos[k, step, 0, r] = (2 * d - a) * e0 + (a - d) * e1
+                rhs_cos[k, step, 1, r] = -a * e0 + (d - a) * e1
+                rhs_cos[k, step, 2, r] = -c * e0 + (b + c) * e1
+                rhs_sin[k, step, 0, r] = (-b - 2 * c) * e0 + (b + c) * e1
+                rhs_sin[k, step, 1, r] = -b * e0 - (b + c) * e1
+                rhs_sin[k, step, 2, r] = -d * e0 + (d - a) * e1
+
+
 def grid_sums(coefficients, L, xi, depths, counts):
     """Harmonic sums of S coefficient sets (S, 4, K) on the tensor grid xi (Nx) x depths (Ny > 0):
     array (S, 3, Nx, Ny).
@@ -432,23 +510,18 @@ def grid_sums(coefficients, L, xi, depths, counts):
     chunk = max(_HARMONIC_CHUNK, 2 ** 21 // max(xi.size, 1))
     for k0 in range(0, k_max, chunk):
         k1 = min(k0 + chunk, k_max)
-        cos, sin = cos_sin_table(xi, np.pi / L, k0 + 1, k1 - k0)
+        table = TrigTable(xi, np.pi / L, k0 + 1, k1 - k0)
         for rows, K in _depth_blocks(counts):
             if K <= k0:
                 break
             kk = min(K, k1)
             m = kk - k0
-            s = np.multiply.outer(np.arange(k0 + 1, kk + 1) * (np.pi / L), depths[rows])   # (m, r)
-            e0 = np.exp(-s)
-            e1 = s * e0
-            a, b, c, d = (coefficients[:, i, k0:kk][:, :, None] for i in range(4))      # (S, m, 1)
-            rhs_cos = np.stack([(2 * d - a) * e0 + (a - d) * e1, -a * e0 + (d - a) * e1,
-                                -c * e0 + (b + c) * e1], axis=1)                       # (S, 3, m, r)
-            rhs_sin = np.stack([(-b - 2 * c) * e0 + (b + c) * e1, -b * e0 - (b + c) * e1,
-                                -d * e0 + (d - a) * e1], axis=1)
+            shape = (m, sets, 3, rows.size)
+            rhs_cos, rhs_sin = np.empty(shape), np.empty(shape)
+            _series_factors(np.arange(k0 + 1, kk + 1) * (np.pi / L), depths[rows],
+                            np.ascontiguousarray(np.moveaxis(coefficients[:, :, k0:kk], 2, 0)), rhs_cos, rhs_sin)
             # (Nx, m) @ (m, S 3 r)
-            block = (cos[:, :m] @ np.moveaxis(rhs_cos, 2, 0).reshape(m, -1)
-                     + sin[:, :m] @ np.moveaxis(rhs_sin, 2, 0).reshape(m, -1))
+            block = table.sums(rhs_cos.reshape(m, -1), rhs_sin.reshape(m, -1))
             out[:, :, :, rows] += np.moveaxis(block.reshape(xi.size, sets, 3, rows.size), 0, 2)
     return out
 

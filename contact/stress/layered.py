@@ -55,7 +55,8 @@ import numpy as np
 
 from ..elasticity import Coating
 from ..errors import ParameterError
-from ..layered import harmonic_functions, long_wave_sigma_x
+from ..jit import jit
+from ..layered import harmonic_constants, harmonic_functions, long_wave_sigma_x, unit_load_functions
 from ..threads import limits_blas_threads
 from ..validation import finite_array, in_range
 from .halfplane import field_points, uniform_strip_stress
@@ -63,6 +64,7 @@ from .harmonic import (
     HARMONICS_PER_CELL,
     IMAGE_ERROR_CONSTANT,
     PERIOD_EXTENT_FACTOR,
+    TrigTable,
     choose_half_period,
     cos_sin_table,
     fourier_coefficients,
@@ -83,7 +85,7 @@ __all__ = ["CoatedStressSummary", "InterfaceStress", "change_image_weight", "coa
            "interface_stress", "layered_fields_on_grid", "layered_stress_field"]
 
 #: a harmonic's layered change is summed while alpha d < this (d = 2t - y in the coating, y in the substrate)
-CORRECTION_DECAY = 20.0
+CORRECTION_DECAY = 16.0
 #: harmonics per block of the change sums
 _CHUNK = 256
 #: scattered points per block of the change sums
@@ -153,28 +155,52 @@ def _in_coating(depths, thickness, side):
     return depths < thickness if side == "substrate" else depths <= thickness
 
 
-def _change_terms(coefficients, H):
-    """cos and sin right-hand factors (..., 3, m, r) of the change of a block of harmonics (see contact.layered);
-    ``coefficients`` (..., 4, m): one step's, or a stack of steps'."""
-    a, b, c, d = (coefficients[..., i, :, None] for i in range(4))
-    dP, dQ = H[0], H[1]
-    rhs_cos = np.stack([a * dP[2] + d * dQ[2], -a * dP[0] - d * dQ[0], -b * dP[1] + c * dQ[1]], axis=-3)
-    rhs_sin = np.stack([b * dP[2] - c * dQ[2], -b * dP[0] + c * dQ[0], a * dP[1] + d * dQ[1]], axis=-3)
+@jit
+def _change_factors(alpha, depth, tau, in_coating, small, layer, substrate, counts, first, coefficients,
+                    rhs_cos, rhs_sin):
+    """Right-hand factors of the change sums (compiled): harmonics first+1..first+m (alpha (m,)) at the depths
+    (r,), for the steps' coefficients (m, S, 4) = (a, b, c, d) of the pressure cos, sin and shear cos, sin.
+
+    Writes rhs_cos, rhs_sin (m, S, 3, r): the cos and sin parts of sigma_x, sigma_y, tau_xy (zero for
+    harmonics beyond a depth's count).  With dP, dQ the change of g, g', g'' of the unit loads
+    (:func:`contact.layered.unit_load_functions`):
+
+        sigma_x = cos (a dP'' + d dQ'') + sin (b dP'' - c dQ'')
+        sigma_y = cos (-a dP - d dQ)    + sin (-b dP + c dQ)
+        tau_xy  = cos (-b dP' + c dQ')  + sin (a dP' + d dQ')
+    """
+    for k in range(alpha.size):
+        for r in range(depth.size):
+            if first + k >= counts[r]:
+                for step in range(coefficients.shape[1]):
+                    for j in range(3):
+                        rhs_cos[k, step, j, r] = 0.0
+                        rhs_sin[k, step, j, r] = 0.0
+                continue
+            p0, p1, p2, q0, q1, q2 = unit_load_functions(alpha[k] * depth[r], tau[k], in_coating[r], small[k],
+                                                         layer[k], substrate[k], True)
+            for step in range(coefficients.shape[1]):
+                a, b = coefficients[k, step, 0], coefficients[k, step, 1]
+                c, d = coefficients[k, step, 2], coefficients[k, step, 3]
+                rhs_cos[k, step, 0, r] = a * p2 + d * q2
+                rhs_cos[k, step, 1, r] = -a * p0 - d * q0
+                rhs_cos[k, step, 2, r] = -b * p1 + c * q1
+                rhs_sin[k, step, 0, r] = b * p2 - c * q2
+                rhs_sin[k, step, 1, r] = -b * p0 + c * q0
+                rhs_sin[k, step, 2, r] = a * p1 + d * q1
+
+
+def _factors(coefficients, k0, k1, L, coating, depths, in_coating, counts, constants):
+    """rhs_cos, rhs_sin (m, S, 3, r) of the harmonics k0+1..k1 (``constants`` from harmonic_constants for
+    k = 1..k1 or more) for coefficients (S, 4, K) at the depths with their counts."""
+    small, layer, substrate = constants
+    alpha = np.arange(k0 + 1, k1 + 1) * (np.pi / L)
+    by_harmonic = np.ascontiguousarray(np.moveaxis(coefficients[:, :, k0:k1], 2, 0))     # (m, S, 4)
+    shape = (k1 - k0, coefficients.shape[0], 3, depths.size)
+    rhs_cos, rhs_sin = np.empty(shape), np.empty(shape)
+    _change_factors(alpha, depths, alpha * coating.thickness, in_coating, small[k0:k1], layer[k0:k1],
+                    substrate[k0:k1], counts, k0, by_harmonic, rhs_cos, rhs_sin)
     return rhs_cos, rhs_sin
-
-
-def _load_to_stress(H):
-    """(m, cos|sin, load a|b|c|d, 3, r) factors of the change of a block of harmonics: the cos (sin) part of
-    stress component j at depth r is sum over the loads of coefficient x factor (see :func:`_change_terms`)."""
-    dP, dQ = np.moveaxis(H[0], 0, 1), np.moveaxis(H[1], 0, 1)                     # (m, 3, r)
-    G = np.zeros((dP.shape[0], 2, 4, 3, dP.shape[2]))
-    G[:, 0, 0, 0], G[:, 0, 3, 0] = dP[:, 2], dQ[:, 2]
-    G[:, 0, 0, 1], G[:, 0, 3, 1] = -dP[:, 0], -dQ[:, 0]
-    G[:, 0, 1, 2], G[:, 0, 2, 2] = -dP[:, 1], dQ[:, 1]
-    G[:, 1, 1, 0], G[:, 1, 2, 0] = dP[:, 2], -dQ[:, 2]
-    G[:, 1, 1, 1], G[:, 1, 2, 1] = -dP[:, 0], dQ[:, 0]
-    G[:, 1, 0, 2], G[:, 1, 3, 2] = dP[:, 1], dQ[:, 1]
-    return G
 
 
 def _change_counts(L, k_cap, coating, depths, side):
@@ -189,30 +215,25 @@ def _change_counts(L, k_cap, coating, depths, side):
 def _change_on_grid(coefficients, L, coating, xi, depths, side):
     """Change of the stresses made by the coating for steps that share the half-period L, on the tensor grid xi
     (Nx) x depths (R): array (steps, 3, Nx, R). ``coefficients`` (steps, 4, K) of the loads at L; the harmonic
-    functions and the trigonometric tables are built once for all the steps."""
+    constants and the trigonometric tables are built once for all the steps."""
     steps, _, k_cap = coefficients.shape
     counts = _change_counts(L, k_cap, coating, depths, side)
     out = np.zeros((xi.size, steps, 3, depths.size))
     top = int(counts.max()) if counts.size else 0
-    by_harmonic = np.moveaxis(coefficients, 2, 0)                                      # (K, steps, 4)
+    constants = harmonic_constants(np.arange(1, top + 1) * (np.pi / L), coating)
+    in_coating = _in_coating(depths, coating.thickness, side)
     for k0 in range(0, top, _CHUNK):
         k1 = min(k0 + _CHUNK, top)
-        rows = np.flatnonzero(counts > k0)
         # the depths that still need harmonics form one run (the count rises towards the interface from
         # both sides); a slice then updates ``out`` in place instead of through a gathered copy
+        rows = np.flatnonzero(counts > k0)
         if rows[-1] - rows[0] + 1 == rows.size:
             rows = slice(int(rows[0]), int(rows[-1]) + 1)
-        k = np.arange(k0 + 1, k1 + 1)
-        H = harmonic_functions(k * (np.pi / L), depths[rows], coating, interface_side=side,
-                               relative_to_homogeneous=True)
-        H *= (k[:, None] <= counts[rows][None, :])[None, None]
-        m, r = k1 - k0, H.shape[-1]
-        # the right-hand factors (m, cos|sin, steps, 3 r) as one small product per harmonic of the loads' four
-        # coefficients (a, b, c, d) with the harmonic functions; they are then one contiguous (2 m, steps 3 r)
-        # matrix, summed against the cos|sin table (columns interleaved the same way) in one product
-        right = np.matmul(by_harmonic[k0:k1][:, None], _load_to_stress(H).reshape(m, 2, 4, 3 * r))
-        cos, sin = cos_sin_table(xi, np.pi / L, k0 + 1, m)
-        block = np.stack([cos, sin], axis=2).reshape(xi.size, 2 * m) @ right.reshape(2 * m, steps * 3 * r)
+        rhs_cos, rhs_sin = _factors(coefficients, k0, k1, L, coating, depths[rows], in_coating[rows], counts[rows],
+                                    constants)
+        m, r = rhs_cos.shape[0], rhs_cos.shape[-1]
+        # summed against the cos and sin tables (on a mirrored map over one half of it: TrigTable)
+        block = TrigTable(xi, np.pi / L, k0 + 1, m).sums(rhs_cos.reshape(m, -1), rhs_sin.reshape(m, -1))
         out[..., rows] += block.reshape(xi.size, steps, 3, r)
     return np.moveaxis(out, 0, 2)
 
@@ -228,14 +249,14 @@ def _change(setup, coating, xi, depths, side, point_depth=None):
         return _change_on_grid(setup.coefficients[None], L, coating, xi, depths, side)[0]
     counts = _change_counts(L, setup.coefficients.shape[1], coating, depths, side)
     out = np.zeros((3, xi.size))
+    constants = harmonic_constants(np.arange(1, int(counts.max(initial=0)) + 1) * (np.pi / L), coating)
+    in_coating = _in_coating(depths, coating.thickness, side)
     for k0 in range(0, int(counts.max()) if counts.size else 0, _CHUNK):
         k1 = min(k0 + _CHUNK, int(counts.max()))
         rows = np.flatnonzero(counts > k0)
-        k = np.arange(k0 + 1, k1 + 1)
-        H = harmonic_functions(k * (np.pi / L), depths[rows], coating, interface_side=side,
-                               relative_to_homogeneous=True)
-        H = np.where((k[:, None] <= counts[rows][None, :])[None, None], H, 0.0)
-        rhs_cos, rhs_sin = _change_terms(setup.coefficients[:, k0:k1], H)
+        factors = _factors(setup.coefficients[None], k0, k1, L, coating, depths[rows], in_coating[rows],
+                           counts[rows], constants)
+        rhs_cos, rhs_sin = (np.moveaxis(f[:, 0], 1, 0) for f in factors)              # (3, m, r)
         cos, sin = cos_sin_table(xi, np.pi / L, k0 + 1, k1 - k0)
         index = np.full(depths.size, -1)
         index[rows] = np.arange(rows.size)
