@@ -81,8 +81,8 @@ import numpy as np
 from .errors import ParameterError
 from .jit import jit
 
-__all__ = ["compliance_ratio", "harmonic_constants", "harmonic_functions", "long_wave_sigma_x", "surface_state",
-           "unit_load_functions"]
+__all__ = ["compliance_ratio", "harmonic_constants", "harmonic_functions", "homogeneous_functions",
+           "long_wave_sigma_x", "surface_state", "unit_load_functions"]
 
 #: alpha t up to which the transfer-matrix form is used (above: the exponential basis)
 _PROPAGATOR_LIMIT = 1.0
@@ -316,14 +316,22 @@ def unit_load_functions(s, tau, in_coating, small, layer, substrate, relative):
         p0, p1, p2 = _substrate(s, tau, substrate[0])
         q0, q1, q2 = _substrate(s, tau, substrate[1])
     if relative:
-        e0 = np.exp(-s)
-        p0 -= (1.0 + s) * e0
-        p1 -= -s * e0
-        p2 -= (s - 1.0) * e0
-        q0 -= -s * e0
-        q1 -= (s - 1.0) * e0
-        q2 -= (2.0 - s) * e0
+        h0, h1, h2, k0, k1, k2 = homogeneous_functions(s)
+        p0 -= h0
+        p1 -= h1
+        p2 -= h2
+        q0 -= k0
+        q1 -= k1
+        q2 -= k2
     return p0, p1, p2, q0, q1, q2
+
+
+@jit
+def homogeneous_functions(s):
+    """g, g', g'' of the unit loads P and Q of the homogeneous half-plane at s = alpha y (compiled, scalar):
+    (1 + s) e^-s and -s e^-s and their derivatives; returns (g_P, g_P', g_P'', g_Q, g_Q', g_Q'')."""
+    e0 = np.exp(-s)
+    return (1.0 + s) * e0, -s * e0, (s - 1.0) * e0, -s * e0, (s - 1.0) * e0, (2.0 - s) * e0
 
 
 @jit

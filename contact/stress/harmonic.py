@@ -85,6 +85,7 @@ __all__ = [
     "harmonic_setup",
     "harmonics_for_depths",
     "homogeneous_stresses",
+    "summed_counts",
 ]
 
 #: constant of the image-error model (moment expansion gives 0.113; margin included)
@@ -491,6 +492,15 @@ def _series_factors(alpha, depth, coefficients, rhs_cos, rhs_sin):
                 rhs_sin[k, step, 0, r] = (-b - 2 * c) * e0 + (b + c) * e1
                 rhs_sin[k, step, 1, r] = -b * e0 - (b + c) * e1
                 rhs_sin[k, step, 2, r] = -d * e0 + (d - a) * e1
+
+
+def summed_counts(counts):
+    """Harmonics :func:`grid_sums` sums at each depth row [-]: the count of the row's block of depth rows
+    (at least the row's own ``counts``, less than twice it)."""
+    out = np.zeros_like(counts)
+    for rows, K in _depth_blocks(counts):
+        out[rows] = K
+    return out
 
 
 def grid_sums(coefficients, L, xi, depths, counts):

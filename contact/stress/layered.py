@@ -56,20 +56,25 @@ import numpy as np
 from ..elasticity import Coating
 from ..errors import ParameterError
 from ..jit import jit
-from ..layered import harmonic_constants, harmonic_functions, long_wave_sigma_x, unit_load_functions
+from ..layered import (
+    harmonic_constants,
+    harmonic_functions,
+    homogeneous_functions,
+    long_wave_sigma_x,
+    unit_load_functions,
+)
 from ..threads import limits_blas_threads
 from ..validation import finite_array, in_range
 from .halfplane import field_points, uniform_strip_stress
 from .harmonic import (
-    HARMONICS_PER_CELL,
     IMAGE_ERROR_CONSTANT,
     PERIOD_EXTENT_FACTOR,
     TrigTable,
     choose_half_period,
     cos_sin_table,
-    fourier_coefficients,
     harmonic_setup,
     homogeneous_stresses,
+    summed_counts,
 )
 from .maps import (
     StressMaps,
@@ -79,7 +84,7 @@ from .maps import (
     summarize_maps,
     von_mises_plane_strain,
 )
-from .steps import period_classes, stress_fields_on_grid
+from .steps import StepPlan, period_classes, stress_fields_on_grid
 
 __all__ = ["CoatedStressSummary", "InterfaceStress", "change_image_weight", "coated_stress_summary",
            "interface_stress", "layered_fields_on_grid", "layered_stress_field"]
@@ -156,29 +161,39 @@ def _in_coating(depths, thickness, side):
 
 
 @jit
-def _change_factors(alpha, depth, tau, in_coating, small, layer, substrate, counts, first, coefficients,
-                    rhs_cos, rhs_sin):
-    """Right-hand factors of the change sums (compiled): harmonics first+1..first+m (alpha (m,)) at the depths
+def _series_factors(alpha, depth, tau, in_coating, small, layer, substrate, change_counts, series_counts, first,
+                    coefficients, rhs_cos, rhs_sin):
+    """Right-hand factors of the coated sums (compiled): harmonics first+1..first+m (alpha (m,)) at the depths
     (r,), for the steps' coefficients (m, S, 4) = (a, b, c, d) of the pressure cos, sin and shear cos, sin.
 
-    Writes rhs_cos, rhs_sin (m, S, 3, r): the cos and sin parts of sigma_x, sigma_y, tau_xy (zero for
-    harmonics beyond a depth's count).  With dP, dQ the change of g, g', g'' of the unit loads
-    (:func:`contact.layered.unit_load_functions`):
+    A harmonic carries the change made by the coating where it is within the depth's ``change_counts`` and
+    the homogeneous half-plane's functions where it is within its ``series_counts`` (zero: the homogeneous
+    part is evaluated elsewhere); where both, the layered functions themselves.  Writes rhs_cos, rhs_sin
+    (m, S, 3, r): the cos and sin parts of sigma_x, sigma_y, tau_xy.  With P, Q those g, g', g'' of the unit
+    loads (:func:`contact.layered.unit_load_functions`, :func:`contact.layered.homogeneous_functions`):
 
-        sigma_x = cos (a dP'' + d dQ'') + sin (b dP'' - c dQ'')
-        sigma_y = cos (-a dP - d dQ)    + sin (-b dP + c dQ)
-        tau_xy  = cos (-b dP' + c dQ')  + sin (a dP' + d dQ')
+        sigma_x = cos (a P'' + d Q'') + sin (b P'' - c Q'')
+        sigma_y = cos (-a P - d Q)    + sin (-b P + c Q)
+        tau_xy  = cos (-b P' + c Q')  + sin (a P' + d Q')
     """
     for k in range(alpha.size):
         for r in range(depth.size):
-            if first + k >= counts[r]:
+            change = first + k < change_counts[r]
+            series = first + k < series_counts[r]
+            if not (change or series):
                 for step in range(coefficients.shape[1]):
                     for j in range(3):
                         rhs_cos[k, step, j, r] = 0.0
                         rhs_sin[k, step, j, r] = 0.0
                 continue
-            p0, p1, p2, q0, q1, q2 = unit_load_functions(alpha[k] * depth[r], tau[k], in_coating[r], small[k],
-                                                         layer[k], substrate[k], True)
+            s = alpha[k] * depth[r]
+            p0 = p1 = p2 = q0 = q1 = q2 = 0.0
+            if change:
+                p0, p1, p2, q0, q1, q2 = unit_load_functions(s, tau[k], in_coating[r], small[k], layer[k],
+                                                             substrate[k], True)
+            if series:
+                h0, h1, h2, k0, k1, k2 = homogeneous_functions(s)
+                p0, p1, p2, q0, q1, q2 = p0 + h0, p1 + h1, p2 + h2, q0 + k0, q1 + k1, q2 + k2
             for step in range(coefficients.shape[1]):
                 a, b = coefficients[k, step, 0], coefficients[k, step, 1]
                 c, d = coefficients[k, step, 2], coefficients[k, step, 3]
@@ -190,16 +205,18 @@ def _change_factors(alpha, depth, tau, in_coating, small, layer, substrate, coun
                 rhs_sin[k, step, 2, r] = a * p1 + d * q1
 
 
-def _factors(coefficients, k0, k1, L, coating, depths, in_coating, counts, constants):
+def _factors(coefficients, k0, k1, L, coating, depths, in_coating, counts, constants, series_counts=None):
     """rhs_cos, rhs_sin (m, S, 3, r) of the harmonics k0+1..k1 (``constants`` from harmonic_constants for
-    k = 1..k1 or more) for coefficients (S, 4, K) at the depths with their counts."""
+    k = 1..k1 or more) for coefficients (S, 4, K) at the depths with their change counts (and homogeneous
+    series counts; None: the change alone)."""
     small, layer, substrate = constants
     alpha = np.arange(k0 + 1, k1 + 1) * (np.pi / L)
     by_harmonic = np.ascontiguousarray(np.moveaxis(coefficients[:, :, k0:k1], 2, 0))     # (m, S, 4)
     shape = (k1 - k0, coefficients.shape[0], 3, depths.size)
     rhs_cos, rhs_sin = np.empty(shape), np.empty(shape)
-    _change_factors(alpha, depths, alpha * coating.thickness, in_coating, small[k0:k1], layer[k0:k1],
-                    substrate[k0:k1], counts, k0, by_harmonic, rhs_cos, rhs_sin)
+    series = np.zeros_like(counts) if series_counts is None else series_counts
+    _series_factors(alpha, depths, alpha * coating.thickness, in_coating, small[k0:k1], layer[k0:k1],
+                    substrate[k0:k1], counts, series, k0, by_harmonic, rhs_cos, rhs_sin)
     return rhs_cos, rhs_sin
 
 
@@ -212,30 +229,44 @@ def _change_counts(L, k_cap, coating, depths, side):
     return np.minimum(counts, k_cap).astype(int)
 
 
-def _change_on_grid(coefficients, L, coating, xi, depths, side):
+def _change_on_grid(coefficients, L, coating, xi, depths, side, series_counts=None):
     """Change of the stresses made by the coating for steps that share the half-period L, on the tensor grid xi
     (Nx) x depths (R): array (steps, 3, Nx, R). ``coefficients`` (steps, 4, K) of the loads at L; the harmonic
-    constants and the trigonometric tables are built once for all the steps."""
+    constants and the trigonometric tables are built once for all the steps.  With ``series_counts`` (R,) the
+    homogeneous series too (the first series_counts[r] harmonics at depth r, summed with the change in the
+    same products: the layered series itself where both are summed)."""
     steps, _, k_cap = coefficients.shape
     counts = _change_counts(L, k_cap, coating, depths, side)
+    every = counts if series_counts is None else np.maximum(counts, series_counts)
     out = np.zeros((xi.size, steps, 3, depths.size))
-    top = int(counts.max()) if counts.size else 0
-    constants = harmonic_constants(np.arange(1, top + 1) * (np.pi / L), coating)
+    top = int(every.max()) if every.size else 0
+    constants = _padded(harmonic_constants(np.arange(1, int(counts.max(initial=0)) + 1) * (np.pi / L), coating), top)
     in_coating = _in_coating(depths, coating.thickness, side)
     for k0 in range(0, top, _CHUNK):
         k1 = min(k0 + _CHUNK, top)
-        # the depths that still need harmonics form one run (the count rises towards the interface from
-        # both sides); a slice then updates ``out`` in place instead of through a gathered copy
-        rows = np.flatnonzero(counts > k0)
+        # the depths that still need harmonics form one run in a map (counts fall with the depth below the
+        # interface and in the homogeneous series); a slice then updates ``out`` in place, not through a copy
+        rows = np.flatnonzero(every > k0)
         if rows[-1] - rows[0] + 1 == rows.size:
             rows = slice(int(rows[0]), int(rows[-1]) + 1)
         rhs_cos, rhs_sin = _factors(coefficients, k0, k1, L, coating, depths[rows], in_coating[rows], counts[rows],
-                                    constants)
+                                    constants, None if series_counts is None else series_counts[rows])
         m, r = rhs_cos.shape[0], rhs_cos.shape[-1]
         # summed against the cos and sin tables (on a mirrored map over one half of it: TrigTable)
         block = TrigTable(xi, np.pi / L, k0 + 1, m).sums(rhs_cos.reshape(m, -1), rhs_sin.reshape(m, -1))
         out[..., rows] += block.reshape(xi.size, steps, 3, r)
     return np.moveaxis(out, 0, 2)
+
+
+def _padded(constants, size):
+    """harmonic_constants padded (unused zeros) to ``size`` harmonics: beyond the change counts only the
+    homogeneous series is summed."""
+    small, layer, substrate = constants
+    if small.size >= size:
+        return constants
+    extra = size - small.size
+    return (np.concatenate([small, np.zeros(extra, dtype=bool)]), np.concatenate([layer, np.zeros((extra, 2, 4))]),
+            np.concatenate([substrate, np.zeros((extra, 2, 2))]))
 
 
 def _change(setup, coating, xi, depths, side, point_depth=None):
@@ -397,22 +428,29 @@ def layered_fields_on_grid(x, p, tau, x_map, depths, coating, *, half_period=Non
     groups = [loaded] if half_period is not None else [loaded[g] for g in period_classes(wanted, spread)]
     centre = 0.5 * (x[0] + x[-1])
     in_coating = _in_coating(depths, coating.thickness, side)
+    surface = depths == 0.0
     for group in groups:
         own = wanted[np.searchsorted(loaded, group)]
-        L, uses_fft, spacing = choose_half_period(x, float(own.max()), half_period, reach_x)
-        fields = np.stack(stress_fields_on_grid(x, p[group], tau[group], x_map, depths, half_period=L,
-                                                harmonics=harmonics, tolerance=tolerance))  # (3, S, ny, nx)
-        k_cap = int(np.ceil(HARMONICS_PER_CELL * 2.0 * L / spacing)) if harmonics is None else int(harmonics)
-        a, b = fourier_coefficients(x, np.concatenate([p[group], tau[group]]), centre, L, uses_fft, k_cap)
-        n = group.size
-        coefficients = np.stack([a[:n], b[:n], a[n:], b[n:]], axis=1)                  # (S, 4, K)
-        change = _change_on_grid(coefficients, L, coating, x_map - centre, depths, side)  # (S, 3, nx, ny)
-        fields += np.moveaxis(np.swapaxes(change, 2, 3), 1, 0)
+        L = choose_half_period(x, float(own.max()), half_period, reach_x)[0]
+        # the homogeneous plan (period, coefficients, harmonics per depth row) of the steps at L; its series is
+        # summed with the change (_change_on_grid), the surface row is the exact homogeneous one
+        plan = StepPlan(x, p[group], tau[group], x_map, depths, L, harmonics, tolerance)
+        series_counts = np.zeros(depths.size, dtype=int)
+        series_counts[~surface] = summed_counts(plan.counts)   # as stress_fields_on_grid sums them
+        series = _change_on_grid(plan.coefficients, L, coating, x_map - centre, depths, side, series_counts)
+        fields = np.moveaxis(np.swapaxes(series, 2, 3), 1, 0)                          # (3, S, ny, nx)
+        if surface.any():
+            exact = stress_fields_on_grid(x, p[group], tau[group], x_map, depths[surface], half_period=L,
+                                          harmonics=harmonics, tolerance=tolerance)
+            fields[:, :, surface] += np.stack(exact)
+        if (~surface).any():  # the mean of the expansion: a uniform strip of width 2L
+            X, Y = np.meshgrid(x_map, depths[~surface])
+            for mean, unit in ((plan.mean_p, (1.0, 0.0)), (plan.mean_tau, (0.0, 1.0))):
+                strip = np.stack(uniform_strip_stress(X, Y, centre - L, centre + L, *unit))  # (3, ny, nx)
+                fields[:, :, ~surface] += mean[None, :, None, None] * strip[:, None]
         if in_coating.any():  # the mean term in the coating: the long-wave rule (per unit mean load)
             X, Y = np.meshgrid(x_map, depths[in_coating])
-            mean_p = np.trapezoid(p[group], x, axis=1) / (2.0 * L)
-            mean_tau = np.trapezoid(tau[group], x, axis=1) / (2.0 * L)
-            for mean, unit in ((mean_p, (1.0, 0.0)), (mean_tau, (0.0, 1.0))):
+            for mean, unit in ((plan.mean_p, (1.0, 0.0)), (plan.mean_tau, (0.0, 1.0))):
                 ux, uy, _ = uniform_strip_stress(X, Y, centre - L, centre + L, *unit)
                 fields[0][:, in_coating] += mean[:, None, None] * (long_wave_sigma_x(ux, uy, coating) - ux)[None]
         result[:, group] = fields

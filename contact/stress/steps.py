@@ -45,7 +45,7 @@ from .harmonic import (
     grid_sums,
 )
 
-__all__ = ["PERIOD_SPREAD", "STEP_BLOCK", "own_periods", "period_classes", "stress_fields_on_grid"]
+__all__ = ["PERIOD_SPREAD", "STEP_BLOCK", "StepPlan", "own_periods", "period_classes", "stress_fields_on_grid"]
 
 #: steps share one half-period L when their own L differ by at most this factor (the shared L is the
 #: group's largest; the harmonic counts grow with L)
@@ -94,8 +94,14 @@ def period_classes(periods, spread):
     return classes
 
 
-class _StepPlan:
-    """Shared period and per-depth harmonic counts of a set of loaded steps, with their coefficients."""
+class StepPlan:
+    """Shared period and per-depth harmonic counts of a set of loaded steps, with their coefficients.
+
+    Attributes: ``centre``, ``half_period`` L [m]; ``coefficients`` (steps, 4, K) of the pressure cos, sin and
+    shear cos, sin [Pa]; ``mean_p``, ``mean_tau`` (steps,) the means over 2L [Pa]; ``counts`` the harmonics of
+    each depth row > 0 [-]; ``budget`` (steps,) and ``image_error`` [Pa].  Arguments as in
+    :func:`stress_fields_on_grid` (x, p, tau, x_map, depths, half_period, harmonics, tolerance).
+    """
 
     def __init__(self, x, p, tau, x_map, depths, half_period, harmonics, tolerance):
         n_steps = p.shape[0]
@@ -271,7 +277,7 @@ def stress_fields_on_grid(x, p, tau, x_map, depths, *, half_period=None, harmoni
         X, Y = np.meshgrid(x_map, interior)
 
         def one_class(members):
-            plan = _StepPlan(x, p[members], tau[members], x_map, depths, half_period, harmonics, tolerance)
+            plan = StepPlan(x, p[members], tau[members], x_map, depths, half_period, harmonics, tolerance)
             L, centre = plan.half_period, plan.centre
             strip_p = np.stack(uniform_strip_stress(X, Y, centre - L, centre + L, 1.0, 0.0))   # (3, ny, nx)
             strip_t = np.stack(uniform_strip_stress(X, Y, centre - L, centre + L, 0.0, 1.0))
