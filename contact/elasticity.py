@@ -318,8 +318,9 @@ def check_coating(coating, reduced_modulus: float):
 
 #: wavenumber samples of the layered correction are at most this many (the tail beyond is bounded in the docs)
 LAYERED_MAX_SAMPLES = 2 ** 20
-#: the layered correction is sampled up to alpha t = this (its integrand decays as (alpha t)^2 exp(-2 alpha t))
-LAYERED_DECAY = 40.0
+#: the layered correction is sampled up to alpha t = this (its integrand decays as (alpha t)^2 exp(-2 alpha t),
+#: < 2e-15 beyond 20: the column equals that sampled to 40 to 2e-17 of its largest entry)
+LAYERED_DECAY = 20.0
 
 
 def _strip_log_primitive(u, a):

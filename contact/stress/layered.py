@@ -12,10 +12,11 @@ and the field is written as
 so a coating of the substrate's material adds exactly nothing.  The change of a
 harmonic, layered minus homogeneous, decays with alpha as exp(-alpha d) times a
 quadratic in alpha, with d = 2 t - y in the coating (the wave reflected at the
-interface) and d = y in the substrate; it is summed up to alpha d = 20
-(``CORRECTION_DECAY``; the neglected harmonics carry ~ (alpha d)^2 e^-alpha d ~ 1e-6 of a
-coefficient each: measured 1e-8 p_max against alpha d = 40), at most over the harmonics
-the homogeneous series may use.
+interface) and d = y in the substrate; it is summed up to alpha d = 16
+(``CORRECTION_DECAY``; the neglected harmonics carry ~ (alpha d)^2 e^-alpha d ~ 3e-5 of a
+coefficient each, and their coefficients fall with k: on the maps of a coupled revolution with a
+soft 5 um coating the stresses move by 4.8e-7 p_max against alpha d = 20, which moved them by
+1e-8 p_max against alpha d = 40), at most over the harmonics the homogeneous series may use.
 The mean (k = 0) of the expansion, carried by a uniform strip of width 2L in
 the homogeneous part, changes only sigma_x in the coating: the layer follows the
 substrate's strain under that wide, slowly varying load
@@ -37,8 +38,12 @@ otherwise (sigma_x jumps there; sigma_y and tau_xy are continuous).
 
 Many steps at once (:func:`layered_fields_on_grid`, the stored steps of a coupled run):
 steps whose own periods lie within a factor ``PERIOD_SPREAD`` share the largest, so the
-harmonic functions of the change and the trigonometric tables are built once per group
-and the sums are a few large matrix products; each step keeps its error budgets.
+harmonic constants of the change and the trigonometric tables are built once per group;
+each step keeps its error budgets.  The homogeneous series (its harmonics per depth row from
+:class:`contact.stress.steps.StepPlan`, exactly as :func:`~contact.stress.steps.stress_fields_on_grid`
+sums them) and the change are summed in the same matrix products: where a harmonic is in both,
+its factor is that of the layered functions themselves.  The factors per harmonic, depth and step
+are one compiled loop (:func:`_series_factors`) over :func:`contact.layered.unit_load_functions`.
 
 References
 ----------
@@ -192,8 +197,8 @@ def _series_factors(alpha, depth, tau, in_coating, small, layer, substrate, chan
                 p0, p1, p2, q0, q1, q2 = unit_load_functions(s, tau[k], in_coating[r], small[k], layer[k],
                                                              substrate[k], True)
             if series:
-                h0, h1, h2, k0, k1, k2 = homogeneous_functions(s)
-                p0, p1, p2, q0, q1, q2 = p0 + h0, p1 + h1, p2 + h2, q0 + k0, q1 + k1, q2 + k2
+                hp0, hp1, hp2, hq0, hq1, hq2 = homogeneous_functions(s)
+                p0, p1, p2, q0, q1, q2 = p0 + hp0, p1 + hp1, p2 + hp2, q0 + hq0, q1 + hq1, q2 + hq2
             for step in range(coefficients.shape[1]):
                 a, b = coefficients[k, step, 0], coefficients[k, step, 1]
                 c, d = coefficients[k, step, 2], coefficients[k, step, 3]
