@@ -102,15 +102,32 @@ def _materials(coating):
     return g_s / g_c, coating.poisson_ratio, coating.substrate_poisson
 
 
+@jit
+def _hyperbolic_state(s, c):
+    """(g, g', g'', g''') at s of c[0] cosh s + c[1] sinh s + c[2] s cosh s + c[3] s sinh s (compiled)."""
+    ch, sh = np.cosh(s), np.sinh(s)
+    return (c[0] * ch + c[1] * sh + c[2] * s * ch + c[3] * s * sh,
+            c[0] * sh + c[1] * ch + c[2] * (ch + s * sh) + c[3] * (sh + s * ch),
+            c[0] * ch + c[1] * sh + c[2] * (2.0 * sh + s * ch) + c[3] * (2.0 * ch + s * sh),
+            c[0] * sh + c[1] * ch + c[2] * (3.0 * ch + s * sh) + c[3] * (3.0 * sh + s * ch))
+
+
+@jit
+def _hyperbolic_columns(s, W):
+    unit = np.zeros(4)
+    for i in range(s.size):
+        for j in range(4):
+            unit[:] = 0.0
+            unit[j] = 1.0
+            W[i, 0, j], W[i, 1, j], W[i, 2, j], W[i, 3, j] = _hyperbolic_state(s[i], unit)
+
+
 def _hyperbolic_states(s):
     """W(s): (..., 4, 4), rows g..g''' and columns cosh s, sinh s, s cosh s, s sinh s."""
-    ch, sh = np.cosh(s), np.sinh(s)
-    W = np.empty(np.shape(s) + (4, 4))
-    W[..., :, 0] = np.stack([ch, sh, ch, sh], axis=-1)
-    W[..., :, 1] = np.stack([sh, ch, sh, ch], axis=-1)
-    W[..., :, 2] = np.stack([s * ch, ch + s * sh, 2 * sh + s * ch, 3 * ch + s * sh], axis=-1)
-    W[..., :, 3] = np.stack([s * sh, sh + s * ch, 2 * ch + s * sh, 3 * sh + s * ch], axis=-1)
-    return W
+    s = np.asarray(s, dtype=float)
+    W = np.empty((s.size, 4, 4))
+    _hyperbolic_columns(s.ravel(), W)
+    return W.reshape(s.shape + (4, 4))
 
 
 def _interface_map(ratio, nu_c, nu_s):
@@ -225,9 +242,18 @@ def compliance_ratio(alpha_t, coating):
     nu_c, nu_s = coating.poisson_ratio, coating.substrate_poisson
     lam = 1.0 - 4.0 * (1.0 - nu_c) / (1.0 + k * (3.0 - 4.0 * nu_s))
     m = (k - 1.0) / (k + 3.0 - 4.0 * nu_c)
-    e2 = np.exp(-2.0 * tau)
-    e4 = e2 * e2
-    return (1.0 + 4.0 * m * tau * e2 - lam * m * e4) / (1.0 - (lam + m + 4.0 * m * tau * tau) * e2 + lam * m * e4)
+    out = np.empty(tau.shape)
+    _compliance_values(tau.ravel(), lam, m, out.reshape(-1))
+    return out if out.ndim else out[()]
+
+
+@jit
+def _compliance_values(tau, lam, m, out):
+    for i in range(tau.size):
+        e2 = np.exp(-2.0 * tau[i])
+        e4 = e2 * e2
+        out[i] = ((1.0 + 4.0 * m * tau[i] * e2 - lam * m * e4)
+                  / (1.0 - (lam + m + 4.0 * m * tau[i] * tau[i]) * e2 + lam * m * e4))
 
 
 def harmonic_constants(alpha, coating):
@@ -272,10 +298,7 @@ def harmonic_constants(alpha, coating):
 @jit
 def _layer_pair(s, c):
     """g, g', g'' at s of the hyperbolic-basis layer constants c (4,)."""
-    ch, sh = np.cosh(s), np.sinh(s)
-    g = c[0] * ch + c[1] * sh + c[2] * s * ch + c[3] * s * sh
-    g1 = c[0] * sh + c[1] * ch + c[2] * (ch + s * sh) + c[3] * (sh + s * ch)
-    g2 = c[0] * ch + c[1] * sh + c[2] * (2.0 * sh + s * ch) + c[3] * (2.0 * ch + s * sh)
+    g, g1, g2, _ = _hyperbolic_state(s, c)
     return g, g1, g2
 
 
