@@ -181,27 +181,27 @@ def _series_factors(alpha, depth, tau, in_coating, small, layer, substrate, chan
         sigma_y = cos (-a P - d Q)    + sin (-b P + c Q)
         tau_xy  = cos (-b P' + c Q')  + sin (a P' + d Q')
     """
+    values = np.zeros((depth.size, 6))
     for k in range(alpha.size):
-        for r in range(depth.size):
+        for r in range(depth.size):          # the unit-load functions of this harmonic at every depth
             change = first + k < change_counts[r]
             series = first + k < series_counts[r]
-            if not (change or series):
-                for step in range(coefficients.shape[1]):
-                    for j in range(3):
-                        rhs_cos[k, step, j, r] = 0.0
-                        rhs_sin[k, step, j, r] = 0.0
-                continue
-            s = alpha[k] * depth[r]
             p0 = p1 = p2 = q0 = q1 = q2 = 0.0
+            s = alpha[k] * depth[r]
             if change:
                 p0, p1, p2, q0, q1, q2 = unit_load_functions(s, tau[k], in_coating[r], small[k], layer[k],
                                                              substrate[k], True)
             if series:
                 hp0, hp1, hp2, hq0, hq1, hq2 = homogeneous_functions(s)
                 p0, p1, p2, q0, q1, q2 = p0 + hp0, p1 + hp1, p2 + hp2, q0 + hq0, q1 + hq1, q2 + hq2
-            for step in range(coefficients.shape[1]):
-                a, b = coefficients[k, step, 0], coefficients[k, step, 1]
-                c, d = coefficients[k, step, 2], coefficients[k, step, 3]
+            values[r, 0], values[r, 1], values[r, 2] = p0, p1, p2
+            values[r, 3], values[r, 4], values[r, 5] = q0, q1, q2
+        for step in range(coefficients.shape[1]):   # then each step's factors, contiguous along the depths
+            a, b = coefficients[k, step, 0], coefficients[k, step, 1]
+            c, d = coefficients[k, step, 2], coefficients[k, step, 3]
+            for r in range(depth.size):
+                p0, p1, p2 = values[r, 0], values[r, 1], values[r, 2]
+                q0, q1, q2 = values[r, 3], values[r, 4], values[r, 5]
                 rhs_cos[k, step, 0, r] = a * p2 + d * q2
                 rhs_cos[k, step, 1, r] = -a * p0 - d * q0
                 rhs_cos[k, step, 2, r] = -b * p1 + c * q1
