@@ -11,7 +11,8 @@ Prints, never asserts a timing:
   :func:`vtmodel.simulation.simulate`) uncoated and with a soft and a hard tappet coating: wall time with
   the stress maps (on their own process when two CPUs are free, as by default) and of the EHL run alone
   (no stored steps), and the coated / uncoated ratios (issue 18 asks for at most 1.5); the repeats are
-  interleaved (each repeat runs every case) and the best of each case is printed.
+  interleaved (each repeat runs every case) and the best of each case is printed, with the CPU time of the
+  run and its stress worker (less noisy than the wall time on a shared machine).
 
     python benchmarks/coating.py [--repeat N] [--threads N] [--coupled-only] [--coupled-quick] [--rpm RPM]
 """
@@ -65,21 +66,26 @@ def _coupled(args):
     cases = [("uncoated", params), ("soft 5 um, 40 GPa", coated_engine(params, "soft", 5e-6)),
              ("hard 5 um, 250 GPa", coated_engine(params, "hard", 5e-6))]
     tags = (("with stress maps", {}), ("EHL alone", {"field_every": 0, "field_reversal_window": 0.0}))
-    best = {}
+    best, best_cpu = {}, {}
     stored = {}
     # interleaved: every repeat runs every case once, so a slow spell of a shared machine hits all cases alike
     for _ in range(args.repeat):
         for label, engine in cases:
             for tag, extra in tags:
-                start = time.perf_counter()
+                start, before = time.perf_counter(), os.times()
                 results = simulate(engine, engine_speed_rpm=args.rpm, revolutions=1.0, contact="ehl", nodes=nodes,
                                    contact_options={"ehl_step_angle": step, **extra})
-                seconds = time.perf_counter() - start
+                seconds, after = time.perf_counter() - start, os.times()
+                # CPU of this process and of the children it waited for (the stress worker)
+                cpu = sum(getattr(after, f) - getattr(before, f)
+                          for f in ("user", "system", "children_user", "children_system"))
                 best[label, tag] = min(seconds, best.get((label, tag), float("inf")))
+                best_cpu[label, tag] = min(cpu, best_cpu.get((label, tag), float("inf")))
                 if tag == "with stress maps":
                     stored[label] = (results.fields, engine.tappet.coating)
     for label, _ in cases:
-        row = [f"{tag} {best[label, tag]:6.1f} s ({best[label, tag] / best[cases[0][0], tag]:.2f} x)"
+        row = [f"{tag} {best[label, tag]:6.1f} s ({best[label, tag] / best[cases[0][0], tag]:.2f} x; CPU "
+               f"{best_cpu[label, tag]:.1f} s, {best_cpu[label, tag] / best_cpu[cases[0][0], tag]:.2f} x)"
                for tag, _ in tags]
         print(f"  {label:20s} " + ", ".join(row))
     _map_cost(stored)
