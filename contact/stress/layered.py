@@ -12,10 +12,11 @@ and the field is written as
 so a coating of the substrate's material adds exactly nothing.  The change of a
 harmonic, layered minus homogeneous, decays with alpha as exp(-alpha d) times a
 quadratic in alpha, with d = 2 t - y in the coating (the wave reflected at the
-interface) and d = y in the substrate; it is summed up to alpha d = 20
-(``CORRECTION_DECAY``; the neglected harmonics carry ~ (alpha d)^2 e^-alpha d ~ 1e-6 of a
-coefficient each: measured 1e-8 p_max against alpha d = 40), at most over the harmonics
-the homogeneous series may use.
+interface) and d = y in the substrate; it is summed up to alpha d = 16
+(``CORRECTION_DECAY``; the neglected harmonics carry ~ (alpha d)^2 e^-alpha d ~ 3e-5 of a
+coefficient each, and their coefficients fall with k: on the maps of a coupled revolution with a
+soft 5 um coating the stresses move by 4.8e-7 p_max against alpha d = 20, which moved them by
+1e-8 p_max against alpha d = 40), at most over the harmonics the homogeneous series may use.
 The mean (k = 0) of the expansion, carried by a uniform strip of width 2L in
 the homogeneous part, changes only sigma_x in the coating: the layer follows the
 substrate's strain under that wide, slowly varying load
@@ -37,8 +38,12 @@ otherwise (sigma_x jumps there; sigma_y and tau_xy are continuous).
 
 Many steps at once (:func:`layered_fields_on_grid`, the stored steps of a coupled run):
 steps whose own periods lie within a factor ``PERIOD_SPREAD`` share the largest, so the
-harmonic functions of the change and the trigonometric tables are built once per group
-and the sums are a few large matrix products; each step keeps its error budgets.
+harmonic constants of the change and the trigonometric tables are built once per group;
+each step keeps its error budgets.  The homogeneous series (its harmonics per depth row from
+:class:`contact.stress.steps.StepPlan`, exactly as :func:`~contact.stress.steps.stress_fields_on_grid`
+sums them) and the change are summed in the same matrix products: where a harmonic is in both,
+its factor is that of the layered functions themselves.  The factors per harmonic, depth and step
+are one compiled loop (:func:`_series_factors`) over :func:`contact.layered.unit_load_functions`.
 
 References
 ----------
@@ -55,19 +60,26 @@ import numpy as np
 
 from ..elasticity import Coating
 from ..errors import ParameterError
-from ..layered import harmonic_functions, long_wave_sigma_x
+from ..jit import jit
+from ..layered import (
+    harmonic_constants,
+    harmonic_functions,
+    homogeneous_functions,
+    long_wave_sigma_x,
+    unit_load_functions,
+)
 from ..threads import limits_blas_threads
 from ..validation import finite_array, in_range
 from .halfplane import field_points, uniform_strip_stress
 from .harmonic import (
-    HARMONICS_PER_CELL,
     IMAGE_ERROR_CONSTANT,
     PERIOD_EXTENT_FACTOR,
+    TrigTable,
     choose_half_period,
     cos_sin_table,
-    fourier_coefficients,
     harmonic_setup,
     homogeneous_stresses,
+    summed_counts,
 )
 from .maps import (
     StressMaps,
@@ -77,13 +89,13 @@ from .maps import (
     summarize_maps,
     von_mises_plane_strain,
 )
-from .steps import period_classes, stress_fields_on_grid
+from .steps import StepPlan, period_classes, stress_fields_on_grid
 
 __all__ = ["CoatedStressSummary", "InterfaceStress", "change_image_weight", "coated_stress_summary",
            "interface_stress", "layered_fields_on_grid", "layered_stress_field"]
 
 #: a harmonic's layered change is summed while alpha d < this (d = 2t - y in the coating, y in the substrate)
-CORRECTION_DECAY = 20.0
+CORRECTION_DECAY = 16.0
 #: harmonics per block of the change sums
 _CHUNK = 256
 #: scattered points per block of the change sums
@@ -153,28 +165,64 @@ def _in_coating(depths, thickness, side):
     return depths < thickness if side == "substrate" else depths <= thickness
 
 
-def _change_terms(coefficients, H):
-    """cos and sin right-hand factors (..., 3, m, r) of the change of a block of harmonics (see contact.layered);
-    ``coefficients`` (..., 4, m): one step's, or a stack of steps'."""
-    a, b, c, d = (coefficients[..., i, :, None] for i in range(4))
-    dP, dQ = H[0], H[1]
-    rhs_cos = np.stack([a * dP[2] + d * dQ[2], -a * dP[0] - d * dQ[0], -b * dP[1] + c * dQ[1]], axis=-3)
-    rhs_sin = np.stack([b * dP[2] - c * dQ[2], -b * dP[0] + c * dQ[0], a * dP[1] + d * dQ[1]], axis=-3)
+@jit
+def _series_factors(alpha, depth, tau, in_coating, small, layer, substrate, change_counts, series_counts, first,
+                    coefficients, rhs_cos, rhs_sin):
+    """Right-hand factors of the coated sums (compiled): harmonics first+1..first+m (alpha (m,)) at the depths
+    (r,), for the steps' coefficients (m, S, 4) = (a, b, c, d) of the pressure cos, sin and shear cos, sin.
+
+    A harmonic carries the change made by the coating where it is within the depth's ``change_counts`` and
+    the homogeneous half-plane's functions where it is within its ``series_counts`` (zero: the homogeneous
+    part is evaluated elsewhere); where both, the layered functions themselves.  Writes rhs_cos, rhs_sin
+    (m, S, 3, r): the cos and sin parts of sigma_x, sigma_y, tau_xy.  With P, Q those g, g', g'' of the unit
+    loads (:func:`contact.layered.unit_load_functions`, :func:`contact.layered.homogeneous_functions`):
+
+        sigma_x = cos (a P'' + d Q'') + sin (b P'' - c Q'')
+        sigma_y = cos (-a P - d Q)    + sin (-b P + c Q)
+        tau_xy  = cos (-b P' + c Q')  + sin (a P' + d Q')
+    """
+    values = np.zeros((depth.size, 6))
+    for k in range(alpha.size):
+        for r in range(depth.size):          # the unit-load functions of this harmonic at every depth
+            change = first + k < change_counts[r]
+            series = first + k < series_counts[r]
+            p0 = p1 = p2 = q0 = q1 = q2 = 0.0
+            s = alpha[k] * depth[r]
+            if change:
+                p0, p1, p2, q0, q1, q2 = unit_load_functions(s, tau[k], in_coating[r], small[k], layer[k],
+                                                             substrate[k], True)
+            if series:
+                hp0, hp1, hp2, hq0, hq1, hq2 = homogeneous_functions(s)
+                p0, p1, p2, q0, q1, q2 = p0 + hp0, p1 + hp1, p2 + hp2, q0 + hq0, q1 + hq1, q2 + hq2
+            values[r, 0], values[r, 1], values[r, 2] = p0, p1, p2
+            values[r, 3], values[r, 4], values[r, 5] = q0, q1, q2
+        for step in range(coefficients.shape[1]):   # then each step's factors, contiguous along the depths
+            a, b = coefficients[k, step, 0], coefficients[k, step, 1]
+            c, d = coefficients[k, step, 2], coefficients[k, step, 3]
+            for r in range(depth.size):
+                p0, p1, p2 = values[r, 0], values[r, 1], values[r, 2]
+                q0, q1, q2 = values[r, 3], values[r, 4], values[r, 5]
+                rhs_cos[k, step, 0, r] = a * p2 + d * q2
+                rhs_cos[k, step, 1, r] = -a * p0 - d * q0
+                rhs_cos[k, step, 2, r] = -b * p1 + c * q1
+                rhs_sin[k, step, 0, r] = b * p2 - c * q2
+                rhs_sin[k, step, 1, r] = -b * p0 + c * q0
+                rhs_sin[k, step, 2, r] = a * p1 + d * q1
+
+
+def _factors(coefficients, k0, k1, L, coating, depths, in_coating, counts, constants, series_counts=None):
+    """rhs_cos, rhs_sin (m, S, 3, r) of the harmonics k0+1..k1 (``constants`` from harmonic_constants for
+    k = 1..k1 or more) for coefficients (S, 4, K) at the depths with their change counts (and homogeneous
+    series counts; None: the change alone)."""
+    small, layer, substrate = constants
+    alpha = np.arange(k0 + 1, k1 + 1) * (np.pi / L)
+    by_harmonic = np.ascontiguousarray(np.moveaxis(coefficients[:, :, k0:k1], 2, 0))     # (m, S, 4)
+    shape = (k1 - k0, coefficients.shape[0], 3, depths.size)
+    rhs_cos, rhs_sin = np.empty(shape), np.empty(shape)
+    series = np.zeros_like(counts) if series_counts is None else series_counts
+    _series_factors(alpha, depths, alpha * coating.thickness, in_coating, small[k0:k1], layer[k0:k1],
+                    substrate[k0:k1], counts, series, k0, by_harmonic, rhs_cos, rhs_sin)
     return rhs_cos, rhs_sin
-
-
-def _load_to_stress(H):
-    """(m, cos|sin, load a|b|c|d, 3, r) factors of the change of a block of harmonics: the cos (sin) part of
-    stress component j at depth r is sum over the loads of coefficient x factor (see :func:`_change_terms`)."""
-    dP, dQ = np.moveaxis(H[0], 0, 1), np.moveaxis(H[1], 0, 1)                     # (m, 3, r)
-    G = np.zeros((dP.shape[0], 2, 4, 3, dP.shape[2]))
-    G[:, 0, 0, 0], G[:, 0, 3, 0] = dP[:, 2], dQ[:, 2]
-    G[:, 0, 0, 1], G[:, 0, 3, 1] = -dP[:, 0], -dQ[:, 0]
-    G[:, 0, 1, 2], G[:, 0, 2, 2] = -dP[:, 1], dQ[:, 1]
-    G[:, 1, 1, 0], G[:, 1, 2, 0] = dP[:, 2], -dQ[:, 2]
-    G[:, 1, 1, 1], G[:, 1, 2, 1] = -dP[:, 0], dQ[:, 0]
-    G[:, 1, 0, 2], G[:, 1, 3, 2] = dP[:, 1], dQ[:, 1]
-    return G
 
 
 def _change_counts(L, k_cap, coating, depths, side):
@@ -186,35 +234,44 @@ def _change_counts(L, k_cap, coating, depths, side):
     return np.minimum(counts, k_cap).astype(int)
 
 
-def _change_on_grid(coefficients, L, coating, xi, depths, side):
+def _change_on_grid(coefficients, L, coating, xi, depths, side, series_counts=None):
     """Change of the stresses made by the coating for steps that share the half-period L, on the tensor grid xi
     (Nx) x depths (R): array (steps, 3, Nx, R). ``coefficients`` (steps, 4, K) of the loads at L; the harmonic
-    functions and the trigonometric tables are built once for all the steps."""
+    constants and the trigonometric tables are built once for all the steps.  With ``series_counts`` (R,) the
+    homogeneous series too (the first series_counts[r] harmonics at depth r, summed with the change in the
+    same products: the layered series itself where both are summed)."""
     steps, _, k_cap = coefficients.shape
     counts = _change_counts(L, k_cap, coating, depths, side)
+    every = counts if series_counts is None else np.maximum(counts, series_counts)
     out = np.zeros((xi.size, steps, 3, depths.size))
-    top = int(counts.max()) if counts.size else 0
-    by_harmonic = np.moveaxis(coefficients, 2, 0)                                      # (K, steps, 4)
+    top = int(every.max()) if every.size else 0
+    constants = _padded(harmonic_constants(np.arange(1, int(counts.max(initial=0)) + 1) * (np.pi / L), coating), top)
+    in_coating = _in_coating(depths, coating.thickness, side)
     for k0 in range(0, top, _CHUNK):
         k1 = min(k0 + _CHUNK, top)
-        rows = np.flatnonzero(counts > k0)
-        # the depths that still need harmonics form one run (the count rises towards the interface from
-        # both sides); a slice then updates ``out`` in place instead of through a gathered copy
+        # the depths that still need harmonics form one run in a map (counts fall with the depth below the
+        # interface and in the homogeneous series); a slice then updates ``out`` in place, not through a copy
+        rows = np.flatnonzero(every > k0)
         if rows[-1] - rows[0] + 1 == rows.size:
             rows = slice(int(rows[0]), int(rows[-1]) + 1)
-        k = np.arange(k0 + 1, k1 + 1)
-        H = harmonic_functions(k * (np.pi / L), depths[rows], coating, interface_side=side,
-                               relative_to_homogeneous=True)
-        H *= (k[:, None] <= counts[rows][None, :])[None, None]
-        m, r = k1 - k0, H.shape[-1]
-        # the right-hand factors (m, cos|sin, steps, 3 r) as one small product per harmonic of the loads' four
-        # coefficients (a, b, c, d) with the harmonic functions; they are then one contiguous (2 m, steps 3 r)
-        # matrix, summed against the cos|sin table (columns interleaved the same way) in one product
-        right = np.matmul(by_harmonic[k0:k1][:, None], _load_to_stress(H).reshape(m, 2, 4, 3 * r))
-        cos, sin = cos_sin_table(xi, np.pi / L, k0 + 1, m)
-        block = np.stack([cos, sin], axis=2).reshape(xi.size, 2 * m) @ right.reshape(2 * m, steps * 3 * r)
+        rhs_cos, rhs_sin = _factors(coefficients, k0, k1, L, coating, depths[rows], in_coating[rows], counts[rows],
+                                    constants, None if series_counts is None else series_counts[rows])
+        m, r = rhs_cos.shape[0], rhs_cos.shape[-1]
+        # summed against the cos and sin tables (on a mirrored map over one half of it: TrigTable)
+        block = TrigTable(xi, np.pi / L, k0 + 1, m).sums(rhs_cos.reshape(m, -1), rhs_sin.reshape(m, -1))
         out[..., rows] += block.reshape(xi.size, steps, 3, r)
     return np.moveaxis(out, 0, 2)
+
+
+def _padded(constants, size):
+    """harmonic_constants padded (unused zeros) to ``size`` harmonics: beyond the change counts only the
+    homogeneous series is summed."""
+    small, layer, substrate = constants
+    if small.size >= size:
+        return constants
+    extra = size - small.size
+    return (np.concatenate([small, np.zeros(extra, dtype=bool)]), np.concatenate([layer, np.zeros((extra, 2, 4))]),
+            np.concatenate([substrate, np.zeros((extra, 2, 2))]))
 
 
 def _change(setup, coating, xi, depths, side, point_depth=None):
@@ -228,14 +285,14 @@ def _change(setup, coating, xi, depths, side, point_depth=None):
         return _change_on_grid(setup.coefficients[None], L, coating, xi, depths, side)[0]
     counts = _change_counts(L, setup.coefficients.shape[1], coating, depths, side)
     out = np.zeros((3, xi.size))
+    constants = harmonic_constants(np.arange(1, int(counts.max(initial=0)) + 1) * (np.pi / L), coating)
+    in_coating = _in_coating(depths, coating.thickness, side)
     for k0 in range(0, int(counts.max()) if counts.size else 0, _CHUNK):
         k1 = min(k0 + _CHUNK, int(counts.max()))
         rows = np.flatnonzero(counts > k0)
-        k = np.arange(k0 + 1, k1 + 1)
-        H = harmonic_functions(k * (np.pi / L), depths[rows], coating, interface_side=side,
-                               relative_to_homogeneous=True)
-        H = np.where((k[:, None] <= counts[rows][None, :])[None, None], H, 0.0)
-        rhs_cos, rhs_sin = _change_terms(setup.coefficients[:, k0:k1], H)
+        factors = _factors(setup.coefficients[None], k0, k1, L, coating, depths[rows], in_coating[rows],
+                           counts[rows], constants)
+        rhs_cos, rhs_sin = (np.moveaxis(f[:, 0], 1, 0) for f in factors)              # (3, m, r)
         cos, sin = cos_sin_table(xi, np.pi / L, k0 + 1, k1 - k0)
         index = np.full(depths.size, -1)
         index[rows] = np.arange(rows.size)
@@ -376,22 +433,29 @@ def layered_fields_on_grid(x, p, tau, x_map, depths, coating, *, half_period=Non
     groups = [loaded] if half_period is not None else [loaded[g] for g in period_classes(wanted, spread)]
     centre = 0.5 * (x[0] + x[-1])
     in_coating = _in_coating(depths, coating.thickness, side)
+    surface = depths == 0.0
     for group in groups:
         own = wanted[np.searchsorted(loaded, group)]
-        L, uses_fft, spacing = choose_half_period(x, float(own.max()), half_period, reach_x)
-        fields = np.stack(stress_fields_on_grid(x, p[group], tau[group], x_map, depths, half_period=L,
-                                                harmonics=harmonics, tolerance=tolerance))  # (3, S, ny, nx)
-        k_cap = int(np.ceil(HARMONICS_PER_CELL * 2.0 * L / spacing)) if harmonics is None else int(harmonics)
-        a, b = fourier_coefficients(x, np.concatenate([p[group], tau[group]]), centre, L, uses_fft, k_cap)
-        n = group.size
-        coefficients = np.stack([a[:n], b[:n], a[n:], b[n:]], axis=1)                  # (S, 4, K)
-        change = _change_on_grid(coefficients, L, coating, x_map - centre, depths, side)  # (S, 3, nx, ny)
-        fields += np.moveaxis(np.swapaxes(change, 2, 3), 1, 0)
+        L = choose_half_period(x, float(own.max()), half_period, reach_x)[0]
+        # the homogeneous plan (period, coefficients, harmonics per depth row) of the steps at L; its series is
+        # summed with the change (_change_on_grid), the surface row is the exact homogeneous one
+        plan = StepPlan(x, p[group], tau[group], x_map, depths, L, harmonics, tolerance)
+        series_counts = np.zeros(depths.size, dtype=int)
+        series_counts[~surface] = summed_counts(plan.counts)   # as stress_fields_on_grid sums them
+        series = _change_on_grid(plan.coefficients, L, coating, x_map - centre, depths, side, series_counts)
+        fields = np.moveaxis(np.swapaxes(series, 2, 3), 1, 0)                          # (3, S, ny, nx)
+        if surface.any():
+            exact = stress_fields_on_grid(x, p[group], tau[group], x_map, depths[surface], half_period=L,
+                                          harmonics=harmonics, tolerance=tolerance)
+            fields[:, :, surface] += np.stack(exact)
+        if (~surface).any():  # the mean of the expansion: a uniform strip of width 2L
+            X, Y = np.meshgrid(x_map, depths[~surface])
+            for mean, unit in ((plan.mean_p, (1.0, 0.0)), (plan.mean_tau, (0.0, 1.0))):
+                strip = np.stack(uniform_strip_stress(X, Y, centre - L, centre + L, *unit))  # (3, ny, nx)
+                fields[:, :, ~surface] += mean[None, :, None, None] * strip[:, None]
         if in_coating.any():  # the mean term in the coating: the long-wave rule (per unit mean load)
             X, Y = np.meshgrid(x_map, depths[in_coating])
-            mean_p = np.trapezoid(p[group], x, axis=1) / (2.0 * L)
-            mean_tau = np.trapezoid(tau[group], x, axis=1) / (2.0 * L)
-            for mean, unit in ((mean_p, (1.0, 0.0)), (mean_tau, (0.0, 1.0))):
+            for mean, unit in ((plan.mean_p, (1.0, 0.0)), (plan.mean_tau, (0.0, 1.0))):
                 ux, uy, _ = uniform_strip_stress(X, Y, centre - L, centre + L, *unit)
                 fields[0][:, in_coating] += mean[:, None, None] * (long_wave_sigma_x(ux, uy, coating) - ux)[None]
         result[:, group] = fields
