@@ -51,7 +51,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .rheology import Lubricant, viscosity_at_temperature_law
+from .jit import jit
+from .rheology import (
+    ROELANDS_LN_ETA_INFINITY,
+    ROELANDS_PRESSURE_COEFFICIENT,
+    ROELANDS_TEMPERATURE,
+    SHEAR_LAWS,
+    Lubricant,
+    roelands_temperature_index,
+    viscosity,
+)
 
 __all__ = ["film_shear_heating_rise", "lubricant_shear_stress", "shear_at_film_temperature", "shear_stresses"]
 
@@ -134,76 +143,117 @@ def shear_at_film_temperature(p, h, wall_temperature_rise, sliding_speed: float,
     |tau u_s| h / (12 K_f) (mean film temperature; module notes) node by node by the Illinois (modified regula
     falsi) method on the bracket [0, tau_law at dT = wall rise] of |tau|, to ``tolerance`` relative to the bracket
     (|g| or the bracket width); ContactSolverError if a node has not converged in ``max_iterations``.
-    A node leaves the iteration once it has converged: the later iterations work on the remaining nodes only
-    (each node's arithmetic is that of the whole-array iteration).
-    Returns (tau_v signed with u_s, film temperature rise dT) as arrays.
+    The iteration is compiled (:func:`_film_shear_kernel`): the viscosity of
+    :func:`contact.rheology.viscosity_at_temperature` and the magnitude of :func:`lubricant_shear_stress`, node
+    by node. Returns (tau_v signed with u_s, film temperature rise dT) as arrays.
     """
     p = np.asarray(p, dtype=float)
     h = np.maximum(np.asarray(h, dtype=float), 0.0)
-    wall = np.broadcast_to(np.asarray(wall_temperature_rise, dtype=float), p.shape)
+    wall = np.ascontiguousarray(np.broadcast_to(np.asarray(wall_temperature_rise, dtype=float), p.shape))
     speed = abs(float(sliding_speed))
     heating = speed * h / (12.0 * lubricant.thermal_conductivity)
+    t0 = lubricant.inlet_temperature
+    if np.any(wall <= ROELANDS_TEMPERATURE - t0):  # every rise of the iteration is at least the wall's
+        from .errors import ParameterError
 
-    fast = lubricant.shear_law == "limiting" and lubricant.limiting_shear_temperature_coefficient == 0.0
+        raise ParameterError("temperature_rise", float(np.min(wall)), "K", f"> {ROELANDS_TEMPERATURE - t0:g}")
+    if lubricant.viscosity == "roelands":
+        ln_ratio = float(np.log(lubricant.eta0) - ROELANDS_LN_ETA_INFINITY)
+        z = lubricant.alpha / (ROELANDS_PRESSURE_COEFFICIENT * ln_ratio)
+        pressure_part = (1.0 + ROELANDS_PRESSURE_COEFFICIENT * p) ** z
+        viscosity_terms = (1, pressure_part, lubricant.eta0, ln_ratio, float(roelands_temperature_index(lubricant)))
+    else:
+        viscosity_terms = (0, np.asarray(viscosity(p, lubricant), dtype=float),
+                           lubricant.temperature_viscosity_coefficient, 0.0, 0.0)
+    mode, node_term, c1, c2, c3 = viscosity_terms
+    magnitude = np.empty(p.shape)
+    failed = _film_shear_kernel(
+        p.ravel(), h.ravel(), wall.ravel(), heating.ravel(), np.ascontiguousarray(node_term).ravel(), mode, c1, c2,
+        c3, t0, ROELANDS_TEMPERATURE, speed, SHEAR_LAWS.index(lubricant.shear_law), lubricant.eyring_stress,
+        lubricant.limiting_shear_slope, lubricant.limiting_shear_temperature_coefficient, float(tolerance),
+        int(max_iterations), magnitude.reshape(-1))
+    if failed:
+        from .errors import ContactSolverError
 
-    def law_on(pressure, film, wall_rise, heat):
-        eta_at = viscosity_at_temperature_law(pressure, lubricant)  # the pressure part once for all the iterations
-        if fast:  # |tau| = min(tau_N, tau_L) with tau_N >= 0 and a limit independent of the temperature
-            limit = lubricant.eyring_stress + lubricant.limiting_shear_slope * np.maximum(pressure, 0.0)
-
-            def law(magnitude, checked=False):
-                return np.minimum(eta_at(wall_rise + magnitude * heat, checked) * speed / film, limit)
-        else:
-            def law(magnitude, checked=False):
-                rise = wall_rise + magnitude * heat
-                return np.abs(lubricant_shear_stress(pressure, film, eta_at(rise, checked), speed, lubricant, rise))
-
-        return law
-
-    # magnitude >= 0 and heating >= 0: every rise of the iteration is at least the wall's, checked once here
-    law = law_on(p, h, wall, heating)
-    top = law(np.zeros_like(p), True)
-    g_top = top - law(top)
-    scale_all = np.maximum(top, np.finfo(float).tiny)
-    magnitude = top.copy()
-    idx = np.flatnonzero(np.abs(g_top) > tolerance * scale_all)  # else the root is the top (e.g. the limit)
-    if idx.size:
-        law = law_on(p[idx], h[idx], wall[idx], heating[idx])
-        scale = scale_all[idx]
-        # the law falls with |tau|: the root lies between law(top) and top
-        high, g_high = top[idx], g_top[idx]
-        low = high - g_high
-        g_low = low - law(low)
-        side = np.zeros(idx.size, dtype=int)
-        for _ in range(int(max_iterations)):
-            width = high - low
-            denominator = g_high - g_low
-            safe = np.where(denominator > 0.0, denominator, 1.0)
-            trial = np.where(denominator > 0.0, low - g_low * width / safe, 0.5 * (low + high))
-            trial = np.clip(trial, low, high)
-            g_trial = trial - law(trial)
-            settled = (np.abs(g_trial) <= tolerance * scale) | (width <= tolerance * scale)
-            magnitude[idx[settled]] = trial[settled]
-            right = g_trial >= 0.0  # the root lies in [low, trial]
-            # Illinois: halve the function value kept at the end that stays twice in a row
-            g_low = np.where(right & (side == 1), 0.5 * g_low, g_low)
-            g_high = np.where(~right & (side == -1), 0.5 * g_high, g_high)
-            high = np.where(right, trial, high)
-            g_high = np.where(right, g_trial, g_high)
-            low = np.where(right, low, trial)
-            g_low = np.where(right, g_low, g_trial)
-            side = np.where(right, 1, -1)
-            if np.all(settled):
-                break
-            if np.any(settled):  # drop the converged nodes
-                keep = ~settled
-                idx, scale, low, high, g_low, g_high, side = (
-                    a[keep] for a in (idx, scale, low, high, g_low, g_high, side))
-                law = law_on(p[idx], h[idx], wall[idx], heating[idx])
-        else:
-            from .errors import ContactSolverError
-
-            raise ContactSolverError(f"shear at film temperature: not converged in {max_iterations} iterations "
-                                     f"({idx.size} nodes)", inputs=dict(sliding_speed=sliding_speed))
+        raise ContactSolverError(f"shear at film temperature: not converged in {max_iterations} iterations "
+                                 f"({failed} nodes)", inputs=dict(sliding_speed=sliding_speed))
     rise = wall + magnitude * heating  # the film temperature of the root (as the law forms it)
     return np.sign(sliding_speed) * magnitude, rise
+
+
+@jit
+def _film_shear_magnitude(magnitude, p, film, wall, heat, node_term, mode, c1, c2, c3, t0, pole, speed, law,
+                          tau_e, slope, beta_tau):
+    """|tau_law| [Pa] of one node at the film temperature dT = wall + magnitude * heat.
+
+    Viscosity (:func:`contact.rheology.viscosity_at_temperature`): ``mode`` 1 Roelands' pressure-temperature form,
+    eta0 exp(ln_ratio (P ((T0 + dT - T_R) / (T0 - T_R))^-S0 - 1)) with ``node_term`` P = (1 + p / p_r)^Z,
+    c1 = eta0, c2 = ln_ratio, c3 = S0, ``pole`` T_R; ``mode`` 0 the exponential form ``node_term`` exp(-c1 dT)
+    with ``node_term`` eta(p). Shear (:func:`lubricant_shear_stress`, index ``law`` in SHEAR_LAWS: limiting, paper,
+    eyring, newtonian) on the Newtonian stress eta ``speed`` / h, tau_E and gamma scaled by exp(-beta_tau dT).
+    """
+    rise = wall + magnitude * heat
+    if mode == 1:
+        eta = c1 * np.exp(c2 * (node_term * ((t0 + rise - pole) / (t0 - pole)) ** (-c3) - 1.0))
+    else:
+        eta = node_term * np.exp(-c1 * rise)
+    newtonian = eta * speed / film
+    if law == 3:
+        return abs(newtonian)
+    factor = np.exp(-beta_tau * rise) if beta_tau != 0.0 else 1.0
+    stress = tau_e * factor
+    if law == 2:
+        return abs(stress * np.arcsinh(newtonian / stress))
+    limit = stress + slope * factor * max(p, 0.0)
+    if law == 1:
+        return abs(newtonian) if abs(newtonian) <= stress else abs(limit)
+    return abs(newtonian) if abs(newtonian) <= limit else abs(limit)
+
+
+@jit
+def _film_shear_kernel(p, film, wall, heat, node_term, mode, c1, c2, c3, t0, pole, speed, law, tau_e, slope,
+                       beta_tau, tolerance, max_iterations, magnitude):
+    """The Illinois iteration of :func:`shear_at_film_temperature`, node by node, into ``magnitude`` [Pa].
+
+    g(m) = m - law(m) rises with m (the law falls with m, the film heating up), g(0) = -law(0) <= 0, so the root
+    of each node lies in [law(top), top], top = law(0). Each node's arithmetic is that of the whole-array form of the
+    iteration. Returns the number of nodes not converged in ``max_iterations``.
+    """
+    tiny = np.finfo(np.float64).tiny
+    failed = 0
+    for i in range(p.size):
+        args = (p[i], film[i], wall[i], heat[i], node_term[i], mode, c1, c2, c3, t0, pole, speed, law, tau_e,
+                slope, beta_tau)
+        top = _film_shear_magnitude(0.0, *args)
+        g_top = top - _film_shear_magnitude(top, *args)
+        scale = tolerance * max(top, tiny)
+        magnitude[i] = top
+        if not abs(g_top) > scale:  # the root is the top (e.g. the limit)
+            continue
+        high, g_high = top, g_top
+        low = high - g_high
+        g_low = low - _film_shear_magnitude(low, *args)
+        side = 0
+        settled = False
+        for _ in range(max_iterations):
+            width = high - low
+            denominator = g_high - g_low
+            trial = low - g_low * width / denominator if denominator > 0.0 else 0.5 * (low + high)
+            trial = min(max(trial, low), high)
+            g_trial = trial - _film_shear_magnitude(trial, *args)
+            if abs(g_trial) <= scale or width <= scale:
+                magnitude[i] = trial
+                settled = True
+                break
+            right = g_trial >= 0.0  # the root lies in [low, trial]
+            if right:  # Illinois: halve the function value kept at the end that stays twice in a row
+                if side == 1:
+                    g_low = 0.5 * g_low
+                high, g_high, side = trial, g_trial, 1
+            else:
+                if side == -1:
+                    g_high = 0.5 * g_high
+                low, g_low, side = trial, g_trial, -1
+        if not settled:
+            failed += 1
+    return failed

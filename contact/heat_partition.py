@@ -9,10 +9,11 @@ surface temperatures agree at every node, is the linear system
 
     (A_c + A_t) f = A_t q,
 
-solved by Levinson's algorithm (the matrix is Toeplitz on the uniform grid with piecewise-constant cells), its
-residual checked, with a dense LU as the fallback. f is not clipped: where a surface is hotter than the other could
-make it alone, heat crosses the (thin) film from one body to the other and f leaves [0, q] locally; the two shares
-always add up to the heat generated (the friction power), node by node.
+solved by Levinson's recursion (the matrix is Toeplitz on the uniform grid with piecewise-constant cells; a compiled
+kernel with the products by A_c and A_t, O(n^2) operations), its residual checked, with a dense LU as the
+fallback. f is not clipped: where a surface is hotter than the other could make it alone, heat crosses the (thin)
+film from one body to the other and f leaves [0, q] locally; the two shares always add up to the heat generated
+(the friction power), node by node.
 
 Speeds. Either sign works (a negative speed carries the heat towards -x): at the entrainment reversals the surfaces
 move in opposite directions at equal speed, which is simply two mirrored kernels. The tappet passes through
@@ -34,15 +35,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import fft, linalg
+from scipy import linalg
 
 from . import validation as check
 from .errors import ContactSolverError, ParameterError
+from .jit import jit
 from .thermal import (
     STEEL_CONDUCTIVITY,
     STEEL_DIFFUSIVITY,
+    build_kernel,
     crossover_speed,
-    moving_source_kernel,
     uniform_spacing,
 )
 
@@ -129,48 +131,128 @@ class HeatPartition:
 def _kernel(n, h, speed, body, heating_time):
     floor = 0.0 if heating_time is None else crossover_speed(body.diffusivity, heating_time)
     used = speed if abs(speed) >= floor else 0.0
-    kernel = moving_source_kernel(n, h, used, body.conductivity, body.diffusivity, interpolation="constant",
-                                  heating_time=heating_time, spectrum=False)  # the partitioner transforms them
+    if used == 0.0 and heating_time is None:
+        raise ParameterError("heating_time", None, "s", "> 0, required at speed = 0",
+                             "a steady stationary 2-D source has no finite temperature")
+    # the arguments were checked by the partitioner and ThermalBody; the partitioner transforms the coefficients
+    kernel = build_kernel(n, h, used, body.conductivity, body.diffusivity, "constant", heating_time, False)
     return kernel, used
 
 
-def _solve_postulate(cam_kernel, tappet_kernel, q, coefficients=None):
-    """Solve (A_c + A_t) f = A_t q: Levinson (Toeplitz, O(n^2)), checked, dense LU if its residual is large.
+def _postulate(cam, tappet, total, q):
+    """Blok's postulate for the oriented offset coefficients ``cam``, ``tappet`` of A_c, A_t and their sum ``total``:
+    (f, A_c f, A_t (q - f)) by Levinson's recursion, its residual checked; the dense LU if the recursion breaks
+    down or its residual exceeds 1e-9 of A_t q (:func:`_postulate_kernel`)."""
+    n = q.size
+    out = np.empty((4, n))  # f, A_c f, A_t f, A_t q
+    work = np.empty((2, n))
+    if _postulate_kernel(cam, tappet, total, q, out, work):
+        return out[0], out[1], out[3] - out[2]
+    f = _dense_postulate(cam, tappet, out[3])
+    return f, _toeplitz_apply(cam, f), _toeplitz_apply(tappet, q - f)
 
-    Returns f and, when the Levinson solve passed its check, A_c f (the cam's temperature, computed for the
-    check; else None). ``coefficients``: the offset coefficients of A_c + A_t if already summed.
+
+def _toeplitz_apply(coefficients, vector):
+    out = np.empty(vector.size)
+    _toeplitz_product(coefficients, vector, out)
+    return out
+
+
+@jit
+def _toeplitz_product(coefficients, vector, out):
+    """out = T vector, T[i, j] = coefficients[i - j + n - 1] (O(n^2), the inner loop down a column)."""
+    n = vector.size
+    for i in range(n):
+        out[i] = 0.0
+    for j in range(n):
+        value = vector[j]
+        column = coefficients[n - 1 - j:2 * n - 1 - j]  # a slice: the loop below vectorises
+        for i in range(n):
+            out[i] += column[i] * value
+
+
+@jit
+def _postulate_kernel(cam, tappet, total, q, out, work):
+    """Rows of ``out``: f, A_c f, A_t f and A_t q for (A_c + A_t) f = A_t q (Toeplitz, offset coefficients).
+
+    Returns True when Levinson's recursion succeeded and |(A_c + A_t) f - A_t q| <= 1e-9 max |A_t q|, else False
+    (the caller then solves the system densely from ``out[3]``).
     """
-    rhs = tappet_kernel.apply(q)
-    if coefficients is None:
-        coefficients = cam_kernel.offset_coefficients() + tappet_kernel.offset_coefficients()
-    f = _levinson(coefficients, rhs)
-    if f is not None:
-        cam_temperature = cam_kernel.apply(f)
-        if _postulate_holds(cam_temperature + tappet_kernel.apply(f), rhs):
-            return f, cam_temperature
-    return _dense_postulate(cam_kernel, tappet_kernel, rhs), None
+    _toeplitz_product(tappet, q, out[3])
+    if not _levinson_kernel(total, out[3], out[0], work[0], work[1]):
+        return False
+    _toeplitz_product(cam, out[0], out[1])
+    _toeplitz_product(tappet, out[0], out[2])
+    scale = 0.0
+    residual = 0.0
+    for i in range(q.size):
+        scale = max(scale, abs(out[3, i]))
+        residual = max(residual, abs(out[1, i] + out[2, i] - out[3, i]))
+    return residual <= 1e-9 * scale
 
 
-def _levinson(coefficients, rhs):
-    """Solution of the Toeplitz system with the offset ``coefficients`` (index d + n - 1), or None if it fails."""
+@jit
+def _levinson_kernel(coefficients, rhs, x, forward, backward):
+    """Levinson's recursion for T x = rhs, T[i, j] = coefficients[i - j + n - 1] (any Toeplitz matrix whose leading
+    sections are regular); O(n^2) operations, in place in ``x`` and the two work arrays. Returns False on a
+    breakdown (a singular leading section or a non-finite value), True otherwise.
+
+    With F_k, B_k the solutions of T_k F_k = e_1 and T_k B_k = e_k of the leading k x k section, the section k + 1
+    gives T_(k+1) [F_k; 0] = e_1 + a e_(k+1) and T_(k+1) [0; B_k] = b e_1 + e_(k+1), a = sum_j t(k - j) F_k[j] and
+    b = sum_j t(-j - 1) B_k[j], so that F_(k+1) = ([F_k; 0] - a [0; B_k]) / (1 - a b) and
+    B_(k+1) = ([0; B_k] - b [F_k; 0]) / (1 - a b); the solution grows as x_(k+1) = [x_k; 0] + (rhs[k] - c) B_(k+1),
+    c = sum_j t(k - j) x_k[j] (Levinson 1947; Trench 1964; Golub & Van Loan, Matrix Computations, section 4.7).
+    """
     n = rhs.size
+    m = n - 1
+    diagonal = coefficients[m]
+    if diagonal == 0.0 or not np.isfinite(diagonal):
+        return False
+    forward[0] = 1.0 / diagonal
+    backward[0] = 1.0 / diagonal
+    x[0] = rhs[0] / diagonal
+    for k in range(1, n):
+        a = 0.0
+        b = 0.0
+        c = 0.0
+        for j in range(k):
+            t = coefficients[k - j + m]
+            a += t * forward[j]
+            c += t * x[j]
+            b += coefficients[m - j - 1] * backward[j]
+        denominator = 1.0 - a * b
+        if denominator == 0.0 or not np.isfinite(denominator):
+            return False
+        scale = 1.0 / denominator
+        # downwards, so that each update reads the old F[j] and B[j - 1] (F[k] and B[-1] are zero)
+        old_backward = backward[k - 1]
+        forward[k] = -a * old_backward * scale
+        backward[k] = old_backward * scale
+        for j in range(k - 1, 0, -1):
+            old_forward = forward[j]
+            old_backward = backward[j - 1]
+            forward[j] = (old_forward - a * old_backward) * scale
+            backward[j] = (old_backward - b * old_forward) * scale
+        old_forward = forward[0]
+        forward[0] = old_forward * scale
+        backward[0] = -b * old_forward * scale
+        gain = rhs[k] - c
+        for j in range(k):
+            x[j] += gain * backward[j]
+        x[k] = gain * backward[k]
+    for j in range(n):
+        if not np.isfinite(x[j]):
+            return False
+    return True
+
+
+def _dense_postulate(cam, tappet, rhs):
+    n = rhs.size
+    index = np.arange(n)[:, None] - np.arange(n)[None, :] + n - 1
     try:
-        f = linalg.solve_toeplitz((coefficients[n - 1:], coefficients[n - 1::-1]), rhs, check_finite=False)
-    except (linalg.LinAlgError, ValueError):
-        return None
-    return f if np.all(np.isfinite(f)) else None
-
-
-def _postulate_holds(left, rhs) -> bool:
-    """The residual check of a Levinson solve: |(A_c + A_t) f - A_t q| <= 1e-9 max |A_t q|."""
-    return bool(np.max(np.abs(left - rhs)) <= 1e-9 * np.max(np.abs(rhs)))
-
-
-def _dense_postulate(cam_kernel, tappet_kernel, rhs):
-    try:
-        return linalg.solve(cam_kernel.matrix() + tappet_kernel.matrix(), rhs, check_finite=False)
+        return linalg.solve(cam[index] + tappet[index], rhs, check_finite=False)
     except linalg.LinAlgError as error:
-        raise ContactSolverError(f"heat partition: singular system ({error})", inputs=dict(nodes=rhs.size)) from None
+        raise ContactSolverError(f"heat partition: singular system ({error})", inputs=dict(nodes=n)) from None
 
 
 class HeatPartitioner:
@@ -178,9 +260,9 @@ class HeatPartitioner:
 
     Parameters are those of :func:`partition_heat` without the flux; call it with the flux [W/m^2].
 
-    On grids of 64 nodes or more the two kernels' spectra are kept in the orientation of their speeds, so one call
-    costs the Levinson solve and three FFT pairs: A_t q; A_c f and A_t f from one forward transform of f (the
-    residual check of the solve and the cam's temperature); the tappet's temperature A_t (q - f) = A_t q - A_t f.
+    One call is one compiled pass (:func:`_postulate_kernel`): A_t q, Levinson's recursion for f, A_c f and A_t f
+    (the residual check of the solve and the cam's temperature); the tappet's temperature A_t (q - f) = A_t q - A_t f.
+    The products are direct sums, O(n^2) like the recursion.
     """
 
     def __init__(self, x, cam_speed, tappet_speed, cam: ThermalBody = STEEL, tappet: ThermalBody = STEEL, *,
@@ -194,15 +276,11 @@ class HeatPartitioner:
         n = self.x.size
         self.cam_kernel, self.cam_speed = _kernel(n, self.spacing, uc, cam, heating_time)
         self.tappet_kernel, self.tappet_speed = _kernel(n, self.spacing, ut, tappet, heating_time)
-        self._coefficients = None  # offset coefficients of A_c + A_t (summed on the first solve, then reused)
-        self._spectra = None  # rfft of the oriented offset coefficients of A_c and A_t (first solve)
+        self._coefficients = None  # oriented offset coefficients of A_c, A_t and A_c + A_t (formed on the first solve)
 
     def _prepare(self):
         cam, tappet = self.cam_kernel.offset_coefficients(), self.tappet_kernel.offset_coefficients()
-        self._coefficients = cam + tappet
-        size = self.cam_kernel.fft_size
-        if size and size == self.tappet_kernel.fft_size:
-            self._spectra = fft.rfft(np.stack([cam, tappet]), size, axis=-1)
+        self._coefficients = (cam, tappet, cam + tappet)
 
     def __call__(self, heat_flux) -> HeatPartition:
         x = self.x
@@ -232,29 +310,11 @@ class HeatPartitioner:
                                  cam_heat=0.0, tappet_heat=0.0)
         if self._coefficients is None:
             self._prepare()
-        f = cam_temperature = tappet_temperature = None
-        if self._spectra is not None:
-            size = self.cam_kernel.fft_size
-            rhs = fft.irfft(fft.rfft(q, size) * self._spectra[1], size)[n - 1:2 * n - 1]
-            f = _levinson(self._coefficients, rhs)
-            if f is not None:
-                both = fft.irfft(fft.rfft(f, size) * self._spectra, size, axis=-1)[:, n - 1:2 * n - 1]
-                if _postulate_holds(both[0] + both[1], rhs):
-                    cam_temperature, tappet_temperature = both[0], rhs - both[1]
-                else:
-                    f = _dense_postulate(self.cam_kernel, self.tappet_kernel, rhs)
-            else:
-                f = _dense_postulate(self.cam_kernel, self.tappet_kernel, rhs)
-        else:
-            f, cam_temperature = _solve_postulate(self.cam_kernel, self.tappet_kernel, q, self._coefficients)
+        f, cam_temperature, tappet_temperature = _postulate(*self._coefficients, q)
         if not np.all(np.isfinite(f)):
             raise ContactSolverError("heat partition: non-finite heat flux",
                                      inputs=dict(cam_speed=self.cam_speed, tappet_speed=self.tappet_speed))
         g = q - f
-        if cam_temperature is None:
-            cam_temperature = self.cam_kernel.apply(f)
-        if tappet_temperature is None:
-            tappet_temperature = self.tappet_kernel.apply(g)
         return HeatPartition(x=x.copy(), heat_flux=q.copy(), cam_heat_flux=f, tappet_heat_flux=g,
                              cam_temperature=cam_temperature, tappet_temperature=tappet_temperature,
                              cam_speed=self.cam_speed, tappet_speed=self.tappet_speed, friction_power=total,

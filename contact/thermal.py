@@ -57,9 +57,11 @@ from scipy import fft, special
 
 from . import validation as check
 from .errors import ParameterError
+from .jit import jit
 
 __all__ = ["INTERPOLATIONS", "STEEL_CONDUCTIVITY", "STEEL_DIFFUSIVITY", "MovingSourceKernel", "blok_band_maximum",
-           "crossover_speed", "flash_temperature", "kernel_antiderivatives", "moving_source_kernel", "uniform_spacing"]
+           "build_kernel", "crossover_speed", "flash_temperature", "kernel_antiderivatives", "moving_source_kernel",
+           "uniform_spacing"]
 
 #: Thermal properties of bearing / case-hardening steel used as defaults of the project (AISI 52100 class):
 #: conductivity 46.7 W/m/K, diffusivity 1.2e-5 m^2/s (Incropera & DeWitt, Fundamentals of Heat and Mass
@@ -109,17 +111,6 @@ def _series_matrix():
 
 
 _SERIES_MATRIX = _series_matrix()
-_SERIES_POWERS = np.arange(_SERIES_TERMS, dtype=float)
-
-
-def _antiderivatives_series(s, first_moment=True):
-    """int_0^s g and (if ``first_moment``) int_0^s t g by the power series (|s| small, s != 0)."""
-    log_half = np.log(np.abs(s) / 2.0)
-    poly = (s[:, None] ** _SERIES_POWERS) @ _SERIES_MATRIX  # all four polynomials in one product
-    m0 = s * (poly[:, 1] - log_half * poly[:, 0])
-    if not first_moment:
-        return m0, None
-    return m0, s * s * (poly[:, 3] - log_half * poly[:, 2])
 
 
 def kernel_antiderivatives(s):
@@ -137,29 +128,52 @@ def kernel_antiderivatives(s):
 def _antiderivatives_both_signs(t, first_moment):
     """The antiderivatives at s = +t and s = -t (t >= 0, 1-D) from one Bessel pass: (m0(t), m1(t), m0(-t), m1(-t));
     the first moments are None unless ``first_moment``."""
-    m0_pos, m0_neg = np.zeros_like(t), np.zeros_like(t)
-    m1_pos = m1_neg = None
+    t = np.ascontiguousarray(t, dtype=float)
+    u = np.where(t >= _SERIES_LIMIT, t, 1.0)  # the Bessel functions only where the closed forms use them
+    out = np.empty((4 if first_moment else 2, t.size))
+    _antiderivative_kernel(t, special.k0e(u), special.k1e(u), _SERIES_MATRIX, _SERIES_LIMIT, out)
     if first_moment:
-        m1_pos, m1_neg = np.zeros_like(t), np.zeros_like(t)
-    small = (t < _SERIES_LIMIT) & (t != 0.0)
-    large = t >= _SERIES_LIMIT
-    if small.any():
-        count = int(np.count_nonzero(small))
-        ts = t[small]
-        m0, m1 = _antiderivatives_series(np.concatenate([ts, -ts]), first_moment)
-        m0_pos[small], m0_neg[small] = m0[:count], m0[count:]
-        if first_moment:
-            m1_pos[small], m1_neg[small] = m1[:count], m1[count:]
-    if large.any():
-        u = t[large]
-        k0, k1 = special.k0e(u), special.k1e(u)
-        decay = np.exp(-2.0 * u)
-        m0_pos[large] = u * (k0 + k1) - 1.0
-        m0_neg[large] = -(u * decay * (k0 - k1) + 1.0)
-        if first_moment:
-            m1_pos[large] = u / 3.0 * (u * k0 + (u - 1.0) * k1) + 1.0 / 3.0
-            m1_neg[large] = u / 3.0 * decay * (u * k0 - (u + 1.0) * k1) + 1.0 / 3.0
-    return m0_pos, m1_pos, m0_neg, m1_neg
+        return out[0], out[2], out[1], out[3]
+    return out[0], None, out[1], None
+
+
+@jit
+def _antiderivative_kernel(t, k0e, k1e, series, limit, out):
+    """Rows of ``out``: int_0^s g at s = t and s = -t, and (if ``out`` has four rows) int_0^s t g at s = t, -t.
+
+    ``k0e``, ``k1e``: exp(u) K_0(u), exp(u) K_1(u) at u = t where t >= ``limit`` (the closed forms of the module
+    notes); below it the power series with the coefficient columns ``series`` (:func:`_series_matrix`) in
+    L = ln(|s|/2), Horner's scheme; 0 at t = 0.
+    """
+    moments = out.shape[0] == 4
+    terms = series.shape[0]
+    for i in range(t.size):
+        u = t[i]
+        if u == 0.0:
+            for row in range(out.shape[0]):
+                out[row, i] = 0.0
+        elif u < limit:
+            log_half = np.log(u / 2.0)
+            for sign in range(2):
+                s = u if sign == 0 else -u
+                pa = pb = qa = qb = 0.0
+                for m in range(terms - 1, -1, -1):
+                    pa = pa * s + series[m, 0]
+                    pb = pb * s + series[m, 1]
+                    qa = qa * s + series[m, 2]
+                    qb = qb * s + series[m, 3]
+                out[sign, i] = s * (pb - log_half * pa)
+                if moments:
+                    out[2 + sign, i] = s * s * (qb - log_half * qa)
+        else:
+            k0 = k0e[i]
+            k1 = k1e[i]
+            decay = np.exp(-2.0 * u)
+            out[0, i] = u * (k0 + k1) - 1.0
+            out[1, i] = -(u * decay * (k0 - k1) + 1.0)
+            if moments:
+                out[2, i] = u / 3.0 * (u * k0 + (u - 1.0) * k1) + 1.0 / 3.0
+                out[3, i] = u / 3.0 * decay * (u * k0 - (u + 1.0) * k1) + 1.0 / 3.0
 
 
 def crossover_speed(diffusivity: float, heating_time: float) -> float:
@@ -269,6 +283,12 @@ def moving_source_kernel(size: int, spacing: float, speed: float, conductivity: 
     elif v == 0.0:
         raise ParameterError("heating_time", None, "s", "> 0, required at speed = 0",
                              "a steady stationary 2-D source has no finite temperature")
+    return build_kernel(n, h, v, k, kappa, interpolation, heating_time, spectrum)
+
+
+def build_kernel(n: int, h: float, v: float, k: float, kappa: float, interpolation: str, heating_time, spectrum: bool):
+    """:func:`moving_source_kernel` for arguments already checked (positional, floats; a caller that validated
+    them itself, e.g. :class:`contact.heat_partition.HeatPartitioner` once per body)."""
     linear = interpolation == "linear"  # the first moments are needed only for the hats
     offsets = np.arange(-n, n + 1, dtype=float)  # interval edges k, k = -n..n (in units of the spacing)
     if interpolation == "constant":
@@ -297,14 +317,14 @@ def moving_source_kernel(size: int, spacing: float, speed: float, conductivity: 
             j1 = None
     j0 = j0 * scale
     j1 = j1 * scale if linear else None
-    # interval k (index k + n) spans [k, k + 1] (linear) or [k - 1/2, k + 1/2] (constant); offset d = i - j
-    d = np.arange(-(n - 1), n)
+    # interval k (index k + n) spans [k, k + 1] (linear) or [k - 1/2, k + 1/2] (constant); offset d = i - j,
+    # d = -(n - 1) .. n - 1: interval d is index d + n (the slice 1 .. 2n - 1), interval d - 1 the slice 0 .. 2n - 2
     if interpolation == "constant":
-        coefficients = j0[d + n]
+        coefficients = j0[1:]
         first = last = coefficients
     else:
-        left = j1[d - 1 + n]               # rising half of the hat of node j: interval d - 1
-        right = j0[d + n] - j1[d + n]       # falling half: interval d
+        left = j1[:-1]                     # rising half of the hat of node j: interval d - 1
+        right = j0[1:] - j1[1:]            # falling half: interval d
         coefficients = left + right
         first = left                        # node 0: only [x_0, x_0 + dx], i.e. s in interval d - 1
         last = right                        # node n - 1: only [x_n-1 - dx, x_n-1]
