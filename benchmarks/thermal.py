@@ -3,7 +3,8 @@
 Prints the minimum over ``--repeat`` runs of: building the influence coefficients, applying them (FFT convolution),
 the whole ``flash_temperature`` call, the Blok partition of :func:`contact.heat_partition.partition_heat` (two
 kernels and one Levinson solve) and the thermal state of a solved nose-like contact
-(:func:`contact.thermal_contact.thermal_contact_state`, cold start and warm start); with ``--coupled`` also one
+(:func:`contact.thermal_contact.thermal_contact_state`, cold start and warm start) and its pieces per EHL step (the
+partitioner's two kernels, one partition, one shear at film temperature); with ``--coupled`` also one
 revolution of the coupled EHL run at 3000 rpm with and without ``contact_options={"thermal": True}`` and the time
 spent in the thermal post-processing. Never asserts a timing.
 
@@ -65,8 +66,10 @@ def main(argv=None):
 
 
 def _contact_state(repeat):
+    from contact import heat_partition
     from contact.asperity import Surfaces
     from contact.ehl import solve_steady
+    from contact.friction import shear_at_film_temperature
     from contact.rheology import Lubricant
     from contact.thermal_contact import thermal_contact_state
 
@@ -82,6 +85,22 @@ def _contact_state(repeat):
           f"({state.iterations} iterations), warm start {1e3 * warm:.1f} ms ({warm_state.iterations}); "
           f"flash {state.flash_temperature:.1f} K, viscous friction {state.viscous_friction:.0f} N/m "
           f"(isothermal {solution.viscous_friction:.0f})")
+    # the pieces of one EHL step: the partitioner (two kernels) once, then per fixed-point evaluation one partition
+    # (Levinson's recursion and the products) and one shear at film temperature (the Illinois iteration)
+    repeat = max(repeat, 20)
+    heating_time = 1e-4
+    partitioner = heat_partition.HeatPartitioner(solution.x, 3.5, 0.5, heating_time=heating_time)
+    flux = state.partition.heat_flux
+    film = solution.extra.get("shear_film", solution.h)
+    wall = state.partition.temperature
+    t_build = _best(repeat, heat_partition.HeatPartitioner, solution.x, 3.5, 0.5, heat_partition.STEEL,
+                    heat_partition.STEEL)
+    t_slow = _best(repeat, lambda: heat_partition.HeatPartitioner(solution.x, 3.5, 0.05, heating_time=heating_time))
+    t_partition = _best(repeat, partitioner.partition, flux)
+    t_shear = _best(repeat, shear_at_film_temperature, solution.p, film, wall, solution.sliding_speed, lub)
+    print(f"per step, 256 nodes: partitioner {1e3 * t_build:.3f} ms (both moving; one stationary "
+          f"{1e3 * t_slow:.3f}); per evaluation: partition {1e3 * t_partition:.3f} ms, shear at film temperature "
+          f"{1e3 * t_shear:.3f} ms")
 
 
 def _coupled():

@@ -60,8 +60,8 @@ from .errors import ParameterError
 from .jit import jit
 
 __all__ = ["INTERPOLATIONS", "STEEL_CONDUCTIVITY", "STEEL_DIFFUSIVITY", "MovingSourceKernel", "blok_band_maximum",
-           "build_kernel", "crossover_speed", "flash_temperature", "kernel_antiderivatives", "moving_source_kernel",
-           "uniform_spacing"]
+           "build_kernel", "crossover_speed", "exponential_integral", "flash_temperature", "kernel_antiderivatives",
+           "moving_source_kernel", "uniform_spacing"]
 
 #: Thermal properties of bearing / case-hardening steel used as defaults of the project (AISI 52100 class):
 #: conductivity 46.7 W/m/K, diffusivity 1.2e-5 m^2/s (Incropera & DeWitt, Fundamentals of Heat and Mass
@@ -190,14 +190,63 @@ def crossover_speed(diffusivity: float, heating_time: float) -> float:
 def _stationary_antiderivatives(u, c, first_moment=True):
     """int_0^u E_1(s^2/c) ds and (if ``first_moment``, else None) int_0^u s E_1(s^2/c) ds [m, m^2] for u >= 0 (the
     first is odd in u, the second even)."""
-    u = np.asarray(u, dtype=float)
-    z = u * u / c
-    safe = np.where(z == 0.0, 1.0, z)
-    e1 = special.exp1(safe)
-    p0 = np.where(z == 0.0, 0.0, u * e1) + math.sqrt(math.pi * c) * special.erf(u / math.sqrt(c))
-    if not first_moment:
-        return p0, None
-    return p0, 0.5 * c * (np.where(z == 0.0, 0.0, z * e1) - np.expm1(-z))
+    u = np.ascontiguousarray(u, dtype=float)
+    out = np.empty((2 if first_moment else 1, u.size))
+    _stationary_kernel(u, float(c), out)
+    return out[0], (out[1] if first_moment else None)
+
+
+@jit
+def _stationary_kernel(u, c, out):
+    """Row 0 of ``out``: u E_1(z) + sqrt(pi c) erf(u / sqrt(c)); row 1 (if present): c/2 (z E_1(z) - expm1(-z)),
+    z = u^2 / c (the closed forms of the module notes; the E_1 terms are 0 at u = 0)."""
+    root = np.sqrt(c)
+    spread = np.sqrt(np.pi * c)
+    for i in range(u.size):
+        z = u[i] * u[i] / c
+        e1 = exponential_integral(z) if z > 0.0 else 0.0
+        out[0, i] = (u[i] * e1 if z > 0.0 else 0.0) + spread * math.erf(u[i] / root)
+        if out.shape[0] == 2:
+            out[1, i] = 0.5 * c * ((z * e1 if z > 0.0 else 0.0) - math.expm1(-z))
+
+
+@jit
+def exponential_integral(z):
+    """E_1(z) = int_z^oo exp(-t) / t dt [-] for z > 0 (relative accuracy ~1e-15; tested against scipy.special.exp1).
+
+    z <= 1: the series E_1 = -gamma - ln z - sum_k (-z)^k / (k k!) (Abramowitz & Stegun 5.1.11); z > 1: the continued
+    fraction E_1 = exp(-z) / (z + 1 - 1 / (z + 3 - 4 / (z + 5 - 9 / ...))) (A&S 5.1.22, its even form), evaluated
+    forwards by the modified Lentz method. 0 for z beyond ~745 (exp(-z) underflows), inf at z = 0.
+    """
+    if z <= 1.0:
+        total = 0.0
+        term = 1.0
+        for k in range(1, 40):
+            term *= -z / k
+            total += term / k
+            if abs(term) < 1e-17 * k:
+                break
+        return -_EULER_GAMMA - np.log(z) - total
+    if z > 745.0:
+        return 0.0
+    tiny = 1e-300
+    b = z + 1.0
+    ratio = 1.0 / b  # the modified Lentz recursion: value = prod of the ratios
+    lead = 1.0 / tiny
+    value = ratio
+    for k in range(1, 200):
+        a = -float(k * k)
+        b += 2.0
+        ratio = a * ratio + b
+        ratio = 1.0 / (ratio if ratio != 0.0 else tiny)
+        lead = b + a / lead
+        if lead == 0.0:
+            lead = tiny
+        step = lead * ratio
+        value *= step
+        if abs(step - 1.0) < 1e-16:
+            break
+    return value * np.exp(-z)
 
 
 @dataclass(frozen=True)

@@ -96,3 +96,33 @@ def test_partition_of_a_non_finite_flux_is_a_named_error():
     bad[7] = np.nan
     with pytest.raises(ParameterError, match=r"heat_flux\[7\]|heat_flux"):
         partitioner.partition(bad)
+
+
+def test_levinson_recursion_solves_a_nonsymmetric_toeplitz_system():
+    # the compiled recursion against numpy's dense LU on a non-symmetric Toeplitz matrix, 1e-12 relative
+    from contact.heat_partition import _levinson_kernel
+
+    n = 57
+    rng = np.random.default_rng(7)
+    coefficients = rng.normal(size=2 * n - 1) + np.exp(-np.abs(np.arange(-(n - 1), n)) / 5.0)
+    coefficients[n - 1] += 4.0
+    rhs = rng.normal(size=n)
+    matrix = coefficients[np.arange(n)[:, None] - np.arange(n)[None, :] + n - 1]
+    x = np.empty(n)
+    assert _levinson_kernel(coefficients, rhs, x, np.empty(n), np.empty(n))
+    expected = np.linalg.solve(matrix, rhs)
+    assert np.allclose(x, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+
+
+def test_partition_falls_back_to_a_dense_solve_when_the_recursion_breaks_down():
+    # A_c = A_t with a zero diagonal: the leading 1 x 1 section of A_c + A_t is singular, so Levinson's recursion
+    # stops; the dense LU then gives f = q / 2 and the temperatures A_c f, A_t (q - f)
+    from contact.heat_partition import _postulate
+
+    half = np.array([0.25, 0.0, 0.5])  # offsets -1, 0, +1: [[0, 0.25], [0.5, 0]]
+    q = np.array([3.0, 5.0])
+    f, cam, tappet = _postulate(half, half, 2.0 * half, q)
+    matrix = np.array([[0.0, 0.25], [0.5, 0.0]])
+    assert np.allclose(f, q / 2.0, rtol=1e-14)
+    assert np.allclose(cam, matrix @ f, rtol=1e-14)
+    assert np.allclose(tappet, matrix @ (q - f), rtol=1e-14)

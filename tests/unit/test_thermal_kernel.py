@@ -112,3 +112,14 @@ def test_kernel_without_spectrum_convolves_directly_to_the_same_temperatures():
             assert np.array_equal(direct.coefficients, with_fft.coefficients)
             assert np.allclose(direct.apply(q), with_fft.apply(q), rtol=1e-12, atol=0.0)
             assert np.allclose(direct.apply(q), direct.matrix() @ q, rtol=1e-12, atol=0.0)
+
+
+def test_exponential_integral_against_scipy():
+    # the compiled E_1 of the stationary kernel (series for z <= 1, continued fraction beyond) against
+    # scipy.special.exp1 (an independent implementation), 1e-13 relative, from 1e-12 to the underflow
+    from contact.thermal import exponential_integral
+
+    z = np.concatenate([np.logspace(-12, math.log10(740.0), 600), [0.999999, 1.0, 1.000001, 2.0, 50.0]])
+    mine = np.array([exponential_integral(value) for value in z])
+    assert np.allclose(mine, special.exp1(z), rtol=1e-13, atol=0.0)
+    assert exponential_integral(800.0) == 0.0
