@@ -134,6 +134,9 @@ def _coupled():
         vtmodel.simulate(params, engine_speed_rpm=3000.0, contact="ehl", contact_options={"thermal": thermal})
         total, total_cpu = time.perf_counter() - start, time.process_time() - start_cpu
         per_step = f", {sum(iterations) / len(iterations):.2f} fixed-point evaluations a step" if iterations else ""
+        if cpu:  # the first step of a process loads the compiled kernels (contact.jit, cached on disk)
+            others = 1e3 * sum(cpu[1:]) / max(len(cpu) - 1, 1)
+            per_step += f"; the first step {cpu[0]:.2f} s CPU, the others {others:.2f} ms CPU each"
         print(f"coupled revolution at 3000 rpm, thermal={thermal}: {total:.2f} s ({total_cpu:.2f} s CPU), thermal "
               f"post-processing {sum(spent):.2f} s ({sum(cpu):.2f} s CPU) over {len(spent)} EHL steps{per_step}")
     thermal_channels.ThermalChannels.update = update
