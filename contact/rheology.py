@@ -61,7 +61,7 @@ __all__ = ["DEFAULT_OIL_CONDUCTIVITY", "DEFAULT_SCUFFING_TEMPERATURE", "DEFAULT_
            "ROELANDS_TEMPERATURE", "SHEAR_LAWS", "VISCOSITY_LAWS", "Lubricant", "barus_viscosity",
            "barus_viscosity_derivative", "density", "density_derivative", "dowson_higginson_density",
            "dowson_higginson_density_derivative", "roelands_index", "roelands_temperature_index", "roelands_viscosity",
-           "roelands_viscosity_derivative", "viscosity", "viscosity_at_temperature", "viscosity_at_temperature_law",
+           "roelands_viscosity_derivative", "viscosity", "viscosity_at_temperature",
            "viscosity_derivative"]
 
 #: Roelands reference pressure p_r = 1 / 5.1e-9 Pa (196 MPa) and its constant.
@@ -247,6 +247,8 @@ def viscosity_at_temperature(p, temperature_rise, lubricant: Lubricant):
 
     Roelands' pressure-temperature form for ``viscosity="roelands"``, eta(p) exp(-beta dT) otherwise (module
     notes); equal to :func:`viscosity` at dT = 0 exactly. dT must stay above 138 K - T0 (Roelands' pole).
+    The iteration on the film temperature (:func:`contact.friction.shear_at_film_temperature`) evaluates the same
+    forms node by node in compiled code (tested against this function).
     """
     p = np.asarray(p, dtype=float)
     rise = np.asarray(temperature_rise, dtype=float)
@@ -263,39 +265,6 @@ def viscosity_at_temperature(p, temperature_rise, lubricant: Lubricant):
     temperature_factor = ((t0 + rise - ROELANDS_TEMPERATURE) / (t0 - ROELANDS_TEMPERATURE)) ** (-s0)
     return lubricant.eta0 * np.exp(ln_ratio * ((1.0 + ROELANDS_PRESSURE_COEFFICIENT * p) ** z
                                                * temperature_factor - 1.0))
-
-
-def viscosity_at_temperature_law(p, lubricant: Lubricant):
-    """:func:`viscosity_at_temperature` at fixed pressures ``p`` [Pa] as a function of the temperature rise [K].
-
-    The pressure part of the law is evaluated once: for iterations on the film temperature at one pressure field
-    (:func:`contact.friction.shear_at_film_temperature`). The returned function gives the same values as
-    :func:`viscosity_at_temperature` bit for bit (the same operations in the same order). Its ``checked=False``
-    skips the check of the temperature range (for rises known to be no lower than checked ones).
-    """
-    p = np.asarray(p, dtype=float)
-    t0 = lubricant.inlet_temperature
-    if lubricant.viscosity != "roelands":
-        base = viscosity(p, lubricant)
-        beta = lubricant.temperature_viscosity_coefficient
-    else:
-        ln_ratio = np.log(lubricant.eta0) - ROELANDS_LN_ETA_INFINITY
-        z = lubricant.alpha / (ROELANDS_PRESSURE_COEFFICIENT * ln_ratio)
-        s0 = roelands_temperature_index(lubricant)
-        pressure_part = (1.0 + ROELANDS_PRESSURE_COEFFICIENT * p) ** z
-
-    def at(temperature_rise, checked=True):
-        rise = np.asarray(temperature_rise, dtype=float)
-        if checked and np.any(rise <= ROELANDS_TEMPERATURE - t0):
-            from .errors import ParameterError
-
-            raise ParameterError("temperature_rise", float(np.min(rise)), "K", f"> {ROELANDS_TEMPERATURE - t0:g}")
-        if lubricant.viscosity != "roelands":
-            return base * np.exp(-beta * rise)
-        temperature_factor = ((t0 + rise - ROELANDS_TEMPERATURE) / (t0 - ROELANDS_TEMPERATURE)) ** (-s0)
-        return lubricant.eta0 * np.exp(ln_ratio * (pressure_part * temperature_factor - 1.0))
-
-    return at
 
 
 def viscosity_derivative(p, lubricant: Lubricant):

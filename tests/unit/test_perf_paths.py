@@ -8,7 +8,7 @@ import pytest
 
 from contact.asperity import Surfaces
 from contact.ehl import TransientLineContact, solve_steady
-from contact.rheology import Lubricant, viscosity_at_temperature, viscosity_at_temperature_law
+from contact.rheology import Lubricant, viscosity_at_temperature
 from contact.squeeze import martin_rolling_load, rigid_squeeze_load, separated_film_load
 from contact.thermal_contact import thermal_contact_state
 
@@ -40,21 +40,35 @@ def test_scalar_squeeze_load_keeps_nan_visible():
     assert math.isnan(rigid_squeeze_load(math.nan, -0.1, 0.01, 0.01, 1e5))
 
 
-@pytest.mark.parametrize("law", ["roelands", "barus", "isoviscous"])
-def test_viscosity_law_at_fixed_pressure_is_bit_for_bit(law):
-    lub = Lubricant(eta0=0.0125, alpha=1.4e-8, viscosity=law, temperature_viscosity_coefficient=0.03)
-    p = np.linspace(0.0, 1.5e9, 17)
-    at = viscosity_at_temperature_law(p, lub)
-    for rise in (np.zeros_like(p), np.linspace(0.0, 80.0, 17), np.full_like(p, -20.0)):
-        assert np.array_equal(at(rise), viscosity_at_temperature(p, rise, lub))
+@pytest.mark.parametrize("viscosity", ["roelands", "barus", "isoviscous"])
+@pytest.mark.parametrize("shear_law", ["limiting", "paper", "eyring", "newtonian"])
+def test_compiled_shear_at_film_temperature_solves_the_general_laws(viscosity, shear_law):
+    """The compiled iteration's root satisfies tau = law(eta(p, dT), dT), dT = T_wall + |tau u_s| h / (12 K_f), with
+    the viscosity and shear written by contact.rheology and contact.friction, to its 1e-8, for every viscosity and
+    shear law and a negative sliding speed."""
+    from contact.friction import lubricant_shear_stress, shear_at_film_temperature
+
+    lub = Lubricant(eta0=0.0125, alpha=1.4e-8, viscosity=viscosity, shear_law=shear_law,
+                    temperature_viscosity_coefficient=0.03, limiting_shear_temperature_coefficient=0.01)
+    p = np.array([0.0, 1e6, 1e8, 3e8, 5e8, 7e8, 9e8, 1.1e9])
+    h = np.array([1e-5, 2e-6, 5e-7, 2e-7, 1e-7, 8e-8, 5e-8, 4e-8])
+    wall = np.linspace(0.0, 30.0, p.size)
+    us = -2.5
+    tau, rise = shear_at_film_temperature(p, h, wall, us, lub)
+    assert np.array_equal(rise, wall + np.abs(tau) * (abs(us) * h / (12.0 * lub.thermal_conductivity)))
+    law = lubricant_shear_stress(p, h, viscosity_at_temperature(p, rise, lub), us, lub, rise)
+    top = np.abs(lubricant_shear_stress(p, h, viscosity_at_temperature(p, wall, lub), us, lub, wall))
+    assert np.all(np.abs(tau - law) <= 1e-8 * top)
+    assert np.all(tau <= 0.0) and np.all(np.abs(tau) <= top)
 
 
-def test_viscosity_law_refuses_the_roelands_pole():
+def test_shear_at_film_temperature_refuses_the_roelands_pole():
     from contact.errors import ParameterError
+    from contact.friction import shear_at_film_temperature
 
     lub = Lubricant(eta0=0.0125, alpha=1.4e-8)
     with pytest.raises(ParameterError, match="temperature_rise"):
-        viscosity_at_temperature_law(np.zeros(3), lub)(np.full(3, -1000.0))
+        shear_at_film_temperature(np.zeros(3), np.full(3, 1e-7), np.full(3, -1000.0), 1.0, lub)
 
 
 def test_thermal_state_reuses_the_solved_area_fraction_only_for_its_own_film():
