@@ -167,11 +167,12 @@ def shear_at_film_temperature(p, h, wall_temperature_rise, sliding_speed: float,
                            lubricant.temperature_viscosity_coefficient, 0.0, 0.0)
     mode, node_term, c1, c2, c3 = viscosity_terms
     magnitude = np.empty(p.shape)
-    failed = _film_shear_kernel(
-        p.ravel(), h.ravel(), wall.ravel(), heating.ravel(), np.ascontiguousarray(node_term).ravel(), mode, c1, c2,
-        c3, t0, ROELANDS_TEMPERATURE, speed, SHEAR_LAWS.index(lubricant.shear_law), lubricant.eyring_stress,
-        lubricant.limiting_shear_slope, lubricant.limiting_shear_temperature_coefficient, float(tolerance),
-        int(max_iterations), magnitude.reshape(-1))
+    failed = _film_shear_kernel(  # scalars as floats: one compiled signature whatever number types the fields hold
+        p.ravel(), h.ravel(), wall.ravel(), heating.ravel(), np.ascontiguousarray(node_term, dtype=float).ravel(), mode,
+        float(c1), float(c2), float(c3), float(t0), ROELANDS_TEMPERATURE, speed, SHEAR_LAWS.index(lubricant.shear_law),
+        float(lubricant.eyring_stress), float(lubricant.limiting_shear_slope),
+        float(lubricant.limiting_shear_temperature_coefficient), float(tolerance), int(max_iterations),
+        magnitude.reshape(-1))
     if failed:
         from .errors import ContactSolverError
 
