@@ -74,8 +74,10 @@ class ThermalChannels:
         Apply the inlet shear-heating reduction of the film (:func:`contact.thermal_contact.inlet_thermal_film_factor`,
         Wilson & Sheu 1983) to the film channels of each EHL step: ``film_thickness_min``,
         ``film_thickness_central``, ``separation_min``, ``separation_central`` and ``lambda_min`` are the EHL
-        solve's separations times the factor C (the film channels the lubricant film of the corrected separation,
-        :func:`contact.flow_factors.lubricant_film`), reported as
+        solve's positive separations times the factor C (a negative separation of the average flow model is left
+        as solved, so the correction never thickens the film; the film channels are the lubricant film of the
+        corrected separation, :func:`contact.flow_factors.lubricant_film`; ``lubrication_regime`` and
+        ``flow_factor_extrapolated`` follow the corrected ``lambda_min``), reported as
         ``thermal_film_factor`` (1 outside the EHL window); ``thermal_film_extrapolated`` is 1 where the
         slide-roll ratio lay beyond the correlation's range (Z > 1, evaluated at Z = 1). A multiplier on the
         computed film only: the pressure, the friction at temperature and the stored fields keep the isothermal
@@ -170,10 +172,13 @@ class ThermalChannels:
         film = {}
         if self.film_correction:
             factor, _, within = inlet_thermal_film_factor(self.lubricant, u, sliding_speed)
-            film = {"film_thickness_min": float(lubricant_film(solution.h_min * factor, self.surfaces)),
-                    "film_thickness_central": float(lubricant_film(solution.h_central * factor, self.surfaces)),
-                    "separation_min": solution.h_min * factor, "separation_central": solution.h_central * factor,
-                    "lambda_min": solution.h_min * factor / self.surfaces.roughness,
+            # C thins a positive separation; a negative one (mean planes overlapping under asperity contact,
+            # average flow model) is left as solved, so the correction never makes the lubricant film thicker
+            h_min, h_central = (h * factor if h > 0.0 else h for h in (solution.h_min, solution.h_central))
+            film = {"film_thickness_min": float(lubricant_film(h_min, self.surfaces)),
+                    "film_thickness_central": float(lubricant_film(h_central, self.surfaces)),
+                    "separation_min": h_min, "separation_central": h_central,
+                    "lambda_min": h_min / self.surfaces.roughness,
                     "thermal_film_factor": factor, "thermal_film_extrapolated": 0.0 if within else 1.0}
         return {
             **film,

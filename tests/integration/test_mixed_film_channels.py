@@ -76,3 +76,31 @@ def test_a_film_that_is_not_positive_stops_the_run_with_a_named_error():
         vtmodel.simulate(dataclasses.replace(params, surfaces=surfaces), engine_speed_rpm=700.0, contact="ehl",
                          revolutions=80.0 / 360.0, start_angle=-1.38, nodes=QUICK["nodes"],
                          output_angle=math.radians(0.5), contact_options={"ehl_step_angle": QUICK["ehl_step_angle"]})
+
+
+def test_the_inlet_thermal_correction_never_thickens_the_film(longitudinal):
+    """Wilson & Sheu's factor C < 1 thins a positive separation; a negative one (mean planes interpenetrating) is
+    left as solved: scaling it by C would move it towards zero and make the mean gap larger, not smaller."""
+    from contact.flow_factors import lubricant_film
+    from vtmodel.thermal_channels import ThermalChannels
+
+    params, r = longitudinal
+    k = len(r) - 1
+    state = (r.ehl_load[k] / params.cam.width, r.radius_of_curvature[k], params.reduced_modulus,
+             r.entrainment_speed[k], params.lubricant)
+    rough = solve_steady(*state, surfaces=params.surfaces, sliding_speed=r.sliding_speed[k])
+    smooth_surfaces = dataclasses.replace(params.surfaces, flow_factors="none")
+    smooth = solve_steady(*state, surfaces=smooth_surfaces, sliding_speed=r.sliding_speed[k])
+    for surfaces, solution in ((params.surfaces, rough), (smooth_surfaces, smooth)):
+        channels = ThermalChannels.for_contact(dataclasses.replace(params, surfaces=surfaces), True, True)
+        out = channels.update(solution, float(r.time[k]), float(r.sliding_speed[k]))
+        factor = out["thermal_film_factor"]
+        assert 0.5 < factor < 1.0  # the nose at 1400 rpm: C about 0.9
+        uncorrected = float(lubricant_film(solution.h_min, surfaces))
+        assert out["film_thickness_min"] <= uncorrected
+        if solution.h_min < 0.0:
+            assert out["separation_min"] == solution.h_min and out["film_thickness_min"] == uncorrected
+        else:
+            assert out["separation_min"] == pytest.approx(factor * solution.h_min, rel=1e-12)
+            assert out["film_thickness_min"] < uncorrected
+    assert rough.h_min < 0.0 < smooth.h_min  # both branches taken

@@ -496,11 +496,13 @@ class EhlContact(CamContactLaw):
             "ehl_load": self._last_force,
             "rigid_separation": solution.h0,
         }
-        if self._flow_range is not None:
-            self._last_sample["flow_factor_extrapolated"] = float(lam < self._flow_range)
         if self.thermal is not None:  # flash temperatures, and the friction at temperature fed back to the chain
             self._last_sample.update(self.thermal.update(solution, time, us))
             self.friction_coefficient = self._last_sample["friction_coefficient"]
+            lam = self._last_sample["lambda_min"]  # thermally corrected when the inlet film correction is on
+            self._last_sample["lubrication_regime"] = regime_code(lam)
+        if self._flow_range is not None:
+            self._last_sample["flow_factor_extrapolated"] = float(lam < self._flow_range)
         near_reversal = any(abs(wrap_angle(float(theta - r))) <= self.field_reversal_window for r in self._reversals)
         near_nose = abs(wrap_angle(float(theta))) <= self.step_angle_at(theta)  # a field within 1/2 step of it
         if self.field_every and ((self._ehl_steps - 1) % self.field_every == 0 or near_reversal or near_nose):
