@@ -147,7 +147,11 @@ class Recorder:
                 return False
             self.last_forces = forces
             for observer in self.observers:
-                observer.step()
+                try:
+                    observer.step()
+                except Exception as error:  # noqa: BLE001 -- reported by the run as its failure, not as Exudyn's
+                    self.failure = f"{type(observer).__name__}.step failed at t = {time!r} s: {error!r}"
+                    return False
         if time >= self.next_time * (1.0 - 1e-9) - 1e-15:
             self.record_state(time, None if state is None else state[:2])
             if not (np.isfinite(self.q[-1]).all() and np.isfinite(self.v[-1]).all()):

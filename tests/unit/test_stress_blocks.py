@@ -4,6 +4,7 @@
 The blocks decide which steps share a period (contact.stress.layered), so the stream during the run and a mapping
 after it must cut the same ones; the run owns the observer's life cycle and no run leaves a worker behind."""
 
+import dataclasses
 import math
 import sys
 
@@ -161,3 +162,20 @@ def test_the_run_owns_the_observer_and_ends_its_worker_on_success_failure_and_in
     stream = interrupted.stress_observer.stream
     assert interrupted.stress_observer.aborted and stream.closed and not stream.worker_alive(timeout=10.0)
     assert math.isfinite(interrupted.store.p[0].max())
+
+
+class BrokenTractionsHertz(StoringHertz):
+    """A law whose stored tractions cannot be read: the observer's step raises inside Exudyn's post-step hook."""
+
+    def stress_source(self):
+        def tractions(start, stop):
+            raise ValueError("stored tractions unreadable")
+        return dataclasses.replace(self.store.source(), tractions=tractions)
+
+
+def test_an_observer_that_fails_during_the_run_is_the_runs_named_failure():
+    params = engines.get()
+    broken = BrokenTractionsHertz.from_parameters(params)
+    with pytest.raises(vtmodel.SimulationError, match="StressObserver.step failed.*stored tractions unreadable"):
+        vtmodel.simulate(params, contact=broken, engine_speed_rpm=3600.0, revolutions=0.05, symbolic_cam=False)
+    assert broken.stress_observer.aborted and not broken.stress_observer.stream.worker_alive(timeout=10.0)

@@ -145,7 +145,12 @@ class StressStream:
                                             daemon=True, name="ehl-stress")
             with warnings.catch_warnings():  # Python >= 3.12 warns on fork with (daemon) threads alive
                 warnings.filterwarnings("ignore", message=".*multi-threaded.*fork", category=DeprecationWarning)
-                self._process.start()
+                try:
+                    self._process.start()
+                except BaseException:  # no worker: close both pipe ends before the caller falls back
+                    self._connection.close()
+                    child_end.close()
+                    raise
             child_end.close()
             self._finalizer = weakref.finalize(self, _end_process, self._process)
         elif mode == "thread":
@@ -238,7 +243,8 @@ class StressStream:
         return self._done
 
     def abort(self):
-        """Stop the worker without waiting for its result."""
+        """Stop the worker without waiting for its result (a thread worker ends after the block it is mapping:
+        up to about half a second for a coated block)."""
         self._closed = True
         if self.mode == "process":
             self._finalizer()
