@@ -1,10 +1,13 @@
 """Compiled kernels of the EHL solver: the nodal laws, the Reynolds residual and its Jacobian bands, the Newton
 scaling and matrix-free product, and the Arnoldi step of GMRES (compiled with :func:`contact.jit.jit`).
 
-These are the one home of the formulas they hold; :class:`contact.reynolds.ReynoldsSystem`,
+The residual, its Jacobian and the Newton and GMRES steps live only here. The nodal laws restate the scalar laws of
+:mod:`contact.rheology` (Roelands or Barus viscosity, Dowson-Higginson density) in the solver's scaled variables,
+where the post-processing of a solution uses the scalar form; the solver's validation tests (Moes, Hertz, squeeze)
+and the Jacobian-against-differences tests check them. :class:`contact.reynolds.ReynoldsSystem`,
 :mod:`contact.newton` and :func:`contact.precondition.gmres` call them (the discretisation is described in
-:mod:`contact.reynolds`).  A Newton pass of a transient step at N ~ 300 is then a handful of calls instead of
-about fifty small numpy operations, whose call overhead dominated it.
+:mod:`contact.reynolds`). A Newton pass of a transient step at N ~ 300 is then a handful of calls instead of about
+fifty small numpy operations, whose call overhead dominated it.
 
 Conventions: "bands" are row-indexed five-diagonal arrays ``bands[k, i] = M[i, i + k - 2]`` (shape (5, N));
 a value outside the grid contributes zero.  Optional arrays (the average flow model's factors, a history) are

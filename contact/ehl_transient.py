@@ -430,7 +430,7 @@ class TransientLineContact:
         """
         self._require_initialised()
         # The discrete system is immutable after initialise() (only scratch buffers), so it is
-        # shared, not copied; the history is copied (:meth:`TransientHistory.copy`).
+        # shared, not copied; the history is copied (:meth:`TransientHistory.copy`) unless shared=True.
         return {"state": self._history if shared else self._history.copy(), "system": self.system}
 
     def restore(self, snapshot: dict) -> None:

@@ -280,17 +280,6 @@ class ReynoldsSystem:
         H += H0
         return H
 
-    def properties(self, P: np.ndarray):
-        """rho_bar, d rho_bar/dP, 1/eta_bar and d(1/eta_bar)/dP at scaled pressures P >= 0.
-
-        Evaluated through ln(eta) so that 1/eta underflows to 0 instead of eta
-        overflowing; the laws are those of :mod:`contact.rheology` (compiled:
-        :func:`contact.ehl_kernels.nodal_properties`).
-        """
-        P = np.ascontiguousarray(P, dtype=float)
-        out = self._nodal(P, np.zeros_like(P))
-        return out[kernels.RHO], out[kernels.DRHO], out[kernels.INV_ETA], out[kernels.DINV_ETA]
-
     def _nodal(self, P: np.ndarray, H: np.ndarray) -> np.ndarray:
         """The (6, N) nodal array of :func:`contact.ehl_kernels.nodal_properties` (rho, drho, 1/eta, d(1/eta),
         h_f, dh_f/dH)."""

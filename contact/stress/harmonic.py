@@ -380,8 +380,9 @@ def cos_sin_table(xi, step, first, count):
 
 
 #: abscissae count as mirrored about their midpoint when xi_j + xi_{N-1-j} - 2 c is below this fraction of
-#: their range (linspace grids: ~1e-16); the mirrored sums are then evaluated at -xi_j + 2 c exactly
-MIRROR_TOLERANCE = 1e-12
+#: their range (linspace grids: ~1e-16; at 1e4 harmonics the phase error k step (deviation) stays below 1e-10);
+#: the mirrored sums are then evaluated at -xi_j + 2 c exactly
+MIRROR_TOLERANCE = 1e-14
 
 
 class TrigTable:

@@ -21,7 +21,7 @@ def _ratio(a, b):
 def test_a_compiled_loop_equals_the_numpy_expression():
     rng = np.random.default_rng(3)
     x = rng.standard_normal(257)
-    # Sequential summation in the same order as math.fsum's reference up to rounding: 1e-13 relative.
+    # A sequential sum against numpy's pairwise sum: equal up to rounding, 1e-13 relative.
     assert abs(_scaled_sum(x, 2.5) - 2.5 * float(np.sum(x))) <= 1e-13 * np.sum(np.abs(x)) * 2.5
 
 
